@@ -1,0 +1,51 @@
+"""One exception root for everything rplanes reports to a user."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+class RplanesError(Exception):
+    """Root of every error rplanes raises on purpose."""
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One conflict in a model file or in the goals: where, what, and how to fix it."""
+
+    file: str
+    key: str  # a key path such as "units.door1.comes-before[0]", or "" for the whole file
+    message: str
+    fix: str = ""
+    line: int | None = None
+    column: int | None = None
+
+    def __str__(self) -> str:
+        where = self.file
+        if self.line is not None:
+            where += f":{self.line}"
+            if self.column is not None:
+                where += f":{self.column}"
+        text = f"{where}: {self.key}: {self.message}" if self.key else f"{where}: {self.message}"
+        return f"{text} ({self.fix})" if self.fix else text
+
+
+class ModelError(RplanesError):
+    """A model or a set of goals that cannot be planned, with every problem found."""
+
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = list(problems)
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+
+class PlanFileError(RplanesError):
+    """A plan file that cannot be read as the plan format of domain.md section 8."""
+
+
+class NoPlanError(RplanesError):
+    """The solver proved there is no plan, or found none within its limits."""
+
+    def __init__(self, reason: str, proven: bool) -> None:
+        self.reason = reason
+        self.proven = proven
+        super().__init__(reason)

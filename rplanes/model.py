@@ -1,0 +1,179 @@
+"""The serviceable object, the robot and the goals as typed, merged, immutable data.
+
+A `Model` is what a YAML file under `facts/` says once family fields are merged
+with unit and spare overrides and every comes-after is folded into comes-before.
+Loading and validation live in `rplanes.loader`; nothing here reads files.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+# The abstract actions of domain.md section 2, in the spelling of model files.
+ABSTRACT_ACTIONS = (
+    "detach",
+    "remove",
+    "stow",
+    "unstow",
+    "attach",
+    "replace",
+    "adjust-in",
+    "adjust-out",
+)
+TAKES = frozenset({"detach", "remove", "unstow"})  # pick the part up (R7)
+PUTS = frozenset({"stow", "attach", "replace"})  # set the part down (R7)
+UNFIX = frozenset({"detach", "remove"})  # attached -> loose (R5, R8)
+FIX = frozenset({"attach", "replace"})  # loose -> attached (R5, R8)
+ADJUSTS = frozenset({"adjust-in", "adjust-out"})
+ROLES = ("target", "replacement")
+BARE = "bare"  # a tool field naming the acting arm's own bare tool
+HOME = "home"  # the place where the arms start
+PRIMITIVE_KINDS = ("move", "release", "acquire", "act", "unplug", "plug")
+
+DEFAULT_DISMANTLE = ("detach", "stow")
+DEFAULT_REASSEMBLE = ("unstow", "attach")
+
+
+@dataclass(frozen=True)
+class ActionEntry:
+    """How a part does one abstract action: the verb and the location or state after it."""
+
+    verb: str
+    where: str
+
+
+@dataclass(frozen=True)
+class Part:
+    """A unit or a spare, with its family's fields merged under its own overrides."""
+
+    name: str
+    family: str
+    tool: str  # BARE or a tool name (a named bare tool binds the part to that arm)
+    arms: tuple[str, ...]  # permitted arms, first choice first
+    actions: Mapping[str, ActionEntry]
+    dismantle: tuple[str, ...] = DEFAULT_DISMANTLE
+    reassemble: tuple[str, ...] = DEFAULT_REASSEMBLE
+    unplug: str | None = None
+    plug: str | None = None
+    connects: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Unit(Part):
+    """A component unit of the serviceable object."""
+
+    comes_before: tuple[str, ...] = ()  # units this one must be out of the way for
+
+
+@dataclass(frozen=True)
+class Spare(Part):
+    """A replacement unit waiting in storage for a swap."""
+
+    location: str = ""
+
+
+@dataclass(frozen=True)
+class Robot:
+    """The arms, their bare tools, the shared tools and the tool rack."""
+
+    arms: tuple[str, ...]
+    bare: Mapping[str, str]  # arm -> its bare tool
+    tools: tuple[str, ...]  # tools kept in the rack at the start
+    tool_rack: str
+
+    def bare_of(self, arm: str) -> str:
+        """Return the bare tool of `arm`."""
+        return self.bare[arm]
+
+    def owner_of_bare(self, tool: str) -> str | None:
+        """Return the arm whose bare tool `tool` is, or None for a shared tool."""
+        for arm, bare in self.bare.items():
+            if bare == tool:
+                return arm
+        return None
+
+
+@dataclass(frozen=True)
+class ScriptStep:
+    """One step of an action script: an abstract action on the target or the replacement."""
+
+    action: str
+    role: str  # "target" or "replacement"
+
+
+@dataclass(frozen=True)
+class Model:
+    """A whole serviceable object with its robot, spares, scripts and durations."""
+
+    name: str  # the `object` key
+    path: str  # the file it came from, for messages
+    robot: Robot
+    units: Mapping[str, Unit]  # in file order
+    spares: Mapping[str, Spare] = field(default_factory=dict)
+    scripts: Mapping[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
+    durations: Mapping[str, int] = field(default_factory=dict)  # kind or verb -> ticks
+
+    def part(self, name: str) -> Part:
+        """Return the unit or spare called `name`."""
+        if name in self.units:
+            return self.units[name]
+        return self.spares[name]
+
+    def edges(self) -> list[tuple[str, str]]:
+        """Return every direct comes-before pair (before, after), in file order."""
+        return [(u.name, v) for u in self.units.values() for v in u.comes_before]
+
+    def duration(self, kind: str, verb: str | None = None) -> int:
+        """Return the ticks of a primitive: by verb if given and listed, else by kind, else 1."""
+        if verb is not None and verb in self.durations:
+            return self.durations[verb]
+        return self.durations.get(kind, 1)
+
+
+@dataclass(frozen=True)
+class Goal:
+    """A high-level goal: run `script` on `target`, with `replacement` for a swap."""
+
+    script: str
+    target: str
+    replacement: str | None = None
+
+
+@dataclass(frozen=True)
+class StartState:
+    """Where everything is when the plan begins (domain.md section 1 by default)."""
+
+    arm_place: Mapping[str, str]  # arm -> place
+    arm_tool: Mapping[str, str | None]  # arm -> tool held (None: between release and acquire)
+    status: Mapping[str, str]  # unit or spare -> "attached" | "loose" | "stowed"
+    stored_at: Mapping[str, str]  # stowed unit or spare -> its storage place
+    plugged: frozenset[tuple[str, str]]  # (cable, connection) pairs plugged in
+
+
+SEED_SCRIPTS: Mapping[str, tuple[ScriptStep, ...]] = {
+    "swap": (
+        ScriptStep("remove", "target"),
+        ScriptStep("stow", "target"),
+        ScriptStep("unstow", "replacement"),
+        ScriptStep("replace", "replacement"),
+    ),
+    "stow": (ScriptStep("remove", "target"), ScriptStep("stow", "target")),
+    "adjust-in": (ScriptStep("adjust-in", "target"),),
+    "adjust-out": (ScriptStep("adjust-out", "target"),),
+}
+
+
+def default_start(model: Model) -> StartState:
+    """Return the start state of domain.md section 1 for `model`."""
+    status: dict[str, str] = {name: "attached" for name in model.units}
+    status.update({name: "stowed" for name in model.spares})
+    return StartState(
+        arm_place={arm: HOME for arm in model.robot.arms},
+        arm_tool={arm: model.robot.bare_of(arm) for arm in model.robot.arms},
+        status=status,
+        stored_at={name: spare.location for name, spare in model.spares.items()},
+        plugged=frozenset(
+            (unit.name, k) for unit in model.units.values() for k in unit.connects
+        ),
+    )
