@@ -1,0 +1,3 @@
+# A model is a mapping, not a list.
+- object: laser-station
+- units: {}
