@@ -97,6 +97,11 @@ def laser() -> Model:
     return load_model(ROOT / "facts" / "laser-station.yaml")
 
 
+@pytest.fixture(scope="module")
+def satellite() -> Model:
+    return load_model(ROOT / "facts" / "simple-satellite.yaml")
+
+
 # --- the bundled models ------------------------------------------------------------
 
 
@@ -204,6 +209,31 @@ def test_every_laser_unit_is_a_stow_and_swap_target(laser: Model) -> None:
             assert (goal.replacement is None) == (script != "swap")
     adjustable = [n for n, u in laser.units.items() if "adjust-in" in u.actions]
     assert len(adjustable) == 8  # all but the four cables
+
+
+def test_simple_satellite(satellite: Model) -> None:
+    assert len(satellite.units) == 14
+    assert satellite.robot.tools == ("screwdriver", "hex-key")
+    sizes = {name: len(dismantle_set(satellite, name)) for name in satellite.units}
+    assert max(sizes.values()) == 6
+    assert dismantle_set(satellite, "bus-harness") == [
+        "latch-a1",
+        "latch-a2",
+        "door-a",
+        "screw-b1",
+        "screw-b2",
+        "door-b",
+    ]
+    first_arms = {u.family: u.arms[0] for u in satellite.units.values()}
+    assert len(set(first_arms.values())) == 2
+    assert {s.family for s in satellite.spares.values()} == set(first_arms)
+    assert satellite.units["bus-harness"].unplug == "unlock-connector"
+    assert satellite.units["transponder"].actions["adjust-in"] == ActionEntry("point", "earth")
+    assert satellite.units["transponder"].actions["detach"] == ActionEntry("unbolt", "freespace")
+    assert satellite.durations == {"unbolt": 2, "bolt": 2}
+    for name in satellite.units:
+        resolve_goals(satellite, [Goal("stow", name)])
+        resolve_goals(satellite, [Goal("swap", name)])
 
 
 # --- merging, folding, scripts -------------------------------------------------------
@@ -860,6 +890,14 @@ def test_a_swap_gets_the_first_spare_of_its_family(laser: Model) -> None:
     assert goals == [Goal("swap", "door1", "new-door"), Goal("stow", "radar-rt-cable", None)]
 
 
+def test_a_chosen_spare_is_one_no_goal_names(satellite: Model) -> None:
+    goals = resolve_goals(
+        satellite,
+        [Goal("swap", "data-cable"), Goal("swap", "power-cable", "new-cable-1")],
+    )
+    assert [g.replacement for g in goals] == ["new-cable-2", "new-cable-1"]
+
+
 def test_a_swap_with_no_spare_left(laser: Model) -> None:
     problems = goal_problems(
         laser, [Goal("swap", "radar-rt-cable"), Goal("swap", "comm-antenna-cable")]
@@ -977,3 +1015,16 @@ def test_a_target_that_stays_and_is_dismantled_for_another_goal(laser: Model) ->
             "unstow needs the part stowed, but at that point it is loose",
         )
     ]
+
+
+def test_dismantle_set_is_in_file_order(satellite: Model) -> None:
+    assert dismantle_set(satellite, "power-distribution-unit") == [
+        "latch-a1",
+        "latch-a2",
+        "door-a",
+        "power-cable",
+        "battery-box",
+    ]
+    assert dismantle_set(satellite, "latch-a1") == []
+    with pytest.raises(KeyError):
+        dismantle_set(satellite, "nothing")
