@@ -373,13 +373,19 @@ class _Reader:
         if actions is None:
             return None
         for index, action in enumerate(actions):
-            if action not in ABSTRACT_ACTIONS:
-                self.report.add(
-                    (*key, index),
-                    f"unknown abstract action {action}{suggest(action, ABSTRACT_ACTIONS)}",
-                    f"use one of: {', '.join(ABSTRACT_ACTIONS)}",
-                )
+            self.abstract(action, (*key, index))
         return tuple(actions)
+
+    def abstract(self, action: str, key: Key) -> bool:
+        """Return whether `action` is an abstract action, reporting it if not."""
+        if action in ABSTRACT_ACTIONS:
+            return True
+        self.report.add(
+            key,
+            f"unknown abstract action {action}{suggest(action, ABSTRACT_ACTIONS)}",
+            f"use one of: {', '.join(ABSTRACT_ACTIONS)}",
+        )
+        return False
 
     def scripts(self, node: yaml.Node) -> dict[str, tuple[ScriptStep, ...]]:
         """Read the model's own scripts: name -> list of `ACTION ROLE` steps."""
@@ -403,14 +409,7 @@ class _Reader:
             )
             return None
         action, role = words
-        ok = True
-        if action not in ABSTRACT_ACTIONS:
-            self.report.add(
-                key,
-                f"unknown abstract action {action}{suggest(action, ABSTRACT_ACTIONS)}",
-                f"use one of: {', '.join(ABSTRACT_ACTIONS)}",
-            )
-            ok = False
+        ok = self.abstract(action, key)
         if role not in ROLES:
             self.report.add(
                 key, f"unknown role {role}{suggest(role, ROLES)}", "use target or replacement"
