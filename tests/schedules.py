@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 
 from rplanes.model import (
     FIX,
+    SEED_SCRIPTS,
     ActionEntry,
     Goal,
     Model,
@@ -99,6 +100,7 @@ PANEL = Model(
     name="panel",
     path="tests/schedules.py",
     robot=robot(),
+    scripts=dict(SEED_SCRIPTS),  # as the loader gives every model
     units={
         "screw1": Unit("screw1", "screw", SCREWDRIVER, BOTH, SCREW, comes_before=("door1",)),
         "door1": Unit(
@@ -122,6 +124,7 @@ BAY = Model(
     name="bay",
     path="tests/schedules.py",
     robot=robot(),
+    scripts=dict(SEED_SCRIPTS),  # as the loader gives every model
     units={
         "cover1": Unit("cover1", "cover", "bare", (RIGHT,), COVER, comes_before=("cable1",)),
         "cable1": Unit(
