@@ -70,6 +70,12 @@ def test_rule_case_plans_fit_their_case(case: RuleCase) -> None:
         assert 1 <= len(plan.steps) <= 25
 
 
+@pytest.mark.parametrize("case", RULE_CASES, ids=lambda c: f"{c.rule}-{c.name}")
+def test_no_step_of_a_good_plan_can_be_left_out(case: RuleCase) -> None:
+    for step in case.good.steps:
+        assert _check(case, edited(case.good, [step])), step
+
+
 def test_every_rule_and_mode_has_a_case() -> None:
     rules = {f"R{i}" for i in range(1, 11)} | {"serial", "first-choice"}
     assert {case.rule for case in RULE_CASES} == rules
