@@ -1,0 +1,19 @@
+% Serial mode: one primitive at a time in the whole robot, moves included
+% (the seed's output, domain.md section 6).
+%
+% Reads:
+%   run(A,J,t), move_before(A,t), move_ticks(M)
+% Defines: nothing; only constraints.
+
+% Switch: one primitive at a time in the whole robot
+% - value '0': both arms work in parallel
+% - value '1': serial, as in the seed's listing
+#const serial = 0.
+
+#program step(t).
+
+% Test
+:- serial = 1, run(A,_,t), run(B,_,t), A < B.
+% another arm works, or moves, while this one moves
+:- serial = 1, move_before(A,t), move_ticks(M), run(B,_,t-I), B != A, I = 1..M.
+:- serial = 1, move_before(A,t), move_ticks(M), move_before(B,t-I), B != A, I = 0..M-1.

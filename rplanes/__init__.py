@@ -1,0 +1,60 @@
+"""rplanes: optimal two-arm robotic servicing plans, after NASA's RPLANES (1988).
+
+The Python API the CLI is built on::
+
+    from rplanes import Goal, load_model, plan, check_plan
+
+    model = load_model("facts/laser-station.yaml")
+    result = plan(model, [Goal("stow", "radar-rt-cable")])
+    assert check_plan(model, result.plan) == []
+    print(result.plan.makespan, result.plan.optimal)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from rplanes.check import Violation, check_plan
+from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem, RplanesError
+from rplanes.loader import load_model, model_from_text, resolve_goals
+from rplanes.model import Goal, Model, StartState, default_start
+from rplanes.plan import Plan, Step, load_plan
+from rplanes.solve import Progress, SolveOptions, SolveResult, Status, solve_goals
+
+__all__ = [
+    "Goal",
+    "Model",
+    "ModelError",
+    "NoPlanError",
+    "Plan",
+    "PlanFileError",
+    "Problem",
+    "RplanesError",
+    "SolveOptions",
+    "SolveResult",
+    "StartState",
+    "Status",
+    "Step",
+    "Violation",
+    "check_plan",
+    "default_start",
+    "load_model",
+    "load_plan",
+    "model_from_text",
+    "plan",
+    "resolve_goals",
+]
+
+
+def plan(
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions | None = None,
+    progress: Progress | None = None,
+) -> SolveResult:
+    """Check `goals` against `model`, then return the best plan the solver finds.
+
+    Raises ModelError for goals that conflict with the model and NoPlanError
+    when no plan exists (or none is found in time).
+    """
+    return solve_goals(model, resolve_goals(model, goals), options, progress)

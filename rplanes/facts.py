@@ -1,0 +1,186 @@
+"""Turn a model, its goals and a start state into ASP facts.
+
+Every name from a model becomes a clingo String symbol built through clingo's
+own API, so no name can ever change the program: `"). #false.` is just a
+string. Fixed vocabulary (abstract actions, roles, statuses, kinds) becomes
+constants. Facts are sorted per predicate, each predicate under a comment with
+its signature, so the facts of two models diff readably.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from clingo import Function, Number, String, Symbol
+
+from rplanes.model import BARE, PRIMITIVE_KINDS, Goal, Model, Part, StartState, default_start
+
+# Each fact predicate with its meaning; the order is the order of `rplanes facts`.
+SIGNATURES: dict[tuple[str, int], str] = {
+    ("arm", 2): "arm(A,R): A is the R-th arm of the robot",
+    ("bare_tool", 2): "bare_tool(A,K): K is arm A's bare tool (its empty gripper)",
+    ("tool", 1): "tool(K): K is a shared tool kept in the tool rack",
+    ("tool_rack", 1): "tool_rack(P): tools are exchanged at place P",
+    ("init_at", 2): "init_at(A,P): at the start arm A is at place P",
+    ("init_holds", 2): "init_holds(A,K): at the start arm A holds tool K",
+    ("init_status", 2): "init_status(X,S): at the start part X is attached, loose or stowed",
+    ("init_stored", 2): "init_stored(X,P): at the start stowed part X is stored at place P",
+    ("init_plugged", 2): "init_plugged(X,K): at the start part X is plugged into K",
+    ("unit", 1): "unit(U): U is a component unit of the object",
+    ("spare", 1): "spare(X): X is a replacement unit in storage",
+    ("family", 2): "family(X,F): part X belongs to family F",
+    ("comes_before", 2): "comes_before(Y,X): Y must be out of the way before X can be reached",
+    ("connects", 2): "connects(X,K): unit X is plugged into unit K at place K",
+    ("may_act", 3): "may_act(X,A,R): arm A may act on part X, as its R-th choice",
+    ("part_tool", 2): "part_tool(X,K): every action on part X needs tool K",
+    ("part_bare", 1): "part_bare(X): every action on part X needs the acting arm's bare tool",
+    ("table", 4): "table(X,C,V,W): part X does abstract action C with verb V, to location W",
+    ("dismantle_step", 3): "dismantle_step(X,I,C): the I-th action taking X out of the way",
+    ("reassemble_step", 3): "reassemble_step(X,I,C): the I-th action putting X back",
+    ("unplug_verb", 2): "unplug_verb(X,V): part X is unplugged with verb V",
+    ("plug_verb", 2): "plug_verb(X,V): part X is plugged in with verb V",
+    ("goal", 2): "goal(G,S): goal number G runs script S",
+    ("target", 2): "target(G,U): goal G acts on unit U",
+    ("replacement", 2): "replacement(G,X): goal G puts spare X in its target's place",
+    ("script_step", 4): "script_step(S,I,C,R): the I-th step of script S does C on role R",
+    ("kind_duration", 2): "kind_duration(K,D): primitives of kind K last D ticks",
+    ("verb_duration", 2): "verb_duration(V,D): primitives with verb V last D ticks",
+}
+
+
+def action_symbol(action: str) -> Symbol:
+    """Return the constant for an abstract action (`adjust-in` becomes `adjust_in`)."""
+    return Function(action.replace("-", "_"))
+
+
+def action_name(symbol: Symbol) -> str:
+    """Return the model spelling of an abstract action constant."""
+    return symbol.name.replace("_", "-")
+
+
+@dataclass(frozen=True)
+class Fact:
+    """One ground fact, kept as a clingo symbol."""
+
+    symbol: Symbol
+
+    @property
+    def signature(self) -> tuple[str, int]:
+        return (self.symbol.name, len(self.symbol.arguments))
+
+
+def _f(name: str, *args: Symbol) -> Fact:
+    return Fact(Function(name, list(args)))
+
+
+def _s(text: str) -> Symbol:
+    return String(text)
+
+
+def _part_facts(part: Part, model: Model) -> Iterable[Fact]:
+    name = _s(part.name)
+    yield _f("family", name, _s(part.family))
+    for rank, arm in enumerate(part.arms, start=1):
+        yield _f("may_act", name, _s(arm), Number(rank))
+    if part.tool == BARE:
+        yield _f("part_bare", name)
+    else:
+        yield _f("part_tool", name, _s(part.tool))
+    for action, entry in part.actions.items():
+        yield _f("table", name, action_symbol(action), _s(entry.verb), _s(entry.where))
+    for i, action in enumerate(part.dismantle, start=1):
+        yield _f("dismantle_step", name, Number(i), action_symbol(action))
+    for i, action in enumerate(part.reassemble, start=1):
+        yield _f("reassemble_step", name, Number(i), action_symbol(action))
+    if part.unplug is not None:
+        yield _f("unplug_verb", name, _s(part.unplug))
+    if part.plug is not None:
+        yield _f("plug_verb", name, _s(part.plug))
+
+
+def _model_facts(model: Model, goals: Sequence[Goal]) -> Iterable[Fact]:
+    robot = model.robot
+    for rank, arm in enumerate(robot.arms, start=1):
+        yield _f("arm", _s(arm), Number(rank))
+        yield _f("bare_tool", _s(arm), _s(robot.bare_of(arm)))
+    for tool in robot.tools:
+        yield _f("tool", _s(tool))
+    yield _f("tool_rack", _s(robot.tool_rack))
+    for unit in model.units.values():
+        yield _f("unit", _s(unit.name))
+        for after in unit.comes_before:
+            yield _f("comes_before", _s(unit.name), _s(after))
+        for k in unit.connects:
+            yield _f("connects", _s(unit.name), _s(k))
+        yield from _part_facts(unit, model)
+    for spare in model.spares.values():
+        yield _f("spare", _s(spare.name))
+        yield from _part_facts(spare, model)
+    used = {goal.script for goal in goals}
+    for script, steps in model.scripts.items():
+        if script not in used:
+            continue
+        for i, step in enumerate(steps, start=1):
+            yield _f(
+                "script_step",
+                _s(script),
+                Number(i),
+                action_symbol(step.action),
+                Function(step.role),
+            )
+    for key, ticks in model.durations.items():
+        if key in PRIMITIVE_KINDS:
+            yield _f("kind_duration", Function(key), Number(ticks))
+        # A key naming a kind may name a verb too (the verb wins for acts).
+        yield _f("verb_duration", _s(key), Number(ticks))
+
+
+def _goal_facts(goals: Sequence[Goal]) -> Iterable[Fact]:
+    for number, goal in enumerate(goals, start=1):
+        g = Number(number)
+        yield _f("goal", g, _s(goal.script))
+        yield _f("target", g, _s(goal.target))
+        if goal.replacement is not None:
+            yield _f("replacement", g, _s(goal.replacement))
+
+
+def _start_facts(start: StartState) -> Iterable[Fact]:
+    for arm, place in start.arm_place.items():
+        yield _f("init_at", _s(arm), _s(place))
+    for arm, tool in start.arm_tool.items():
+        if tool is not None:
+            yield _f("init_holds", _s(arm), _s(tool))
+    for part, status in start.status.items():
+        yield _f("init_status", _s(part), Function(status))
+    for part, place in start.stored_at.items():
+        if start.status.get(part) == "stowed":
+            yield _f("init_stored", _s(part), _s(place))
+    for part, k in start.plugged:
+        yield _f("init_plugged", _s(part), _s(k))
+
+
+def build_facts(
+    model: Model, goals: Sequence[Goal], start: StartState | None = None
+) -> list[Symbol]:
+    """Return the facts of `model`, `goals` and `start` (default: section 1), sorted."""
+    start = start if start is not None else default_start(model)
+    facts = [*_model_facts(model, goals), *_goal_facts(goals), *_start_facts(start)]
+    order = {sig: i for i, sig in enumerate(SIGNATURES)}
+    unique = {f.symbol: f for f in facts}
+    return [f.symbol for f in sorted(unique.values(), key=lambda f: (order[f.signature], f.symbol))]
+
+
+def facts_text(symbols: Sequence[Symbol]) -> str:
+    """Return facts as ASP text, each predicate under a comment with its signature."""
+    lines: list[str] = []
+    current: tuple[str, int] | None = None
+    for symbol in symbols:
+        sig = (symbol.name, len(symbol.arguments))
+        if sig != current:
+            if lines:
+                lines.append("")
+            lines.append(f"% {SIGNATURES.get(sig, f'{sig[0]}/{sig[1]}')}")
+            current = sig
+        lines.append(f"{symbol}.")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,237 @@
+"""Solve goals on a model: the proven-optimal two-arm plan of domain.md section 6.
+
+The pipeline: facts -> task graph (ground once) -> bounds and a quick serial
+plan -> the time-stepped schedule, solved in one of two formulations:
+
+- ``incremental``: ground one tick per shot from the lower bound upward and ask
+  whether every job fits; the first horizon that fits is the optimal makespan,
+  and the same solve call then optimises the lower objective levels.
+- ``fixed``: ground every tick up to the quick plan's makespan at once and let
+  ``#minimize`` bring the makespan down (branch and bound).
+
+docs/benchmarks.md compares the two; ``incremental`` is the default.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from enum import Enum
+
+import clingo
+from clingo import Function, Number, Symbol
+
+from rplanes.bounds import Bounds, compute_bounds
+from rplanes.decode import decode_starts
+from rplanes.encodings import HORIZON_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
+from rplanes.errors import NoPlanError
+from rplanes.facts import build_facts
+from rplanes.greedy import greedy_plan
+from rplanes.model import Goal, Model, StartState, default_start
+from rplanes.plan import Plan
+from rplanes.tasks import TaskGraph, build_task_graph
+
+Progress = Callable[[str], None]
+
+
+class Status(Enum):
+    """How a solve ended."""
+
+    OPTIMAL = "optimal"  # every objective level proven optimal
+    FEASIBLE = "feasible"  # a plan, not proven optimal (time limit)
+    UNSOLVABLE = "unsolvable"  # proven: no plan exists
+    NO_PLAN_IN_TIME = "no-plan-in-time"  # no plan found within the time limit
+
+
+@dataclass(frozen=True)
+class SolveOptions:
+    """How to solve: modes of domain.md section 6, formulation and limits."""
+
+    serial: bool = False
+    first_choice: bool = False
+    time_limit: float | None = None  # seconds for the whole solve
+    formulation: str = "incremental"
+    threads: int = 1
+    start: StartState | None = None  # default: domain.md section 1
+
+
+@dataclass
+class SolveResult:
+    """A plan (or why there is none) with what was proven and what it cost."""
+
+    status: Status
+    plan: Plan | None
+    lower_bound: int
+    quick_makespan: int
+    ground_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    atoms: int = 0
+    rules: int = 0
+    reason: str = ""
+    costs: list[int] = field(default_factory=list)
+
+
+@dataclass
+class _Run:
+    """The state of one solve: control, clock, best answer so far."""
+
+    ctl: clingo.Control
+    deadline: float | None
+    began: float
+    progress: Progress
+    best_atoms: list[Symbol] | None = None
+    best_cost: list[int] = field(default_factory=list)
+    ground_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    makespan_of: Callable[[list[int], int], int] = lambda cost, h: h
+    horizon: int = 0
+    best_makespan: int | None = None
+
+    def remaining(self) -> float | None:
+        return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())
+
+    def ground(self, parts: Sequence[tuple[str, Sequence[Symbol]]]) -> None:
+        began = time.perf_counter()
+        self.ctl.ground(parts)
+        self.ground_seconds += time.perf_counter() - began
+
+    def on_model(self, model: clingo.Model) -> None:
+        self.best_atoms = list(model.symbols(shown=True))
+        self.best_cost = list(model.cost)
+        makespan = self.makespan_of(self.best_cost, self.horizon)
+        if self.best_makespan is None or makespan < self.best_makespan:
+            self.best_makespan = makespan
+            elapsed = time.perf_counter() - self.began
+            self.progress(f"makespan {makespan} at {elapsed:.2f} s")
+
+    def solve(self) -> tuple[bool | None, bool]:
+        """Solve once; return (satisfiable or None if unknown, search exhausted)."""
+        began = time.perf_counter()
+        with self.ctl.solve(on_model=self.on_model, async_=True) as handle:
+            limit = self.remaining()
+            finished = handle.wait(limit) if limit is not None else handle.wait()
+            if not finished:
+                handle.cancel()
+            result = handle.get()
+        self.solve_seconds += time.perf_counter() - began
+        if result.satisfiable:
+            return True, bool(result.exhausted)
+        if result.unsatisfiable:
+            return False, True
+        return None, False
+
+
+def _bound_facts(bounds: Bounds) -> list[Symbol]:
+    out = [Function("earliest", [j, Number(e)]) for j, e in bounds.earliest.items()]
+    out += [Function("tail", [j, Number(t)]) for j, t in bounds.tail.items()]
+    return out
+
+
+def _control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
+    args = [
+        "--warn=none",
+        "--opt-mode=opt",
+        f"-c serial={int(options.serial)}",
+        f"-c first_choice={int(options.first_choice)}",
+    ]
+    if options.threads > 1:
+        args.append(f"--parallel-mode={options.threads}")
+    ctl = clingo.Control(args)
+    for path in encoding_paths(TASK_FILES + SCHEDULE_FILES + HORIZON_FILES):
+        ctl.load(path)
+    with ctl.backend() as backend:
+        for symbol in facts:
+            backend.add_rule([backend.add_atom(symbol)])
+    return ctl
+
+
+def _query(t: int) -> Symbol:
+    return Function("query", [Number(t)])
+
+
+def _fixed(run: _Run, lower: int, upper: int) -> tuple[int, bool, int]:
+    """Branch and bound on one grounding of every tick up to `upper`."""
+    run.ground([("step", [Number(t)]) for t in range(upper + 1)] + [("horizon", [Number(upper)])])
+    run.ctl.assign_external(_query(upper), True)
+    run.horizon = upper
+    run.makespan_of = lambda cost, h: cost[0]
+    sat, exhausted = run.solve()
+    if sat:
+        return run.best_makespan or upper, exhausted, lower if not exhausted else run.best_cost[0]
+    return upper, False, lower
+
+
+def _incremental(run: _Run, lower: int, upper: int) -> tuple[int, bool, int]:
+    """Ground one more tick per shot from `lower` until every job fits."""
+    run.ground([("step", [Number(t)]) for t in range(lower + 1)])
+    h = lower
+    while True:
+        run.horizon = h
+        run.ctl.assign_external(_query(h), True)
+        sat, exhausted = run.solve()
+        if sat:
+            return h, exhausted, h
+        if sat is None:  # out of time at this horizon
+            return upper, False, h
+        if h >= upper:
+            raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
+        run.ctl.release_external(_query(h))
+        h += 1
+        run.ground([("step", [Number(h)])])
+
+
+FORMULATIONS: dict[str, Callable[[_Run, int, int], tuple[int, bool, int]]] = {
+    "incremental": _incremental,
+    "fixed": _fixed,
+}
+
+
+def solve_goals(
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions | None = None,
+    progress: Progress | None = None,
+) -> SolveResult:
+    """Plan `goals` (already resolved against `model`) and return the best plan found."""
+    options = options or SolveOptions()
+    report: Progress = progress or (lambda _message: None)
+    began = time.perf_counter()
+    start = options.start or default_start(model)
+    facts = build_facts(model, goals, start)
+    graph: TaskGraph = build_task_graph(facts, options.first_choice)
+    bounds = compute_bounds(graph, start, options.serial)
+    quick = Plan(model.name, list(goals), greedy_plan(model, graph, bounds, start))
+    report(f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower}")
+    if not graph.jobs:
+        quick.optimal = True
+        return SolveResult(Status.OPTIMAL, quick, 0, 0)
+    deadline = None if options.time_limit is None else began + options.time_limit
+    ctl = _control(options, facts + _bound_facts(bounds))
+    run = _Run(ctl, deadline, began, report)
+    run.ground([("base", [])])
+    makespan, exhausted, lower = FORMULATIONS[options.formulation](
+        run, bounds.lower, quick.makespan
+    )
+    stats = ctl.statistics.get("problem", {}).get("lp", {})
+    result = SolveResult(
+        status=Status.OPTIMAL if exhausted else Status.FEASIBLE,
+        plan=None,
+        lower_bound=lower,
+        quick_makespan=quick.makespan,
+        ground_seconds=run.ground_seconds,
+        solve_seconds=run.solve_seconds,
+        atoms=int(stats.get("atoms", 0)),
+        rules=int(stats.get("rules", 0)),
+        costs=run.best_cost,
+    )
+    if run.best_atoms is None:
+        quick.makespan = max((s.end for s in quick.steps), default=0)
+        result.plan = quick
+        result.reason = "no better plan than the quick one within the time limit"
+        return result
+    steps = decode_starts(run.best_atoms, graph, start)
+    result.plan = Plan(model.name, list(goals), steps, optimal=exhausted)
+    if result.plan.makespan != makespan:
+        raise AssertionError(f"decoded makespan {result.plan.makespan} != {makespan}")
+    return result
