@@ -1,0 +1,5 @@
+"""Run the `rplanes` command as `python -m rplanes`."""
+
+from rplanes.cli import main
+
+raise SystemExit(main())

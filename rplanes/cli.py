@@ -1,0 +1,464 @@
+"""The `rplanes` command: solve, check, facts and show, on top of the Python API.
+
+Exit codes: 0 done (a plan, even one not proven optimal; a valid plan; a
+listing); 1 no plan, or a plan that breaks a rule; 2 bad input (a model,
+plan file, goal or option that cannot be used), with every problem on
+stderr. Errors rplanes reports on purpose (`RplanesError`) and unreadable
+files never print a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from importlib import metadata
+from typing import TextIO
+
+from rplanes.check import check_plan, format_violations
+from rplanes.encodings import HORIZON_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
+from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem, RplanesError
+from rplanes.facts import build_facts, facts_text
+from rplanes.loader import dismantle_set, load_model, resolve_goals
+from rplanes.model import Goal, Model
+from rplanes.plan import Plan, load_plan, plan_from_json
+from rplanes.render import ScriptVerdict, makespan_line, model_listing, render_plan, target_listing
+from rplanes.solve import FORMULATIONS, SolveOptions, solve_goals
+from rplanes.validate import suggest
+
+EXIT_OK = 0
+EXIT_NO = 1  # no plan, or a plan that breaks a rule
+EXIT_BAD = 2  # bad input
+
+GOAL_HELP = '"SCRIPT TARGET [SPARE]", one quoted string, e.g. "swap door1 new-door"'
+Command = Callable[[argparse.Namespace], int]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the `rplanes` command on `argv` (default: sys.argv[1:]) and return its exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as stop:  # --help, --version or a usage error
+        return _exit_code(stop)
+    command: Command | None = getattr(args, "run", None)
+    if command is None:
+        parser.print_help(sys.stderr)
+        return EXIT_BAD
+    try:
+        return command(args)
+    except ModelError as error:
+        _problems(error)
+        return EXIT_BAD
+    except NoPlanError as error:
+        _say(_no_plan_text(error, getattr(args, "time_limit", None)))
+        return EXIT_NO
+    except RplanesError as error:  # PlanFileError, and any other error rplanes reports
+        _say(f"rplanes: {error}")
+        return EXIT_BAD
+    except OSError as error:
+        _say(f"rplanes: {error}")
+        return EXIT_BAD
+    except KeyboardInterrupt:
+        _say("rplanes: interrupted")
+        return 130
+
+
+def _exit_code(stop: SystemExit) -> int:
+    """Return the exit code argparse asked for: 0 after --help, 2 after a usage error."""
+    if stop.code is None or isinstance(stop.code, int):
+        return stop.code or EXIT_OK
+    return EXIT_BAD
+
+
+def _say(text: str, stream: TextIO | None = None) -> None:
+    """Print `text` to `stream`, stderr by default (looked up at call time, for capture)."""
+    print(text, file=stream or sys.stderr)
+
+
+def _problems(error: ModelError) -> None:
+    """Print every problem of a ModelError, one per line, on stderr."""
+    for problem in error.problems:
+        _say(str(problem))
+    if isinstance(error, GoalError):
+        for line in error.legend():
+            _say(line)
+
+
+def _no_plan_text(error: NoPlanError, time_limit: float | None) -> str:
+    """Return why there is no plan, and whether that is proven."""
+    if error.proven:
+        return f"no plan: proven impossible: {error.reason}"
+    if time_limit is not None:
+        return f"no plan found within the time limit of {time_limit:g} s: {error.reason}"
+    return f"no plan found (not proven impossible): {error.reason}"
+
+
+# ---------------------------------------------------------------- argument types
+
+
+def goal_arg(text: str) -> Goal:
+    """Parse a goal string `SCRIPT TARGET [SPARE]` (an argparse type)."""
+    words = text.split()
+    if len(words) not in (2, 3):
+        raise argparse.ArgumentTypeError(f"bad goal {text!r}: expected {GOAL_HELP}")
+    return Goal(words[0], words[1], words[2] if len(words) == 3 else None)
+
+
+def seconds_arg(text: str) -> float:
+    """Parse a positive number of seconds (an argparse type)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number of seconds: {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"give a positive number of seconds, not {text!r}")
+    return value
+
+
+def count_arg(text: str) -> int:
+    """Parse a positive whole number (an argparse type)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"give a number of at least 1, not {text!r}")
+    return value
+
+
+# ---------------------------------------------------------------- the parser
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the parser of the `rplanes` command and its four subcommands."""
+    parser = argparse.ArgumentParser(
+        prog="rplanes",
+        description="Optimal two-arm robotic servicing plans with answer set programming "
+        "(after NASA's RPLANES, 1988).",
+        epilog="exit codes: 0 done, 1 no plan or an invalid plan, 2 bad input. "
+        "Run `rplanes COMMAND --help` for each command.",
+    )
+    parser.add_argument("--version", action="version", version=f"rplanes {_version()}")
+    commands = parser.add_subparsers(title="commands", metavar="COMMAND")
+    _add_solve(commands)
+    _add_check(commands)
+    _add_facts(commands)
+    _add_show(commands)
+    return parser
+
+
+def _version() -> str:
+    try:
+        return metadata.version("rplanes")
+    except metadata.PackageNotFoundError:  # a source checkout that was never installed
+        return "(not installed)"
+
+
+def _command(
+    commands: argparse._SubParsersAction[argparse.ArgumentParser],
+    name: str,
+    summary: str,
+    epilog: str,
+    run: Command,
+) -> argparse.ArgumentParser:
+    sub = commands.add_parser(
+        name,
+        help=summary,
+        description=summary,
+        epilog=epilog,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sub.set_defaults(run=run, command_name=name)
+    return sub
+
+
+def _add_modes(sub: argparse.ArgumentParser) -> None:
+    sub.add_argument(
+        "--serial",
+        action="store_true",
+        help="one primitive at a time in the whole robot, as in the seed's listing",
+    )
+    sub.add_argument(
+        "--first-choice",
+        action="store_true",
+        help="only each unit's first arm may act on it",
+    )
+
+
+def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    sub = _command(
+        commands,
+        "solve",
+        "Find the plan of least makespan for one or more goals.",
+        "examples:\n"
+        "  rplanes solve facts/laser-station.yaml stow radar-rt-cable\n"
+        "  rplanes solve facts/laser-station.yaml swap door1 --replacement new-door --json\n"
+        '  rplanes solve facts/laser-station.yaml --goal "stow radar-rt-cable" '
+        '--goal "adjust-in radar-antenna"\n\n'
+        "Progress (each better makespan found) goes to stderr, the plan alone to stdout.\n"
+        "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
+        "1 no plan, 2 bad input.",
+        _solve,
+    )
+    sub.add_argument("model", metavar="MODEL", help="the model file (YAML, see facts/*.yaml)")
+    sub.add_argument("script", metavar="SCRIPT", nargs="?", help="the first goal's script")
+    sub.add_argument("target", metavar="TARGET", nargs="?", help="the first goal's target unit")
+    sub.add_argument(
+        "--replacement",
+        metavar="SPARE",
+        help="the spare for the first goal (a swap picks one of the target's family if omitted)",
+    )
+    sub.add_argument(
+        "--goal",
+        metavar="GOAL",
+        action="append",
+        type=goal_arg,
+        default=[],
+        help=f"one more goal, as {GOAL_HELP}; repeat for more",
+    )
+    _add_modes(sub)
+    sub.add_argument(
+        "--time-limit",
+        metavar="S",
+        type=seconds_arg,
+        help="stop after S seconds with the best plan so far (then not proven optimal)",
+    )
+    sub.add_argument(
+        "--formulation",
+        choices=sorted(FORMULATIONS),
+        default=SolveOptions.formulation,
+        help="how the makespan is searched (default: %(default)s; see docs/benchmarks.md)",
+    )
+    sub.add_argument(
+        "--threads", metavar="N", type=count_arg, default=1, help="solver threads (default: 1)"
+    )
+    sub.add_argument(
+        "--json", action="store_true", help="print the plan file (JSON) instead of the table"
+    )
+    sub.add_argument("--quiet", action="store_true", help="print no progress on stderr")
+
+
+def _add_check(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    sub = _command(
+        commands,
+        "check",
+        "Check a plan file against the rules R1-R10, independently of the solver.",
+        "examples:\n"
+        "  rplanes check facts/laser-station.yaml plan.json\n"
+        "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --json --quiet \\\n"
+        "    | rplanes check facts/laser-station.yaml -\n\n"
+        "Prints every violation (rule, tick, arm, message) and exits 1 if there is any;\n"
+        "else prints `valid: N steps, makespan M` and exits 0. Exit 2: bad input.",
+        _check,
+    )
+    sub.add_argument("model", metavar="MODEL", help="the model file the plan is for")
+    sub.add_argument("plan", metavar="PLAN.json", help="the plan file (`-`: read stdin)")
+    _add_modes(sub)
+
+
+def _add_facts(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    sub = _command(
+        commands,
+        "facts",
+        "Print the ASP facts of a model and goals, or the paths of the encodings.",
+        "Each GOAL is one quoted string; with no GOAL only the model's facts are printed.\n"
+        "examples:\n"
+        '  rplanes facts facts/laser-station.yaml "stow radar-rt-cable" > facts.lp\n'
+        '  rplanes facts facts/laser-station.yaml "swap door1 new-door" "adjust-in screw1"\n'
+        "  rplanes facts --encodings\n"
+        "  python -m clingo $(rplanes facts --encodings) facts.lp\n\n"
+        "clingo alone grounds only the `base` part: it derives the jobs (step/1,\n"
+        "prec/2, ...); the time-stepped schedule parts are grounded by `rplanes solve`.\n"
+        "Modes are constants: -c serial=1, -c first_choice=1.",
+        _facts,
+    )
+    sub.add_argument("model", metavar="MODEL", nargs="?", help="the model file")
+    sub.add_argument(
+        "goals", metavar="GOAL", nargs="*", type=goal_arg, help=f"a goal, as {GOAL_HELP}"
+    )
+    sub.add_argument(
+        "--encodings",
+        action="store_true",
+        help="print the paths of the .lp encodings, in the order the solver loads them",
+    )
+
+
+def _add_show(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    sub = _command(
+        commands,
+        "show",
+        "List a model's units, spares and scripts, or what planning on one unit involves.",
+        "examples:\n"
+        "  rplanes show facts/laser-station.yaml\n"
+        "  rplanes show facts/laser-station.yaml --target radar-rt-cable",
+        _show,
+    )
+    sub.add_argument("model", metavar="MODEL", help="the model file")
+    sub.add_argument(
+        "--target",
+        metavar="UNIT",
+        help="also show the unit's dismantle set and which scripts can run on it",
+    )
+
+
+# ---------------------------------------------------------------- solve
+
+
+def _usage_error(args: argparse.Namespace, message: str) -> int:
+    """Report a usage error the parser cannot see, as argparse would, and return 2."""
+    _say(f"rplanes {args.command_name}: error: {message}")
+    return EXIT_BAD
+
+
+def command_goals(args: argparse.Namespace) -> list[Goal] | str:
+    """Return the goals of `rplanes solve` in order given, or what is wrong with them."""
+    goals: list[Goal] = []
+    if args.script is not None and args.target is None:
+        return f"SCRIPT {args.script} needs a TARGET"
+    if args.script is not None:
+        goals.append(Goal(args.script, args.target, args.replacement))
+    elif args.replacement is not None:
+        return '--replacement goes with SCRIPT TARGET; with --goal write "SCRIPT TARGET SPARE"'
+    goals += args.goal
+    if not goals:
+        return 'give a goal: SCRIPT TARGET, or --goal "SCRIPT TARGET [SPARE]"'
+    return goals
+
+
+class GoalError(ModelError):
+    """Problems with command-line goals, which are named goals[i] in the order given."""
+
+    def __init__(self, problems: list[Problem], goals: Sequence[Goal]) -> None:
+        super().__init__(problems)
+        self.goals = list(goals)
+
+    def legend(self) -> list[str]:
+        """Return one line per goal saying which one is goals[i]."""
+        out = []
+        for i, goal in enumerate(self.goals):
+            words = " ".join(w for w in (goal.script, goal.target, goal.replacement) if w)
+            out.append(f"(goals[{i}] is `{words}`)")
+        return out
+
+
+def resolve(model: Model, goals: Sequence[Goal]) -> list[Goal]:
+    """Resolve command-line goals against `model`; raise GoalError on any problem."""
+    try:
+        return resolve_goals(model, goals, "command line")
+    except ModelError as error:
+        raise GoalError(error.problems, goals) from error
+
+
+def _solve(args: argparse.Namespace) -> int:
+    goals = command_goals(args)
+    if isinstance(goals, str):
+        return _usage_error(args, goals)
+    model = load_model(args.model)
+    resolved = resolve(model, goals)
+    options = SolveOptions(
+        serial=args.serial,
+        first_choice=args.first_choice,
+        time_limit=args.time_limit,
+        formulation=args.formulation,
+        threads=args.threads,
+    )
+    progress = None if args.quiet else _say
+    result = solve_goals(model, resolved, options, progress)
+    if result.plan is None:
+        raise NoPlanError(result.reason or result.status.value, proven=False)
+    if not args.quiet and result.reason:
+        _say(result.reason)
+    if args.json:
+        _say(result.plan.dumps(), sys.stdout)
+        if not args.quiet:
+            _say(makespan_line(result.plan, result.lower_bound))
+    else:
+        _say(render_plan(result.plan, model.robot.arms, result.lower_bound), sys.stdout)
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------- check
+
+
+def read_plan(path: str) -> Plan:
+    """Read a plan file, or the plan on stdin for `-`."""
+    if path != "-":
+        return load_plan(path)
+    try:
+        data = json.load(sys.stdin)
+    except json.JSONDecodeError as exc:
+        raise PlanFileError(f"<stdin>:{exc.lineno}:{exc.colno}: not JSON: {exc.msg}") from exc
+    return plan_from_json(data, "<stdin>")
+
+
+def _check(args: argparse.Namespace) -> int:
+    model = load_model(args.model)
+    plan = read_plan(args.plan)
+    violations = check_plan(model, plan, serial=args.serial, first_choice=args.first_choice)
+    if violations:
+        _say(format_violations(violations), sys.stdout)
+        _say(f"invalid: {len(violations)} violation{'s' * (len(violations) != 1)}", sys.stdout)
+        return EXIT_NO
+    _say(f"valid: {len(plan.steps)} steps, makespan {plan.makespan}", sys.stdout)
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------- facts
+
+
+def all_encodings() -> list[str]:
+    """Return the paths of every encoding, in the order the solver loads them."""
+    return encoding_paths(TASK_FILES + SCHEDULE_FILES + HORIZON_FILES)
+
+
+def _facts(args: argparse.Namespace) -> int:
+    if args.encodings:
+        if args.model is not None:
+            return _usage_error(args, "--encodings takes no MODEL or GOAL")
+        _say("\n".join(all_encodings()), sys.stdout)
+        return EXIT_OK
+    if args.model is None:
+        return _usage_error(args, "give a MODEL (and goals), or --encodings")
+    model = load_model(args.model)
+    goals = resolve(model, args.goals)
+    sys.stdout.write(facts_text(build_facts(model, goals)))
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------- show
+
+
+def script_verdicts(model: Model, target: str) -> list[ScriptVerdict]:
+    """Return, for each script of `model`, whether goal `SCRIPT target` passes the goal checks.
+
+    These are the checks `rplanes solve` runs before solving (the action table,
+    the order of the actions, a spare for a swap); passing them does not prove
+    that a plan exists.
+    """
+    verdicts = []
+    for script in model.scripts:
+        try:
+            (goal,) = resolve_goals(model, [Goal(script, target)])
+        except ModelError as error:
+            messages = tuple(dict.fromkeys(p.message for p in error.problems))
+            verdicts.append(ScriptVerdict(script, None, messages))
+        else:
+            verdicts.append(ScriptVerdict(script, goal.replacement, ()))
+    return verdicts
+
+
+def _show(args: argparse.Namespace) -> int:
+    model = load_model(args.model)
+    if args.target is not None and args.target not in model.units:
+        what = "a spare, not a unit" if args.target in model.spares else "not a unit"
+        hint = "" if args.target in model.spares else suggest(args.target, model.units)
+        return _usage_error(args, f"--target {args.target} is {what} of {model.name}{hint}")
+    _say(model_listing(model), sys.stdout)
+    if args.target is None:
+        return EXIT_OK
+    dismantle = dismantle_set(model, args.target)
+    verdicts = script_verdicts(model, args.target)
+    _say("\n" + target_listing(model, args.target, dismantle, verdicts), sys.stdout)
+    return EXIT_OK
