@@ -4,13 +4,16 @@ Exit codes: 0 done (a plan, even one not proven optimal; a valid plan; a
 listing); 1 no plan, or a plan that breaks a rule; 2 bad input (a model,
 plan file, goal or option that cannot be used), with every problem on
 stderr. Errors rplanes reports on purpose (`RplanesError`) and unreadable
-files never print a traceback.
+files never print a traceback. A reader that closes stdout early (`| head`)
+stops the command quietly with 141, as a shell reports SIGPIPE.
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from importlib import metadata
@@ -30,6 +33,7 @@ from rplanes.validate import suggest
 EXIT_OK = 0
 EXIT_NO = 1  # no plan, or a plan that breaks a rule
 EXIT_BAD = 2  # bad input
+EXIT_PIPE = 141  # stdout closed by the reader (128 + SIGPIPE, as a shell reports it)
 
 GOAL_HELP = '"SCRIPT TARGET [SPARE]", one quoted string, e.g. "swap door1 new-door"'
 Command = Callable[[argparse.Namespace], int]
@@ -57,6 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     except RplanesError as error:  # PlanFileError, and any other error rplanes reports
         _say(f"rplanes: {error}")
         return EXIT_BAD
+    except BrokenPipeError:  # stdout closed early, as by `| head`: quietly stop, like a shell
+        _silence_stdout()
+        return EXIT_PIPE
     except OSError as error:
         _say(f"rplanes: {error}")
         return EXIT_BAD
@@ -70,6 +77,15 @@ def _exit_code(stop: SystemExit) -> int:
     if stop.code is None or isinstance(stop.code, int):
         return stop.code or EXIT_OK
     return EXIT_BAD
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that flushing it at exit raises no second BrokenPipeError."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, io.UnsupportedOperation):  # no real file behind stdout
+        pass
 
 
 def _say(text: str, stream: TextIO | None = None) -> None:

@@ -414,6 +414,20 @@ def test_process_no_plan_exits_1(knob_model: str) -> None:
     assert "Traceback" not in done.stderr
 
 
+def test_process_stops_quietly_when_stdout_is_closed() -> None:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    command = [sys.executable, "-m", "rplanes", *STOW_CABLE, "--quiet"]
+    with subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+    ) as child:
+        assert child.stdout is not None and child.stderr is not None
+        child.stdout.close()  # long before the plan is printed
+        err = child.stderr.read()
+        assert child.wait(timeout=120) == 141
+    assert "Traceback" not in err
+    assert "Broken pipe" not in err
+
+
 def test_console_script_runs() -> None:
     script = shutil.which("rplanes", path=str(Path(sys.executable).parent))
     if script is None:
