@@ -166,6 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _version() -> str:
+    """Return the installed version, or say the package is not installed."""
     try:
         return metadata.version("rplanes")
     except metadata.PackageNotFoundError:  # a source checkout that was never installed
@@ -179,6 +180,7 @@ def _command(
     epilog: str,
     run: Command,
 ) -> argparse.ArgumentParser:
+    """Add subcommand `name` that runs `run`, with its summary and examples."""
     sub = commands.add_parser(
         name,
         help=summary,
@@ -191,6 +193,7 @@ def _command(
 
 
 def _add_modes(sub: argparse.ArgumentParser) -> None:
+    """Add the --serial and --first-choice modes of domain.md section 6."""
     sub.add_argument(
         "--serial",
         action="store_true",
@@ -204,6 +207,7 @@ def _add_modes(sub: argparse.ArgumentParser) -> None:
 
 
 def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `rplanes solve`."""
     sub = _command(
         commands,
         "solve",
@@ -257,6 +261,7 @@ def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def _add_check(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `rplanes check`."""
     sub = _command(
         commands,
         "check",
@@ -275,6 +280,7 @@ def _add_check(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def _add_facts(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `rplanes facts`; each goal is one quoted string, so goals need no option."""
     sub = _command(
         commands,
         "facts",
@@ -302,6 +308,7 @@ def _add_facts(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def _add_show(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `rplanes show`."""
     sub = _command(
         commands,
         "show",
@@ -347,6 +354,7 @@ class GoalError(ModelError):
     """Problems with command-line goals, which are named goals[i] in the order given."""
 
     def __init__(self, problems: list[Problem], goals: Sequence[Goal]) -> None:
+        """Keep the problems and the goals in the order given."""
         super().__init__(problems)
         self.goals = list(goals)
 
@@ -368,6 +376,7 @@ def resolve(model: Model, goals: Sequence[Goal]) -> list[Goal]:
 
 
 def _solve(args: argparse.Namespace) -> int:
+    """Solve the goals and print the plan on stdout, progress on stderr."""
     goals = command_goals(args)
     if isinstance(goals, str):
         return _usage_error(args, goals)
@@ -410,6 +419,7 @@ def read_plan(path: str) -> Plan:
 
 
 def _check(args: argparse.Namespace) -> int:
+    """Check a plan file and print its violations, or that it is valid."""
     model = load_model(args.model)
     plan = read_plan(args.plan)
     violations = check_plan(model, plan, serial=args.serial, first_choice=args.first_choice)
@@ -430,6 +440,7 @@ def all_encodings() -> list[str]:
 
 
 def _facts(args: argparse.Namespace) -> int:
+    """Print the facts of a model and goals, or the paths of the encodings."""
     if args.encodings:
         if args.model is not None:
             return _usage_error(args, "--encodings takes no MODEL or GOAL")
@@ -466,6 +477,7 @@ def script_verdicts(model: Model, target: str) -> list[ScriptVerdict]:
 
 
 def _show(args: argparse.Namespace) -> int:
+    """List a model, and what planning on --target involves."""
     model = load_model(args.model)
     if args.target is not None and args.target not in model.units:
         what = "a spare, not a unit" if args.target in model.spares else "not a unit"

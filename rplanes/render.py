@@ -92,10 +92,12 @@ def render_plan(plan: Plan, arms: Sequence[str], lower_bound: int) -> str:
 
 
 def _names(names: Sequence[str]) -> str:
+    """Return names joined by commas, or `-` for none."""
     return ", ".join(names) if names else "-"
 
 
 def _part_cells(part: Part) -> list[str]:
+    """Return the name, family, tool and arms cells of a part."""
     return [part.name, part.family, part.tool, _names(part.arms)]
 
 
