@@ -215,8 +215,8 @@ def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "examples:\n"
         "  rplanes solve facts/laser-station.yaml stow radar-rt-cable\n"
         "  rplanes solve facts/laser-station.yaml swap door1 --replacement new-door --json\n"
-        '  rplanes solve facts/laser-station.yaml --goal "stow radar-rt-cable" '
-        '--goal "adjust-in radar-antenna"\n\n'
+        '  rplanes solve facts/laser-station.yaml --goal "adjust-in screw1" '
+        '--goal "adjust-out screw2"\n\n'
         "Progress (each better makespan found) goes to stderr, the plan alone to stdout.\n"
         "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
         "1 no plan, 2 bad input.",
