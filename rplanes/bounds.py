@@ -23,6 +23,7 @@ class Bounds:
 
     earliest: dict[Symbol, int]
     tail: dict[Symbol, int]
+    work: dict[Symbol, int]  # duration plus the move no arm can save before the job
     lower: int  # no plan ends before this tick
     order: list[Symbol]  # the jobs in an order that respects every precedence
 
@@ -70,11 +71,99 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
             rest = max(rest, tail[s] + gap.get((j, s), 0))
         tail[j] = graph.jobs[j].duration + rest
     critical = max((earliest[j] + tail[j] for j in graph.jobs), default=0)
+    below = _descendants(graph, order)
+    work = {j: job.duration + _unsaved_move(j, graph, below) for j, job in graph.jobs.items()}
+    unsaved = sum(work.values()) - sum(job.duration for job in graph.jobs.values())
+    moves = max(forced_arrivals(graph, below), unsaved // max(1, graph.move_ticks))
     total = sum(job.duration for job in graph.jobs.values())
+    total += graph.move_ticks * moves + _forced_tool_ticks(graph, start)
     arms = {a for job in graph.jobs.values() for a in job.ranks}
-    work = total if serial else -(-total // max(1, len(arms)))
+    need = total if serial else -(-total // max(1, len(arms)))
     own = max(
         (sum(job.duration for job in graph.jobs.values() if set(job.ranks) == {a}) for a in arms),
         default=0,
     )
-    return Bounds(earliest, tail, max(critical, work, own), order)
+    return Bounds(earliest, tail, work, max(critical, need, own), order)
+
+
+def _descendants(graph: TaskGraph, order: list[Symbol]) -> dict[Symbol, set[Symbol]]:
+    succs = graph.succs()
+    below: dict[Symbol, set[Symbol]] = {}
+    for j in reversed(order):
+        mine: set[Symbol] = set()
+        for s in succs.get(j, []):
+            mine.add(s)
+            mine |= below[s]
+        below[j] = mine
+    return below
+
+
+def _unsaved_move(j: Symbol, graph: TaskGraph, below: dict[Symbol, set[Symbol]]) -> int:
+    """Return the move ticks before job `j` that no plan saves.
+
+    An arm saves the move only by doing, right before `j`, another job at the
+    same place with the same tool; that job cannot be one that must follow
+    `j`, nor a take whose carried put is elsewhere. A carried put whose take
+    is elsewhere always follows its take. Jobs at the rack may follow a tool
+    change there.
+    """
+    job = graph.jobs[j]
+    if job.place == graph.rack:
+        return 0
+    takes = {put: take for take, put in graph.carry.items()}
+    if j in takes:
+        return graph.move_ticks if graph.jobs[takes[j]].place != job.place else 0
+    for i, other in graph.jobs.items():
+        if i == j or other.place != job.place or i in below[j]:
+            continue
+        if i in graph.carry and graph.carry[i] != j:
+            continue
+        if any(a in job.ranks and other.tools[a] == job.tools[a] for a in other.ranks):
+            return 0
+    return graph.move_ticks
+
+
+def forced_arrivals(graph: TaskGraph, below: dict[Symbol, set[Symbol]]) -> int:
+    """Return how many moves every plan makes at least: arrivals at the places of jobs.
+
+    An arm carrying a part to another place must arrive there for the put, so
+    a place needs one arrival per carried put. Any other job at the place can
+    ride on such an arrival only if it may come after that put; a job that
+    must precede every carried put at its place needs an arrival of its own.
+    Each place with work needs one arrival in any case (the arms start at home,
+    where there is no work).
+    """
+    carried_in = {
+        put for take, put in graph.carry.items() if graph.jobs[take].place != graph.jobs[put].place
+    }
+    by_place: dict[str, list[Symbol]] = {}
+    for j, job in graph.jobs.items():
+        by_place.setdefault(job.place, []).append(j)
+    arrivals = 0
+    for jobs in by_place.values():
+        puts = [j for j in jobs if j in carried_in]
+        others = [j for j in jobs if j not in carried_in]
+        alone = any(all(p in below[j] for p in puts) for j in others)
+        arrivals += max(1, len(puts) + int(alone))
+    return arrivals
+
+
+def _forced_tool_ticks(graph: TaskGraph, start: StartState) -> int:
+    """Return the tool-change ticks no plan avoids: taking each needed tool no arm holds.
+
+    A tool is needed when some job needs it whichever allowed arm does it; the
+    arm that takes it must first give back what it holds, at the rack.
+    """
+    held = set(start.arm_tool.values())
+    empty_handed = None in held
+    ticks = 0
+    for tool in sorted({t for job in graph.jobs.values() for t in job.tools.values()}):
+        needed = any(
+            job.ranks and all(job.tools[a] == tool for a in job.ranks)
+            for job in graph.jobs.values()
+        )
+        if needed and tool not in held:
+            ticks += graph.acquire_ticks + (0 if empty_handed else graph.release_ticks)
+    at_rack = any(job.place == graph.rack for job in graph.jobs.values())
+    at_rack = at_rack or graph.rack in start.arm_place.values()
+    return ticks + (graph.move_ticks if ticks and not at_rack else 0)

@@ -19,6 +19,8 @@ SCHEDULE_FILES = (
     "objectives.lp",
     "show.lp",
 )
+# Optional: keep only semi-active schedules (measured slower; see docs/benchmarks.md).
+LEFTSHIFT_FILES = ("leftshift.lp",)
 # `#program horizon(h).`: the makespan objective of the fixed-horizon formulation.
 HORIZON_FILES = ("makespan.lp",)
 

@@ -173,7 +173,5 @@ def default_start(model: Model) -> StartState:
         arm_tool={arm: model.robot.bare_of(arm) for arm in model.robot.arms},
         status=status,
         stored_at={name: spare.location for name, spare in model.spares.items()},
-        plugged=frozenset(
-            (unit.name, k) for unit in model.units.values() for k in unit.connects
-        ),
+        plugged=frozenset((unit.name, k) for unit in model.units.values() for k in unit.connects),
     )

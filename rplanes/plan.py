@@ -116,7 +116,9 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
             raise PlanFileError(f"{where}: a step is an object")
         kind = _field(s, "kind", str, where)
         if kind not in PRIMITIVE_KINDS:
-            raise PlanFileError(f"{where}: unknown kind {kind!r} (one of {', '.join(PRIMITIVE_KINDS)})")
+            raise PlanFileError(
+                f"{where}: unknown kind {kind!r} (one of {', '.join(PRIMITIVE_KINDS)})"
+            )
         extra = {name: _field(s, name, str, where) for name in FIELDS_BY_KIND[kind]}
         start, end = _field(s, "start", int, where), _field(s, "end", int, where)
         steps.append(

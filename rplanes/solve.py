@@ -24,7 +24,13 @@ from clingo import Function, Number, Symbol
 
 from rplanes.bounds import Bounds, compute_bounds
 from rplanes.decode import decode_starts
-from rplanes.encodings import HORIZON_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
+from rplanes.encodings import (
+    HORIZON_FILES,
+    LEFTSHIFT_FILES,
+    SCHEDULE_FILES,
+    TASK_FILES,
+    encoding_paths,
+)
 from rplanes.errors import NoPlanError
 from rplanes.facts import build_facts
 from rplanes.greedy import greedy_plan
@@ -54,6 +60,8 @@ class SolveOptions:
     formulation: str = "incremental"
     threads: int = 1
     start: StartState | None = None  # default: domain.md section 1
+    leftshift: bool = False  # add the semi-active dominance of asp/leftshift.lp
+    clingo_args: tuple[str, ...] = ()  # more options for clingo, e.g. "--opt-strategy=usc"
 
 
 @dataclass
@@ -137,8 +145,11 @@ def _control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
     ]
     if options.threads > 1:
         args.append(f"--parallel-mode={options.threads}")
+    args.extend(options.clingo_args)
     ctl = clingo.Control(args)
-    for path in encoding_paths(TASK_FILES + SCHEDULE_FILES + HORIZON_FILES):
+    files: tuple[str, ...] = TASK_FILES + SCHEDULE_FILES + HORIZON_FILES
+    files += LEFTSHIFT_FILES if options.leftshift else ()
+    for path in encoding_paths(files):
         ctl.load(path)
     with ctl.backend() as backend:
         for symbol in facts:
