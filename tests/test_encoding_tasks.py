@@ -378,6 +378,22 @@ def test_touches_are_the_acts_at_a_part_place_and_off_on_its_unfix_and_fix() -> 
     ]
 
 
+def test_step_with_no_place_is_unsatisfiable() -> None:
+    # a stowed spare with no storage place: its unstow has nowhere to happen
+    spare_n = 'unit(b). init_status(b,attached). goal(1,"swap"). target(1,b). replacement(1,n).\n'
+    spare_n += table("b", remove=("pull", "outset"), stow=("slide-in", "bin"))
+    spare_n += table("n", unstow=("slide-out", "freespace"), replace=("push", "inset"))
+    assert _sites(SCRIPTS + spare_n + spare("n"), "where") is not None
+    assert _sites(SCRIPTS + spare_n + "spare(n). init_status(n,stowed).\n", "where") is None
+
+
+def test_step_with_no_verb_is_unsatisfiable() -> None:
+    # c's table has no entry for its script's adjust-in
+    adjust_c = SCRIPTS + 'unit(c). init_status(c,attached). goal(1,"adjust-in"). target(1,c).\n'
+    assert _sites(adjust_c + table("c", adjust_in=("tighten", "inset")), "where") is not None
+    assert _sites(adjust_c + table("c", adjust_out=("loosen", "outset")), "where") is None
+
+
 def test_mid_work_stowed_unit_is_unstowed_where_the_start_state_stored_it() -> None:
     facts = (
         SCRIPTS
