@@ -49,7 +49,7 @@ from rplanes.decode import DecodeError, decode_starts
 from rplanes.encodings import TASK_FILES
 from rplanes.greedy import greedy_plan
 from rplanes.loader import load_model
-from rplanes.model import Goal, Model, StartState, default_start
+from rplanes.model import Goal, Model, ScriptStep, StartState, default_start
 from rplanes.plan import Plan
 
 
@@ -331,6 +331,49 @@ def test_work_between_a_release_and_its_acquire_is_rejected() -> None:
     case = RuleCase("work-with-empty-hand", "R2", PANEL, STOW_SCREW, stow_screw(), bad)
     assert check_plan(PANEL, bad)
     assert not _check(case, bad)
+
+
+# A part that does one action twice
+
+WIGGLE = replace(
+    PANEL,
+    scripts={
+        **PANEL.scripts,
+        "wiggle": (
+            ScriptStep("adjust-in", "target"),
+            ScriptStep("adjust-out", "target"),
+            ScriptStep("adjust-in", "target"),
+        ),
+    },
+)
+WIGGLE_SCREW = (Goal("wiggle", "screw1"),)
+
+
+def _wiggle(*actions: str) -> Plan:
+    b = Build(WIGGLE)
+    steps = [
+        b.move(RIGHT, 0, RACK),
+        b.release(RIGHT, 1, "null-tool-1"),
+        b.acquire(RIGHT, 2, SCREWDRIVER),
+        b.move(RIGHT, 3, "screw1"),
+    ]
+    steps += [b.act(RIGHT, 4 + i, "screw1", action) for i, action in enumerate(actions)]
+    return make_plan(WIGGLE, WIGGLE_SCREW, steps)
+
+
+def test_same_action_twice_is_matched_to_its_jobs_in_time_order() -> None:
+    schedule = Schedule.of(WIGGLE, WIGGLE_SCREW)
+    good = _wiggle("adjust-in", "adjust-out", "adjust-in")
+    bad = _wiggle("adjust-in", "adjust-in", "adjust-out")
+    assert check_plan(WIGGLE, good) == []
+    assert check_plan(WIGGLE, bad)
+    assert [str(s) for s in plan_starts(bad, schedule.graph) if "screw1" in str(s)] == [
+        'start("right-arm",act("screw1",1),4)',
+        'start("right-arm",act("screw1",3),5)',  # the second adjust-in
+        'start("right-arm",act("screw1",2),6)',
+    ]
+    assert check_starts(schedule, plan_starts(good, schedule.graph), good.makespan)
+    assert not check_starts(schedule, plan_starts(bad, schedule.graph), bad.makespan)
 
 
 # A start in mid-work
