@@ -1,0 +1,193 @@
+"""Property tests: the planner on small random models, every plan through the checker.
+
+Hypothesis draws a model of 2-6 units (a random comes-before DAG, random
+families with the screwdriver or the bare tool and random arm lists, random
+connections) and one or two goals (stow, swap, adjust-in, adjust-out), writes it
+as YAML and reads it with `rplanes.model_from_text`, so the loader validates
+every drawn model. On each the planner must give plans the checker accepts in
+two-arm and serial mode, the two-arm optimum never exceeds the serial one, and
+quick plan >= optimum >= lower bound.
+
+The default run is derandomized (the same examples every run, so a failure
+reproduces); `--slow` adds a randomized run with more examples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from rplanes import (
+    Goal,
+    Model,
+    SolveOptions,
+    SolveResult,
+    Status,
+    check_plan,
+    model_from_text,
+    plan,
+)
+from rplanes.check import format_violations
+from rplanes.loader import dismantle_set
+
+ARM_LISTS = (("right-arm",), ("left-arm",), ("right-arm", "left-arm"), ("left-arm", "right-arm"))
+SCRIPTS = ("stow", "swap", "adjust-in", "adjust-out")
+STOW_PLACES = ("tool-box", "rack")
+SPARE_PLACES = ("rack", "toolbox", "tool-box")  # toolbox is the tool rack
+
+
+@dataclass(frozen=True)
+class Drawn:
+    """A drawn model, as the YAML text the loader reads, its goals and the arm mode."""
+
+    text: str
+    goals: tuple[Goal, ...]
+    first_choice: bool
+
+
+def _table(family: str, stow_place: str) -> dict[str, list[str]]:
+    """Return a full action table whose verbs name the family."""
+    return {
+        "detach": [f"loosen-{family}", "freespace"],
+        "remove": [f"pull-{family}", "freespace"],
+        "stow": [f"put-{family}", stow_place],
+        "unstow": [f"take-{family}", "freespace"],
+        "attach": [f"fix-{family}", "satellite"],
+        "replace": [f"set-{family}", "satellite"],
+        "adjust-in": [f"push-{family}", "inset"],
+        "adjust-out": [f"pull-{family}", "outset"],
+    }
+
+
+@st.composite
+def models(draw: st.DrawFn) -> Drawn:
+    """Draw a small model and one or two goals on distinct targets."""
+    n = draw(st.integers(2, 6))
+    units = [f"u{i}" for i in range(n)]
+    families: dict[str, dict[str, Any]] = {}
+    for f in range(draw(st.integers(1, min(3, n)))):
+        name = f"fam{f}"
+        family: dict[str, Any] = {
+            "tool": draw(st.sampled_from(("screwdriver", "bare"))),
+            "arms": list(draw(st.sampled_from(ARM_LISTS))),
+            "actions": _table(name, draw(st.sampled_from(STOW_PLACES))),
+            # on the family, so that a spare of a plugged unit's family can plug in too
+            "unplug": f"unplug-{name}",
+            "plug": f"plug-{name}",
+        }
+        if draw(st.booleans()):  # a door: swings open, not carried away
+            family["dismantle"] = ["detach"]
+            family["reassemble"] = ["attach"]
+        families[name] = family
+    written: dict[str, dict[str, Any]] = {}
+    for i, unit in enumerate(units):
+        entry: dict[str, Any] = {"family": draw(st.sampled_from(sorted(families)))}
+        later = units[i + 1 :]
+        before = draw(st.lists(st.sampled_from(later), unique=True, max_size=2)) if later else []
+        if before:
+            entry["comes-before"] = before
+        others = [u for u in units if u != unit]
+        connects = draw(st.lists(st.sampled_from(others), unique=True, max_size=2))
+        if connects:
+            entry["connects"] = connects
+        written[unit] = entry
+    targets = draw(st.lists(st.sampled_from(units), unique=True, min_size=1, max_size=2))
+    goals = tuple(Goal(draw(st.sampled_from(SCRIPTS)), target) for target in targets)
+    spares = {
+        f"spare-{goal.target}": {
+            "family": written[goal.target]["family"],
+            "location": draw(st.sampled_from(SPARE_PLACES)),
+        }
+        for goal in goals
+        if goal.script == "swap"
+    }
+    doc: dict[str, Any] = {
+        "object": "random-object",
+        "robot": {
+            "arms": ["right-arm", "left-arm"],
+            "bare": {"right-arm": "null-tool-1", "left-arm": "null-tool-2"},
+            "tools": ["screwdriver"],
+            "tool-rack": "toolbox",
+        },
+        "families": families,
+        "units": written,
+    }
+    if spares:
+        doc["spares"] = spares
+    if draw(st.booleans()):
+        doc["durations"] = {"move": draw(st.integers(1, 2)), "loosen-fam0": 2}
+    return Drawn(yaml.safe_dump(doc, sort_keys=False), goals, draw(st.booleans()))
+
+
+def _solve(model: Model, goals: tuple[Goal, ...], options: SolveOptions) -> SolveResult:
+    """Solve, insist on a proven optimum, and return the result once its plan checks."""
+    result = plan(model, goals, options)
+    assert result.plan is not None
+    assert result.status is Status.OPTIMAL, result.reason
+    assert result.plan.optimal
+    found = check_plan(model, result.plan, serial=options.serial, first_choice=options.first_choice)
+    assert found == [], format_violations(found)
+    return result
+
+
+def objective(model: Model, result: SolveResult) -> tuple[int, int, int]:
+    """Return the objective of docs/semantics.md, counted on the plan itself.
+
+    (makespan, acts, unplugs and plugs by an arm other than the part's first
+    choice, primitives).
+    """
+    assert result.plan is not None
+    steps = result.plan.steps
+    off = sum(1 for s in steps if s.unit is not None and s.arm != model.part(s.unit).arms[0])
+    return (result.plan.makespan, off, len(steps))
+
+
+def nested_swaps(model: Model, goals: tuple[Goal, ...]) -> bool:
+    """Return whether one swap's target comes before another swap's target.
+
+    The solver gets these wrong (tests/test_solve.py,
+    test_nested_swaps_put_the_inner_replacement_back_first): it lets the inner
+    replacement in after the outer one is back. Drawn models avoid them until
+    that is fixed, so that the properties keep guarding everything else.
+    """
+    swapped = [g.target for g in goals if g.script == "swap"]
+    return any(a in dismantle_set(model, b) for a in swapped for b in swapped)
+
+
+def _check_properties(drawn: Drawn) -> None:
+    model = model_from_text(drawn.text, "<drawn>")
+    assume(not nested_swaps(model, drawn.goals))
+    fc = drawn.first_choice
+    two_arm = _solve(model, drawn.goals, SolveOptions(first_choice=fc))
+    serial = _solve(model, drawn.goals, SolveOptions(serial=True, first_choice=fc))
+    for result in (two_arm, serial):
+        assert result.plan is not None
+        assert result.quick_makespan >= result.plan.makespan >= result.lower_bound
+        assert result.costs[-1] == len(result.plan.steps)  # the last level counts primitives
+    assert objective(model, two_arm)[0] <= objective(model, serial)[0]
+    # Branch and bound from the quick plan proves the same optimum, every level.
+    fixed = _solve(model, drawn.goals, SolveOptions(first_choice=fc, formulation="fixed"))
+    assert objective(model, fixed) == objective(model, two_arm)
+
+
+@settings(
+    max_examples=25,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+@given(models())
+def test_random_models_plan_validly_and_two_arms_never_lose(drawn: Drawn) -> None:
+    _check_properties(drawn)
+
+
+@pytest.mark.slow
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(models())
+def test_random_models_more_examples_randomized(drawn: Drawn) -> None:
+    _check_properties(drawn)
