@@ -173,6 +173,13 @@ def _fixed(run: _Run, lower: int, upper: int) -> tuple[int, bool, int]:
     return upper, False, lower
 
 
+def _opt_mode(ctl: clingo.Control, mode: str) -> None:
+    """Switch clingo between optimising ("opt") and plain satisfiability ("ignore")."""
+    solve = ctl.configuration.solve
+    assert isinstance(solve, clingo.Configuration)
+    solve.opt_mode = mode
+
+
 def _incremental(run: _Run, lower: int, upper: int) -> tuple[int, bool, int]:
     """Ground one more tick per shot from `lower` until every job fits."""
     run.ground([("step", [Number(t)]) for t in range(lower + 1)])
@@ -180,9 +187,14 @@ def _incremental(run: _Run, lower: int, upper: int) -> tuple[int, bool, int]:
     while True:
         run.horizon = h
         run.ctl.assign_external(_query(h), True)
+        # Is there a plan within h ticks? Satisfiability only: optimising the
+        # lower levels matters only at the first horizon that has a plan.
+        _opt_mode(run.ctl, "ignore")
         sat, exhausted = run.solve()
         if sat:
-            return h, exhausted, h
+            _opt_mode(run.ctl, "opt")
+            sat, exhausted = run.solve()
+            return h, bool(exhausted and sat), h
         if sat is None:  # out of time at this horizon
             return upper, False, h
         if h >= upper:
