@@ -17,3 +17,4 @@
 % another arm works, or moves, while this one moves
 :- serial = 1, move_before(A,t), move_ticks(M), run(B,_,t-I), B != A, I = 1..M.
 :- serial = 1, move_before(A,t), move_ticks(M), move_before(B,t-I), B != A, I = 0..M-1.
+

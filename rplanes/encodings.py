@@ -19,6 +19,10 @@ SCHEDULE_FILES = (
     "objectives.lp",
     "show.lp",
 )
+# Dominance: cuts plans that some plan at least as good beats, never an optimum.
+# Not part of the rules, so a valid plan may be refused: the solver loads it,
+# the tests of the rules do not.
+DOMINANCE_FILES = ("nogap.lp",)
 # Optional: keep only semi-active schedules (measured slower; see docs/benchmarks.md).
 LEFTSHIFT_FILES = ("leftshift.lp",)
 # `#program horizon(h).`: the makespan objective of the fixed-horizon formulation.

@@ -25,6 +25,7 @@ from clingo import Function, Number, Symbol
 from rplanes.bounds import Bounds, compute_bounds
 from rplanes.decode import decode_starts
 from rplanes.encodings import (
+    DOMINANCE_FILES,
     HORIZON_FILES,
     LEFTSHIFT_FILES,
     SCHEDULE_FILES,
@@ -60,6 +61,7 @@ class SolveOptions:
     formulation: str = "incremental"
     threads: int = 1
     start: StartState | None = None  # default: domain.md section 1
+    dominance: bool = True  # add asp/nogap.lp: no tick with every arm idle
     leftshift: bool = False  # add the semi-active dominance of asp/leftshift.lp
     clingo_args: tuple[str, ...] = ()  # more options for clingo, e.g. "--opt-strategy=usc"
 
@@ -148,6 +150,7 @@ def _control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
     args.extend(options.clingo_args)
     ctl = clingo.Control(args)
     files: tuple[str, ...] = TASK_FILES + SCHEDULE_FILES + HORIZON_FILES
+    files += DOMINANCE_FILES if options.dominance else ()
     files += LEFTSHIFT_FILES if options.leftshift else ()
     for path in encoding_paths(files):
         ctl.load(path)
