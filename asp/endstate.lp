@@ -2,7 +2,7 @@
 % `query(t)` is true only for the horizon being solved.
 %
 % Reads:
-%   step(S), done(S,t), begun(S,t), tail(S,L), arm(A,I), holds(A,K,t)
+%   step(S), done(S,t), begun(S,t), tail(S,L), arm(A,I), holds(A,K,t), run(A,J,t)
 % Defines:
 %   query(t)           external: t is the horizon
 
@@ -11,6 +11,8 @@
 
 % Test
 :- query(t), step(S), not done(S,t).
+% nothing, not even a tool change, runs past the horizon
+:- query(t), run(_,_,t).
 :- query(t), arm(A,_), holds(A,none,t).
 % a step with L ticks of work from its start on must have begun by t-L
 % (implied by the line above, stated for propagation)

@@ -144,6 +144,7 @@ def _control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
         "--opt-mode=opt",
         f"-c serial={int(options.serial)}",
         f"-c first_choice={int(options.first_choice)}",
+        f"-c horizon_is_makespan={int(options.formulation != 'fixed')}",
     ]
     if options.threads > 1:
         args.append(f"--parallel-mode={options.threads}")

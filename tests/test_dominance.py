@@ -4,8 +4,18 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from asp_util import FIX_STARTS, Schedule, fixed_facts, plan_starts, solve_one
-from schedules import PANEL, STOW_SCREW, make_plan, stow_screw
+from asp_util import FIX_STARTS, Schedule, check_starts, fixed_facts, plan_starts, solve_one
+from schedules import (
+    NULL_1,
+    PANEL,
+    RACK,
+    RIGHT,
+    SCREWDRIVER,
+    STOW_SCREW,
+    Build,
+    make_plan,
+    stow_screw,
+)
 
 from rplanes.check import check_plan
 from rplanes.encodings import DOMINANCE_FILES, SCHEDULE_FILES, TASK_FILES
@@ -58,3 +68,21 @@ def test_a_gap_before_a_move_is_refused_too() -> None:
     tight = stow_screw()
     assert not _accepted(_gapped(tight, after=3), dominance=True)
     assert _accepted(tight, dominance=True)
+
+
+def test_nothing_runs_past_the_horizon() -> None:
+    # tool changes after the last job are valid, but only within the horizon
+    tight = stow_screw()
+    b = Build(PANEL)
+    end = tight.makespan
+    changes = [
+        b.move(RIGHT, end, RACK),
+        b.release(RIGHT, end + 1, SCREWDRIVER),
+        b.acquire(RIGHT, end + 2, NULL_1),
+    ]
+    late = make_plan(PANEL, STOW_SCREW, [*tight.steps, *changes])
+    assert check_plan(PANEL, late) == []
+    schedule = Schedule.of(PANEL, STOW_SCREW)
+    starts = plan_starts(late, schedule.graph)
+    assert check_starts(schedule, starts, horizon=late.makespan - 1) is None
+    assert check_starts(schedule, starts, horizon=late.makespan) is not None

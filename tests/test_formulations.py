@@ -1,0 +1,42 @@
+"""Both formulations find the same optimum, and plans past the horizon never appear."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan
+
+FACTS = Path(__file__).resolve().parent.parent / "facts"
+
+# small goals on both models, including a swap whose quick plan is longer than its optimum
+CASES = [
+    ("simple-satellite", Goal("swap", "latch-a1")),
+    ("simple-satellite", Goal("stow", "door-a")),
+    ("laser-station", Goal("stow", "blanket")),
+    ("laser-station", Goal("adjust-in", "door1")),
+]
+
+
+@pytest.mark.parametrize(("model_name", "goal"), CASES, ids=lambda x: str(x))
+def test_fixed_and_incremental_agree_on_every_level(model_name: str, goal: Goal) -> None:
+    model = load_model(FACTS / f"{model_name}.yaml")
+    results = {
+        f: plan(model, [goal], SolveOptions(formulation=f)) for f in ("fixed", "incremental")
+    }
+    for result in results.values():
+        assert result.status is Status.OPTIMAL
+        assert result.plan is not None and check_plan(model, result.plan) == []
+    fixed, incremental = results["fixed"], results["incremental"]
+    assert fixed.plan is not None and incremental.plan is not None
+    assert fixed.plan.makespan == incremental.plan.makespan
+    # fixed minimises the makespan at level 3 as well; the lower levels are the same
+    assert fixed.costs == [fixed.plan.makespan, *incremental.costs]
+
+
+def test_swap_latch_a1_optimum_is_below_its_quick_plan() -> None:
+    model = load_model(FACTS / "simple-satellite.yaml")
+    result = plan(model, [Goal("swap", "latch-a1")], SolveOptions(formulation="fixed"))
+    assert result.quick_makespan == 7
+    assert result.plan is not None and result.plan.makespan == 4
