@@ -12,7 +12,8 @@
 guards(Y,X) :- before(Y,X).
 guards(Y,R) :- replacement(G,R), target(G,U), before(Y,U).
 guards(U,R) :- replacement(G,R), target(G,U).
-guards(R,Z) :- replacement(G,R), target(G,U), before(U,Z).
+% the replacement guards whatever its target guarded, another goal's replacement included
+guards(R,X) :- replacement(G,R), target(G,U), guards(U,X), X != R.
 
 prec(S0,S) :- touch(S,X), guards(Y,X), off(Y,S0).
 prec(S,S1) :- touch(S,X), guards(Y,X), on(Y,S1).

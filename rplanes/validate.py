@@ -423,6 +423,7 @@ def _check_parts(
         if i in chosen:
             theirs = _actions(model, goal.script, "replacement")
             _check_part(report, model, ("goals", i, "replacement"), goal.script, chosen[i], theirs)
+            _check_plugs(report, model, ("goals", i, "replacement"), target.name, chosen[i])
         for index, message in script_problems(model.scripts[goal.script]):
             if index is None:
                 report.add(
@@ -430,6 +431,18 @@ def _check_parts(
                     f"script {goal.script}: {message}",
                     "take the target out before the replacement is put in its place",
                 )
+
+
+def _check_plugs(report: Report, model: Model, key: Key, target: str, spare: str) -> None:
+    """Check that a spare taking a plugged unit's place can be plugged in where it was."""
+    part = model.part(spare)
+    if model.units[target].connects and part.plug is None:
+        report.add(
+            key,
+            f"{spare} takes the place of {target}, which plugs into "
+            f"{', '.join(model.units[target].connects)}, but {spare} has no plug verb",
+            f"add `plug: VERB` to {spare} or to family {part.family}",
+        )
 
 
 def _actions(model: Model, script: str, role: str) -> list[str]:
