@@ -1,6 +1,6 @@
 """Benchmark rplanes on every goal the tests plan, formulations side by side.
 
-Usage: python bench/run.py [--time-limit S] [--formulations incremental,fixed]
+Usage: python bench/run.py [--time-limit S] [--formulations incremental,fixed,...]
        [--models laser-station,simple-satellite] [--scripts stow,swap,...]
        [--markdown FILE]
 
@@ -8,6 +8,11 @@ For each goal it prints ground time, solve time, makespan, the lower bound
 rplanes.bounds computes before solving, the quick serial plan's makespan, and
 whether the optimum was proven, for each formulation in the same run. Every
 plan is checked with rplanes.check; a plan that fails is reported as INVALID.
+
+A formulation may carry variants of the encodings: `incremental+leftshift`
+adds the semi-active dominance (asp/leftshift.lp), `incremental+nogap` adds
+the no-gap dominance (asp/nogap.lp) in parallel mode too, `incremental-nogap`
+drops it in serial mode too.
 """
 
 from __future__ import annotations
@@ -47,7 +52,7 @@ class Task:
         return f"{text}{' (serial)' if self.serial else ''}{self.label}"
 
 
-def tasks(models: list[str], scripts: list[str]) -> list[Task]:
+def tasks(models: list[str], scripts: list[str], extra: bool = True) -> list[Task]:
     """Return every single goal the tests plan, then the multi-goal and durations ones."""
     out: list[Task] = []
     for name in models:
@@ -59,7 +64,7 @@ def tasks(models: list[str], scripts: list[str]) -> list[Task]:
                 except ModelError:
                     continue  # the unit's table does not allow this script
                 out.append(Task(name, tuple(goals)))
-    if "laser-station" in models:
+    if extra and "laser-station" in models:
         out.append(Task("laser-station", (Goal("stow", "radar-rt-cable"),), serial=True))
         out.append(
             Task(
@@ -78,11 +83,25 @@ def lower_bound(model_name: str, task: Task) -> int:
     return compute_bounds(graph, start, task.serial).lower
 
 
+def options_for(name: str, task: Task, limit: float) -> SolveOptions:
+    """Return the solve options a formulation name with its variants stands for."""
+    base = name.replace("+leftshift", "").replace("+nogap", "").replace("-nogap", "")
+    if base not in FORMULATIONS:
+        raise ValueError(f"unknown formulation {name!r} (one of {', '.join(FORMULATIONS)})")
+    return SolveOptions(
+        serial=task.serial,
+        formulation=base,
+        time_limit=limit,
+        leftshift="+leftshift" in name,
+        nogap=True if "+nogap" in name else False if "-nogap" in name else None,
+    )
+
+
 def run(task: Task, formulation: str, limit: float) -> dict[str, object]:
     """Solve one task with one formulation and return its row."""
     model = load_model(ROOT / "facts" / f"{task.model}.yaml")
     goals = resolve_goals(model, list(task.goals))
-    options = SolveOptions(serial=task.serial, formulation=formulation, time_limit=limit)
+    options = options_for(formulation, task, limit)
     began = time.perf_counter()
     result = solve_goals(model, goals, options)
     wall = time.perf_counter() - began
@@ -123,12 +142,17 @@ def main() -> int:
     parser.add_argument("--formulations", default="incremental,fixed")
     parser.add_argument("--models", default="laser-station,simple-satellite")
     parser.add_argument("--scripts", default=",".join(SCRIPTS))
+    parser.add_argument(
+        "--no-extra", action="store_true", help="skip the serial and multi-goal tasks"
+    )
     parser.add_argument("--markdown", help="also write the table to this file")
     args = parser.parse_args()
     formulations = args.formulations.split(",")
     for f in formulations:
-        if f not in FORMULATIONS:
-            parser.error(f"unknown formulation {f!r} (one of {', '.join(FORMULATIONS)})")
+        try:
+            options_for(f, Task("", ()), 0)
+        except ValueError as exc:
+            parser.error(str(exc))
     head = "| model | goal | lower bound | quick plan |"
     rule = "| --- | --- | ---: | ---: |"
     for f in formulations:
@@ -136,7 +160,7 @@ def main() -> int:
         rule += " ---: | ---: | ---: | :---: |"
     lines = [f"Machine: {machine()}. Time limit {args.time_limit:g} s per solve.", "", head, rule]
     print("\n".join(lines), flush=True)
-    for task in tasks(args.models.split(","), args.scripts.split(",")):
+    for task in tasks(args.models.split(","), args.scripts.split(","), not args.no_extra):
         row = f"| {task.model} | {task.name()} | {lower_bound(task.model, task)} |"
         quick = None
         cells = ""

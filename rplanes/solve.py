@@ -61,7 +61,9 @@ class SolveOptions:
     formulation: str = "incremental"
     threads: int = 1
     start: StartState | None = None  # default: domain.md section 1
-    dominance: bool = True  # add asp/nogap.lp: no tick with every arm idle
+    # asp/nogap.lp (no tick with every arm idle): None = in serial mode only, where
+    # it decides (docs/benchmarks.md); in parallel mode it measured slower
+    nogap: bool | None = None
     leftshift: bool = False  # add the semi-active dominance of asp/leftshift.lp
     clingo_args: tuple[str, ...] = ()  # more options for clingo, e.g. "--opt-strategy=usc"
 
@@ -151,7 +153,8 @@ def _control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
     args.extend(options.clingo_args)
     ctl = clingo.Control(args)
     files: tuple[str, ...] = TASK_FILES + SCHEDULE_FILES + HORIZON_FILES
-    files += DOMINANCE_FILES if options.dominance else ()
+    nogap = options.serial if options.nogap is None else options.nogap
+    files += DOMINANCE_FILES if nogap else ()
     files += LEFTSHIFT_FILES if options.leftshift else ()
     for path in encoding_paths(files):
         ctl.load(path)

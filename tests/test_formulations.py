@@ -36,7 +36,9 @@ def test_fixed_and_incremental_agree_on_every_level(model_name: str, goal: Goal)
 
 
 def test_swap_latch_a1_optimum_is_below_its_quick_plan() -> None:
+    # the no-gap dominance once forced fixed-horizon plans to fill their horizon
     model = load_model(FACTS / "simple-satellite.yaml")
-    result = plan(model, [Goal("swap", "latch-a1")], SolveOptions(formulation="fixed"))
+    options = SolveOptions(formulation="fixed", nogap=True)
+    result = plan(model, [Goal("swap", "latch-a1")], options)
     assert result.quick_makespan == 7
     assert result.plan is not None and result.plan.makespan == 4
