@@ -19,7 +19,7 @@ from typing import Any
 
 import pytest
 import yaml
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rplanes import (
@@ -33,7 +33,6 @@ from rplanes import (
     plan,
 )
 from rplanes.check import format_violations
-from rplanes.loader import dismantle_set
 
 ARM_LISTS = (("right-arm",), ("left-arm",), ("right-arm", "left-arm"), ("left-arm", "right-arm"))
 SCRIPTS = ("stow", "swap", "adjust-in", "adjust-out")
@@ -147,21 +146,8 @@ def objective(model: Model, result: SolveResult) -> tuple[int, int, int]:
     return (result.plan.makespan, off, len(steps))
 
 
-def nested_swaps(model: Model, goals: tuple[Goal, ...]) -> bool:
-    """Return whether one swap's target comes before another swap's target.
-
-    The solver gets these wrong (tests/test_solve.py,
-    test_nested_swaps_put_the_inner_replacement_back_first): it lets the inner
-    replacement in after the outer one is back. Drawn models avoid them until
-    that is fixed, so that the properties keep guarding everything else.
-    """
-    swapped = [g.target for g in goals if g.script == "swap"]
-    return any(a in dismantle_set(model, b) for a in swapped for b in swapped)
-
-
 def _check_properties(drawn: Drawn) -> None:
     model = model_from_text(drawn.text, "<drawn>")
-    assume(not nested_swaps(model, drawn.goals))
     fc = drawn.first_choice
     two_arm = _solve(model, drawn.goals, SolveOptions(first_choice=fc))
     serial = _solve(model, drawn.goals, SolveOptions(serial=True, first_choice=fc))
