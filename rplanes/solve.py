@@ -43,12 +43,10 @@ Progress = Callable[[str], None]
 
 
 class Status(Enum):
-    """How a solve ended."""
+    """How a solve that found a plan ended; no plan at all raises NoPlanError."""
 
     OPTIMAL = "optimal"  # every objective level proven optimal
     FEASIBLE = "feasible"  # a plan, not proven optimal (time limit)
-    UNSOLVABLE = "unsolvable"  # proven: no plan exists
-    NO_PLAN_IN_TIME = "no-plan-in-time"  # no plan found within the time limit
 
 
 @dataclass(frozen=True)
