@@ -94,6 +94,13 @@ def _field(obj: Mapping[str, Any], key: str, kind: type, where: str) -> Any:
     return value
 
 
+def _optimal(data: Mapping[str, Any], source: str) -> bool:
+    value = data.get("optimal", False)
+    if not isinstance(value, bool):
+        raise PlanFileError(f"{source}: 'optimal' must be true or false, not {value!r}")
+    return value
+
+
 def plan_from_json(data: Any, source: str = "plan") -> Plan:
     """Build a Plan from a parsed plan file, with a clear error for any malformed part."""
     if not isinstance(data, dict):
@@ -135,7 +142,7 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
         object=_field(data, "object", str, source),
         goals=goals,
         steps=steps,
-        optimal=bool(data.get("optimal", False)),
+        optimal=_optimal(data, source),
         makespan=_field(data, "makespan", int, source),
     )
     return plan
