@@ -98,6 +98,8 @@ def options(variant: str, limit: float) -> SolveOptions:
             out = replace(out, hint="none")
         elif extra == "nolimit":
             out = replace(out, ground_limit=None)
+        elif extra.startswith("lns"):  # +lns1: one second per neighbourhood; +lns0: off
+            out = replace(out, lns=float(extra[3:] or 1))
         elif extra == "threads2":
             out = replace(out, threads=2)
         else:

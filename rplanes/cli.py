@@ -142,6 +142,13 @@ def seconds_arg(text: str) -> float:
     return value
 
 
+def seconds_or_off_arg(text: str) -> float:
+    """Parse a positive number of seconds, or 0 for off (an argparse type)."""
+    if text.strip() in ("0", "0.0"):
+        return 0.0
+    return seconds_arg(text)
+
+
 def picture_arg(text: str) -> str:
     """Parse the path of a picture to write, which must end .svg or .png (an argparse type)."""
     if Path(text).suffix.lower() not in FORMATS:
@@ -299,6 +306,14 @@ def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         choices=("sign", "level", "none"),
         default=SolveOptions.hint,
         help="how the bisecting search starts from the quick plan (default: %(default)s)",
+    )
+    sub.add_argument(
+        "--lns",
+        metavar="S",
+        type=seconds_or_off_arg,
+        help="seconds per neighbourhood of the large-neighbourhood search that shortens "
+        "the quick plan before the bisecting search; 0: off (default: 1 on big tasks, "
+        "off on small ones; see docs/benchmarks.md)",
     )
     sub.add_argument(
         "--json", action="store_true", help="print the plan file (JSON) instead of the table"
@@ -590,6 +605,7 @@ def _solve(args: argparse.Namespace) -> int:
         threads=args.threads,
         ground_limit=args.ground_limit,
         hint=args.hint,
+        lns=args.lns,
     )
     progress = None if args.quiet else _say
     result = solve_goals(model, resolved, options, progress)

@@ -169,6 +169,15 @@ def test_fixed_formulation_finds_the_same_makespan() -> None:
     assert out.splitlines()[-1] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
 
 
+def test_neighbourhood_search_is_asked_for_and_said() -> None:
+    code, out, err = run_main([*STOW_CABLE, "--formulation", "bisect", "--lns", "0.5"])
+    assert code == 0
+    assert "formulation bisect, hint sign, neighbourhoods 0.5 s" in err
+    assert out.splitlines()[-1] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
+    code, _, err = run_main([*STOW_CABLE, "--formulation", "bisect", "--lns", "0"])
+    assert code == 0 and "neighbourhoods" not in err
+
+
 def test_serial_first_choice_plan_passes_the_checker_in_those_modes(tmp_path: Path) -> None:
     modes = ["--serial", "--first-choice"]
     code, out, _ = run_main([*STOW_CABLE, *modes, "--json", "--quiet"])
@@ -216,6 +225,7 @@ def test_no_plan_exits_1_and_says_it_is_proven(knob_model: str) -> None:
         (["solve", LASER, "--goal", "a b c d"], r"bad goal 'a b c d'"),
         (["solve", LASER, "stow", "screw1", "--time-limit", "abc"], r"not a number of seconds"),
         (["solve", LASER, "stow", "screw1", "--time-limit", "-1"], r"positive number"),
+        (["solve", LASER, "stow", "screw1", "--lns", "-2"], r"positive number"),
         (["solve", LASER, "stow", "screw1", "--threads", "0"], r"at least 1"),
         (["solve", LASER, "stow", "screw1", "--formulation", "x"], r"invalid choice"),
         (["solve", LASER, "stow"], r"needs a TARGET"),

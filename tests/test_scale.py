@@ -109,11 +109,16 @@ def test_the_two_arm_quick_plan_beats_the_serial_one_on_a_generated_satellite() 
 def test_auto_proves_small_tasks_incrementally_and_searches_big_ones_from_the_quick_plan() -> None:
     small = SolveOptions()
     assert small.formulation == "auto"
-    assert chosen(small, big=False).formulation == "incremental"
+    assert (chosen(small, big=False).formulation, chosen(small, big=False).lns) == (
+        "incremental",
+        0.0,
+    )
     big = chosen(small, big=True)
-    assert (big.formulation, big.hint) == ("bisect", "level")
-    assert chosen(SolveOptions(hint="none"), big=True).hint == "none"  # asked for: kept
+    assert (big.formulation, big.hint, big.lns) == ("bisect", "none", 1.0)
+    assert chosen(SolveOptions(hint="level"), big=True).hint == "level"  # asked for: kept
+    assert chosen(SolveOptions(lns=0.0), big=True).lns == 0.0
     assert chosen(SolveOptions(formulation="fixed"), big=True).formulation == "fixed"
+    assert chosen(SolveOptions(formulation="bisect"), big=True).lns == 0.0
     said: list[str] = []
     result = plan(LASER, [Goal("stow", "radar-rt-cable")], progress=said.append)
     assert result.status is Status.OPTIMAL
@@ -122,5 +127,5 @@ def test_auto_proves_small_tasks_incrementally_and_searches_big_ones_from_the_qu
     said.clear()
     options = SolveOptions(time_limit=8)
     result = plan(generated.model, generated.goals()[:1], options, progress=said.append)
-    assert any(m.startswith("formulation bisect, hint level") for m in said)
+    assert any(m.startswith("formulation bisect, hint none, neighbourhoods 1") for m in said)
     assert result.plan is not None and check_plan(generated.model, result.plan) == []
