@@ -20,7 +20,9 @@ last(A,P,0) :- init_at(A,P).
 started(A,t) :- start(A,_,t).
 last(A,P,t) :- start(A,J,t-1), place_of(J,P).
 last(A,P,t) :- last(A,P,t-1), not started(A,t-1).
-move_before(A,t) :- start(A,J,t), place_of(J,P), last(A,Q,t), Q != P.
+% an arm is at one place (last/3 holds for one P per arm and tick), so "its last
+% place is not P" needs no rule per other place: grounding stays linear in places
+move_before(A,t) :- start(A,J,t), place_of(J,P), not last(A,P,t).
 
 % Test
 % R3: the move needs M idle ticks, after the start of the plan

@@ -5,8 +5,10 @@
 % are implicit (moves.lp) and tool changes are jobs like any other (tools.lp).
 %
 % Reads:
-%   step(S), job(J), dur(J,D), allowed(A,S), prec(S1,S2), arm(A,I), earliest(S,E)
+%   step(S), job(J), dur(J,D), allowed(A,S), prec(S1,S2), arm(A,I), earliest(S,E),
+%   tail(S,L), ceiling(H) (only when every tick up to H is grounded at once)
 % Defines:
+%   until(S,U)         step S starts by tick U to end by the ceiling H (#sup: no ceiling)
 %   start(A,J,t)       arm A starts job J at tick t (the plan)
 %   run(A,J,t)         arm A is running job J during tick t
 %   busy(A,t)          arm A runs some job during tick t
@@ -16,11 +18,17 @@
 % Define
 from(S,E) :- earliest(S,E).
 from(S,0) :- step(S), not earliest(S,_).
+% With the ceiling known, the starts too late to end by it are never grounded
+% (the incremental formulation has no ceiling: endstate.lp cuts them per horizon).
+until(S,H-L) :- ceiling(H), tail(S,L).
+until(S,#sup) :- step(S), ceiling(_), not tail(S,_).
+until(S,#sup) :- step(S), not ceiling(_).
 
 #program step(t).
 
 % Generate
-{ start(A,S,t) : allowed(A,S) } 1 :- step(S), from(S,E), t >= E, not begun(S,t-1).
+{ start(A,S,t) : allowed(A,S) } 1 :-
+    step(S), from(S,E), until(S,U), E <= t, t <= U, not begun(S,t-1).
 
 % Define
 run(A,J,t)  :- start(A,J,t-I), dur(J,D), I = 0..D-1.

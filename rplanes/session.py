@@ -155,6 +155,16 @@ def control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
     return ctl
 
 
+def grounded(run: Run, atom: Symbol) -> bool:
+    """Say whether `atom` is in the grounding (a start its job's window allows)."""
+    return run.ctl.symbolic_atoms[atom] is not None
+
+
+def ceiling(h: int) -> Symbol:
+    """Return the fact that every tick up to `h` is grounded at once (asp/schedule.lp)."""
+    return Function("ceiling", [Number(h)])
+
+
 def query(t: int) -> Symbol:
     return Function("query", [Number(t)])
 

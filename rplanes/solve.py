@@ -32,6 +32,9 @@ import time
 from collections.abc import Sequence
 from dataclasses import replace
 
+from clingo import Symbol
+
+from rplanes.banded import Banded, banded_search
 from rplanes.bounds import Bounds, compute_bounds
 from rplanes.decode import decode_starts, plan_starts
 from rplanes.facts import build_facts
@@ -41,7 +44,7 @@ from rplanes.list_schedule import improve_list_plan, list_plan
 from rplanes.model import Goal, Model, StartState, default_start
 from rplanes.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.plan import Plan, Step
-from rplanes.session import Run, bound_facts, control, hinted, makespan_of_starts
+from rplanes.session import Run, bound_facts, ceiling, control, hinted, makespan_of_starts
 from rplanes.tasks import TaskGraph, build_task_graph
 
 __all__ = [
@@ -69,13 +72,17 @@ def quick_steps(
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
 
 
-# Seconds of list scheduling for a task too big to ground, when no time limit is set.
+# Seconds spent on a task too big to ground whole, when no time limit is set.
+UNGROUNDED_SECONDS = 60.0
+# Of a big grounding's time a fifth goes to list scheduling first; this many
+# seconds are the whole when no time limit is set.
 LIST_SECONDS = 10.0
 
 
-def _list_scheduled(
+def _too_big(
     model: Model,
     goals: Sequence[Goal],
+    facts: list[Symbol],
     graph: TaskGraph,
     bounds: Bounds,
     start: StartState,
@@ -86,23 +93,41 @@ def _list_scheduled(
     report: Progress,
     why: str,
 ) -> SolveResult:
-    """Return the best list-scheduled plan found in the time left, for a task not grounded."""
+    """Return the best plan found in the time left for a task too big to ground whole.
+
+    A fifth of the time goes to list scheduling (two-arm plans only), the rest
+    to large-neighbourhood search in bands around the best plan
+    (rplanes.banded), unless that is turned off (`lns=0`).
+    """
+    total = UNGROUNDED_SECONDS if options.time_limit is None else options.time_limit
     steps, passes = quick.steps, 0
+    banding = options.lns != 0
     if not options.serial:  # list-scheduled plans are two-arm plans
-        left = LIST_SECONDS if options.time_limit is None else options.time_limit
-        left -= time.perf_counter() - began
-        steps, passes = _improve(
-            model, graph, bounds, start, quick, 0.9 * left, began, stop, report
+        share = total / 5 if banding else 0.9 * total - (time.perf_counter() - began)
+        steps, passes = _improve(model, graph, bounds, start, quick, share, began, stop, report)
+    how = f"the best of {passes + 1} list-scheduled plans"
+    found = Banded(steps)
+    if banding:
+        listed = Plan(model.name, list(goals), steps)
+        deadline = began + 0.95 * total
+        found = banded_search(
+            graph, facts, bounds, start, listed, options, deadline, stop, report, began
+        )
+        how += (
+            f", shortened by a large-neighbourhood search in {found.bands} bands of "
+            f"{found.radius} ticks either side of it,"
         )
     # never proven optimal, not even at the lower bound: the lower levels are not proven
-    best = Plan(model.name, list(goals), steps)
+    best = Plan(model.name, list(goals), found.steps)
     return SolveResult(
         Status.FEASIBLE,
         best,
         bounds.lower,
         quick.makespan,
-        reason=f"{why}: the best of {passes + 1} list-scheduled plans is returned; "
-        "raise the limit (--ground-limit) to search with the solver",
+        ground_seconds=found.ground_seconds,
+        solve_seconds=found.solve_seconds,
+        reason=f"{why}: {how} is returned; "
+        "raise the limit (--ground-limit) to search the whole schedule",
     )
 
 
@@ -192,9 +217,10 @@ def solve_goals(
     size = ground_estimate(graph, bounds, quick.makespan)
     if options.ground_limit is not None and size > options.ground_limit:
         report(f"about {size} start atoms to ground, over the limit {options.ground_limit}")
-        return _list_scheduled(
+        return _too_big(
             model,
             goals,
+            facts,
             graph,
             bounds,
             start,
@@ -216,7 +242,10 @@ def solve_goals(
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
     deadline = None if options.time_limit is None else began + options.time_limit
-    ctl = control(options, facts + bound_facts(bounds))
+    known = facts + bound_facts(bounds)
+    if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
+        known.append(ceiling(quick.makespan))
+    ctl = control(options, known)
     run = Run(ctl, deadline, began, report, stop)
     run.measure = functools.partial(makespan_of_starts, graph)
     if hinted(options):  # only the bisecting search reads the hints
