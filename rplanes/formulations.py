@@ -14,7 +14,7 @@ from clingo import Number
 
 from rplanes import lns
 from rplanes.errors import NoPlanError
-from rplanes.session import Run, add_hints, ask, ask_fixed, opt_mode, query
+from rplanes.session import Run, add_hints, ask, ask_fixed, grounded, opt_mode, query
 
 
 def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
@@ -67,6 +67,7 @@ def _shorten(run: Run, lower: int, upper: int) -> int:
         run.measure,
         end,
         run.lns_call,
+        functools.partial(grounded, run),
     )
     return found.makespan
 

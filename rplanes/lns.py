@@ -25,6 +25,11 @@ from clingo import Function, Number, Symbol
 Ask = Callable[[int, Sequence[Symbol], float], list[Symbol] | None]
 
 
+# The narrowest window on long plans, and how many times wider the widest is.
+NARROWEST = 24
+WIDEST = 8
+
+
 @dataclass(frozen=True)
 class Found:
     """The shortest plan the search reached and how many subproblems it asked."""
@@ -39,8 +44,18 @@ def starts_of(atoms: Sequence[Symbol]) -> list[Symbol]:
     return [a for a in atoms if a.name == "start" and len(a.arguments) == 3]
 
 
-def fixed_around(starts: Sequence[Symbol], begin: int, width: int, shift: int) -> list[Symbol]:
-    """Return the starts outside the window [begin, begin+width), the later ones `shift` earlier."""
+def fixed_around(
+    starts: Sequence[Symbol],
+    begin: int,
+    width: int,
+    shift: int,
+    exists: Callable[[Symbol], bool] = lambda _atom: True,
+) -> list[Symbol]:
+    """Return the starts outside the window [begin, begin+width), the later ones `shift` earlier.
+
+    A later start that cannot be earlier (its atom does not `exist`: the job's
+    earliest start rules it out) stays where it is; the others move around it.
+    """
     kept: list[Symbol] = []
     for atom in starts:
         arm, job, tick = atom.arguments
@@ -48,7 +63,8 @@ def fixed_around(starts: Sequence[Symbol], begin: int, width: int, shift: int) -
         if t < begin:
             kept.append(atom)
         elif t >= begin + width:
-            kept.append(Function("start", [arm, job, Number(t - shift)]))
+            earlier = Function("start", [arm, job, Number(t - shift)])
+            kept.append(earlier if exists(earlier) else atom)
     return kept
 
 
@@ -60,27 +76,33 @@ def shorten(
     measure: Callable[[list[Symbol]], int],
     deadline: float,
     call_seconds: float,
+    exists: Callable[[Symbol], bool] = lambda _atom: True,
 ) -> Found:
     """Save ticks window by window until the lower bound, the time or the windows run out.
 
     A round sweeps windows of one width, then of twice that width, and so on
-    below the whole plan. A round that saved a tick starts again from the
-    narrowest width, its windows offset by a third of a width (a shorter plan
-    has new windows worth trying); a round that saved nothing ends the search.
+    below the whole plan (and below WIDEST times the first width). A round
+    that saved a tick starts again from the narrowest width, its windows
+    offset by a third of a width (a shorter plan has new windows worth
+    trying); a round that saved nothing ends the search.
     """
     asked, phase = 0, 0
-    narrowest = max(4, makespan // 8)
+    # an eighth of the plan, but on long plans windows of a few dozen ticks,
+    # whose subproblems are still decided within the seconds of a call
+    narrowest = max(4, min(makespan // 8, NARROWEST))
     while makespan > lower:
         saved = False
         width = narrowest
-        while width < makespan and makespan > lower:
+        while width < min(makespan, WIDEST * narrowest) and makespan > lower:
             begin = (phase * width) // 3
             while begin < makespan and makespan > lower:
                 left = deadline - time.perf_counter()
                 if left <= 0:
                     return Found(starts, makespan, asked)
                 answer = ask(
-                    makespan - 1, fixed_around(starts, begin, width, 1), min(call_seconds, left)
+                    makespan - 1,
+                    fixed_around(starts, begin, width, 1, exists),
+                    min(call_seconds, left),
                 )
                 asked += 1
                 if answer is None:

@@ -25,6 +25,13 @@ def test_a_window_frees_its_starts_and_moves_the_later_ones_earlier() -> None:
     assert fixed_around(starts, 10, 4, 1) == starts
 
 
+def test_a_later_start_that_cannot_be_earlier_stays() -> None:
+    starts = [start("a", "j0", 0), start("b", "j2", 5), start("b", "j3", 9)]
+    pinned = start("b", "j2", 4)  # as if j2's earliest start were 5
+    kept = fixed_around(starts, 0, 2, 1, exists=lambda atom: atom != pinned)
+    assert kept == [start("b", "j2", 5), start("b", "j3", 8)]
+
+
 def test_only_start_atoms_make_a_plan() -> None:
     atoms = [start("a", "j0", 0), Function("holds", [Function("a"), Number(1)])]
     assert starts_of(atoms) == [start("a", "j0", 0)]

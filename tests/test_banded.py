@@ -1,0 +1,55 @@
+"""The band search for tasks over the ground limit: its windows and its plans."""
+
+from __future__ import annotations
+
+from clingo import Function, Number
+
+from rplanes import SolveOptions, Status, check_plan, plan
+from rplanes.banded import band, job_starts, radius_for
+from rplanes.bounds import Bounds
+from rplanes.facts import build_facts
+from rplanes.generate import generate_model
+from rplanes.model import default_start
+from rplanes.tasks import build_task_graph
+
+
+def test_a_band_cuts_each_window_around_the_start_and_never_widens_it() -> None:
+    a, b = Function("a"), Function("b")
+    bounds = Bounds(earliest={a: 0, b: 6}, tail={a: 10, b: 1}, work={}, lower=12, order=[a, b])
+    narrowed = band(bounds, {a: 3, b: 7}, makespan=20, radius=2)
+    # a may start in [1, 5] (tail 15 keeps it by 20 - 15), b in [6, 9] (earliest 6 stays)
+    assert narrowed.earliest == {a: 1, b: 6}
+    assert narrowed.tail == {a: 15, b: 11}
+    assert (narrowed.lower, narrowed.order) == (12, [a, b])
+
+
+def test_the_radius_keeps_the_grounding_under_the_limit() -> None:
+    made = generate_model(10, seed=1)
+    start = default_start(made.model)
+    graph = build_task_graph(build_facts(made.model, made.goals()[:1], start))
+    per_tick = sum(len(job.ranks) for job in graph.jobs.values())
+    for limit in (100, 1000, 30_000):
+        radius = radius_for(graph, limit)
+        assert radius >= 1
+        assert radius == 1 or per_tick * (2 * radius + 1) <= limit
+        assert per_tick * (2 * radius + 3) > limit  # one tick wider would not fit
+
+
+def test_job_starts_reads_the_tick_of_each_job() -> None:
+    atom = Function("start", [Function("a"), Function("j"), Number(4)])
+    assert job_starts([atom, Function("query", [Number(3)])]) == {Function("j"): 4}
+
+
+def test_over_the_limit_the_band_search_beats_list_scheduling_alone() -> None:
+    made = generate_model(10, seed=1)
+    goals = made.goals()[:1]
+    listed = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=0.0, time_limit=6))
+    banded = plan(made.model, goals, SolveOptions(ground_limit=1200, time_limit=30))
+    for result in (listed, banded):
+        assert result.status is Status.FEASIBLE  # a band proves nothing
+        assert result.plan is not None and check_plan(made.model, result.plan) == []
+        assert result.lower_bound == 32
+    assert listed.plan is not None and banded.plan is not None
+    assert banded.plan.makespan < listed.plan.makespan
+    assert "large-neighbourhood search in" in banded.reason
+    assert "large-neighbourhood" not in listed.reason
