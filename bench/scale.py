@@ -22,7 +22,9 @@ peak resident memory of the process.
 Variants: `incremental` and `bisect` are rplanes.solve's formulations (with
 their defaults); `+level` makes the bisecting search decide the quick plan's
 starts first; `+nohint` turns the quick-plan hint off; `+nolimit` lifts the
-ground limit; `+threads2` runs clingo with two threads (`--parallel-mode=2`).
+ground limit, `+limit5000` sets it; `+lns0` turns the large-neighbourhood
+search off, `+lns2` gives it two seconds per neighbourhood; `+threads2` runs
+clingo with two threads (`--parallel-mode=2`).
 """
 
 from __future__ import annotations
@@ -98,6 +100,8 @@ def options(variant: str, limit: float) -> SolveOptions:
             out = replace(out, hint="none")
         elif extra == "nolimit":
             out = replace(out, ground_limit=None)
+        elif extra.startswith("limit"):  # +limit5000: ground at most 5000 start atoms
+            out = replace(out, ground_limit=int(extra[5:]))
         elif extra.startswith("lns"):  # +lns1: one second per neighbourhood; +lns0: off
             out = replace(out, lns=float(extra[3:] or 1))
         elif extra == "threads2":

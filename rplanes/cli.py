@@ -298,8 +298,9 @@ def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="N",
         type=count_arg,
         default=SolveOptions.ground_limit,
-        help="the most start atoms the schedule encoding may ground; a bigger task gets the "
-        "quick plan (default: %(default)s, about 1 GiB; see docs/benchmarks.md)",
+        help="the most start atoms the schedule encoding may ground; a bigger task is "
+        "searched in bands around its quick plan (default: %(default)s, about 400 MB; "
+        "see docs/lns.md)",
     )
     sub.add_argument(
         "--hint",
