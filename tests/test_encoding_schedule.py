@@ -127,6 +127,17 @@ def test_step_starts_no_earlier_than_its_earliest_tick() -> None:
     assert accepts(Y1_P + "earliest(y1,3).", "l,y1,3", 4)
 
 
+def test_no_start_is_grounded_too_late_to_end_by_the_ceiling() -> None:
+    # with a tail of 3, y1 at tick 4 still ends by the horizon 7 asked ...
+    facts = Y1_P + "tail(y1,3)."
+    assert accepts(facts, "l,y1,4", 7)
+    # ... but not by a ceiling of 6: that start atom is never grounded
+    assert not accepts(facts + "ceiling(6).", "l,y1,4", 7)
+    assert accepts(facts + "ceiling(6).", "l,y1,3", 7)
+    # a step with no tail is not cut
+    assert accepts(Y1_P + "ceiling(6).", "l,y1,5", 7)
+
+
 # moves.lp
 
 
