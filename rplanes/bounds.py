@@ -15,6 +15,7 @@ from graphlib import CycleError, TopologicalSorter
 import networkx as nx
 from clingo import Symbol
 
+from rplanes.bounds_graph import JobGraph, number_jobs
 from rplanes.bounds_tools import ToolLine, sequence, tool_jobs
 from rplanes.errors import NoPlanError
 from rplanes.model import StartState
@@ -32,7 +33,7 @@ class Bounds:
     order: list[Symbol]  # the jobs in an order that respects every precedence
 
 
-def _setup(job: Job, graph: TaskGraph, start: StartState) -> int:
+def _setup(job: Job, graph: JobGraph, start: StartState) -> int:
     """Return the fewest ticks any allowed arm needs before it can start `job`."""
     best: int | None = None
     for arm in job.ranks:
@@ -49,14 +50,26 @@ def _setup(job: Job, graph: TaskGraph, start: StartState) -> int:
 
 def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) -> Bounds:
     """Return earliest starts, tails and a lower bound on the makespan."""
-    preds = graph.preds()
+    numbered, names = number_jobs(graph)
+    preds = numbered.preds()
     try:
-        order = list(TopologicalSorter({j: preds.get(j, []) for j in graph.jobs}).static_order())
+        order = list(TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).static_order())
     except CycleError as exc:
-        raise NoPlanError(
-            "the jobs wait for each other in a cycle: " + " -> ".join(map(str, exc.args[1])),
-            proven=True,
-        ) from exc
+        cycle = " -> ".join(str(names[j]) for j in exc.args[1])
+        raise NoPlanError("the jobs wait for each other in a cycle: " + cycle, proven=True) from exc
+    earliest, tail, work, lower = _bounds(numbered, order, start, serial)
+
+    def named(values: dict[int, int]) -> dict[Symbol, int]:
+        return {names[j]: v for j, v in values.items()}
+
+    return Bounds(named(earliest), named(tail), named(work), lower, [names[j] for j in order])
+
+
+def _bounds(
+    graph: JobGraph, order: list[int], start: StartState, serial: bool
+) -> tuple[dict[int, int], dict[int, int], dict[int, int], int]:
+    """Return earliest starts, tails, work and the lower bound of the numbered jobs."""
+    preds = graph.preds()
     gap = {
         (a, b): graph.move_ticks if graph.jobs[a].place != graph.jobs[b].place else 0
         for a, b in graph.carry.items()
@@ -77,7 +90,7 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     tool_of = {j: line.tool for line in lines for j in line.jobs}
     lag = functools.partial(_lag, graph, between, below, k, tool_of)
 
-    def finished(line: ToolLine, mask: int, heads: dict[Symbol, int], reverse: bool) -> int:
+    def finished(line: ToolLine, mask: int, heads: dict[int, int], reverse: bool) -> int:
         # The same set of a tool's jobs lies above (below) many jobs: once each.
         if (mask, reverse) not in memo:
             chosen = {members[b] for b in _bits(mask)}
@@ -85,7 +98,7 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
         return memo[(mask, reverse)]
 
     rank = {j: i for i, j in enumerate(order)}
-    earliest: dict[Symbol, int] = {}
+    earliest: dict[int, int] = {}
     for j in order:
         job = graph.jobs[j]
         e = _setup(job, graph, start)
@@ -104,8 +117,8 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
                 e = max(e, finished(line, between.above[j] & mask, earliest, False))
         earliest[j] = e
     succs = graph.succs()
-    tail: dict[Symbol, int] = {}
-    after_end: dict[Symbol, int] = {}  # ticks every plan runs after a job ends
+    tail: dict[int, int] = {}
+    after_end: dict[int, int] = {}  # ticks every plan runs after a job ends
     for j in reversed(order):
         rest = 0
         for s in succs.get(j, []):
@@ -139,17 +152,17 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     for line in lines:
         tools = max(tools, sequence(line, earliest, after_end, above, lag))
     windows = _window_energy(graph, earliest, tail, work, k, len(arms))
-    return Bounds(earliest, tail, work, max(critical, need, own, tools, windows), order)
+    return earliest, tail, work, max(critical, need, own, tools, windows)
 
 
 def _lag(
-    graph: TaskGraph,
+    graph: JobGraph,
     between: _Between,
-    below: dict[Symbol, set[Symbol]],
+    below: dict[int, set[int]],
     k: int,
-    tool_of: dict[Symbol, str],
-    a: Symbol,
-    b: Symbol,
+    tool_of: dict[int, str],
+    a: int,
+    b: int,
 ) -> int:
     """Return the least ticks from the end of `a` to the start of `b` below it.
 
@@ -179,10 +192,10 @@ def _lag(
 
 
 def _window_energy(
-    graph: TaskGraph,
-    earliest: dict[Symbol, int],
-    tail: dict[Symbol, int],
-    work: dict[Symbol, int],
+    graph: JobGraph,
+    earliest: dict[int, int],
+    tail: dict[int, int],
+    work: dict[int, int],
     k: int,
     arms: int,
 ) -> int:
@@ -214,12 +227,12 @@ PAIRS = 60  # the most ancestors (descendants) per job whose energy between is c
 
 
 def _nearest(
-    jobs: set[Symbol],
-    bound: dict[Symbol, int],
-    graph: TaskGraph,
+    jobs: set[int],
+    bound: dict[int, int],
+    graph: JobGraph,
     heads: bool,
-    rank: dict[Symbol, int],
-) -> list[Symbol]:
+    rank: dict[int, int],
+) -> list[int]:
     """Return `jobs`, or when there are more than PAIRS of them, the PAIRS with
     the latest ends (`heads`) or the longest tails: the likeliest to bind.
     A subset only leaves constraints out, so the bound stays valid."""
@@ -262,16 +275,16 @@ class _Between:
 
     def __init__(
         self,
-        graph: TaskGraph,
-        order: list[Symbol],
-        above: dict[Symbol, set[Symbol]],
-        below: dict[Symbol, set[Symbol]],
+        graph: JobGraph,
+        order: list[int],
+        above: dict[int, set[int]],
+        below: dict[int, set[int]],
         arms: int,
-        unsaved: dict[Symbol, int],
+        unsaved: dict[int, int],
     ) -> None:
         jobs = graph.jobs
         take_of = {p: t for t, p in graph.carry.items()}
-        self.bit: dict[Symbol, int] = {}
+        self.bit: dict[int, int] = {}
         for j in order:
             if j in self.bit or j in take_of:
                 continue
@@ -282,7 +295,7 @@ class _Between:
             self.bit.setdefault(j, 1 << len(self.bit))
         self.above = {j: self.mask(above[j]) for j in order}
         self.below = {j: self.mask(below[j]) for j in order}
-        self.carry: dict[Symbol, int] = {}  # take -> its move and its put
+        self.carry: dict[int, int] = {}  # take -> its move and its put
         for t, p in graph.carry.items():
             self.carry[t] = jobs[p].duration + (
                 graph.move_ticks if jobs[t].place != jobs[p].place else 0
@@ -326,14 +339,14 @@ class _Between:
             for tool in set(job.tools.values()):
                 self.users[tool] = self.users.get(tool, 0) | self.bit[j]
 
-    def mask(self, jobs: set[Symbol]) -> int:
+    def mask(self, jobs: set[int]) -> int:
         """Return `jobs` as a bit mask."""
         out = 0
         for j in jobs:
             out |= self.bit[j]
         return out
 
-    def inside(self, a: Symbol, b: Symbol) -> int:
+    def inside(self, a: int, b: int) -> int:
         """Return the jobs below `a` and above `b`, as a bit mask."""
         return self.below[a] & self.above[b]
 
@@ -341,7 +354,7 @@ class _Between:
         """Return the jobs some arm does with `tool`, as a bit mask."""
         return self.users.get(tool, 0)
 
-    def work(self, a: Symbol, b: Symbol) -> int:
+    def work(self, a: int, b: int) -> int:
         """Return the ticks of arm work that lie between the end of `a` and the start of `b`."""
         inside = self.below[a] & self.above[b]
         total = sum(w * (inside & m).bit_count() for w, m in self.weights)
@@ -365,17 +378,17 @@ class _Between:
             moves += self.unsaved[b]
         return max(0, total + max(0, moves - self.escape))
 
-    def graph_put(self, take: Symbol) -> Symbol:
+    def graph_put(self, take: int) -> int:
         """Return the put carried after `take`."""
         return self.put_after[take]
 
 
-def _reach(order: Iterable[Symbol], edges: dict[Symbol, list[Symbol]]) -> dict[Symbol, set[Symbol]]:
+def _reach(order: Iterable[int], edges: dict[int, list[int]]) -> dict[int, set[int]]:
     """Return every job reachable from each job along `edges`, visited in `order`
     (each job after every job its edges lead to)."""
-    reach: dict[Symbol, set[Symbol]] = {}
+    reach: dict[int, set[int]] = {}
     for j in order:
-        mine: set[Symbol] = set()
+        mine: set[int] = set()
         for x in edges.get(j, []):
             mine.add(x)
             mine |= reach[x]
@@ -383,17 +396,15 @@ def _reach(order: Iterable[Symbol], edges: dict[Symbol, list[Symbol]]) -> dict[S
     return reach
 
 
-def _ancestors(graph: TaskGraph, order: list[Symbol]) -> dict[Symbol, set[Symbol]]:
+def _ancestors(graph: JobGraph, order: list[int]) -> dict[int, set[int]]:
     return _reach(order, graph.preds())
 
 
-def _descendants(graph: TaskGraph, order: list[Symbol]) -> dict[Symbol, set[Symbol]]:
+def _descendants(graph: JobGraph, order: list[int]) -> dict[int, set[int]]:
     return _reach(reversed(order), graph.succs())
 
 
-def _unsaved_move(
-    j: Symbol, graph: TaskGraph, below: dict[Symbol, set[Symbol]], start: StartState
-) -> int:
+def _unsaved_move(j: int, graph: JobGraph, below: dict[int, set[int]], start: StartState) -> int:
     """Return the move ticks before job `j` that no plan saves.
 
     An arm saves the move only by doing, right before `j`, another job at the
@@ -421,7 +432,7 @@ def _unsaved_move(
 
 
 def forced_arrivals(
-    graph: TaskGraph, below: dict[Symbol, set[Symbol]], start: StartState | None = None
+    graph: JobGraph, below: dict[int, set[int]], start: StartState | None = None
 ) -> int:
     """Return how many moves every plan makes at least: arrivals at the places of jobs.
 
@@ -436,7 +447,7 @@ def forced_arrivals(
     carried_in = {
         put for take, put in graph.carry.items() if graph.jobs[take].place != graph.jobs[put].place
     }
-    by_place: dict[str, list[Symbol]] = {}
+    by_place: dict[str, list[int]] = {}
     for j, job in graph.jobs.items():
         by_place.setdefault(job.place, []).append(j)
     arrivals = 0
@@ -452,10 +463,10 @@ def forced_arrivals(
 
 
 def forced_moves(
-    graph: TaskGraph,
-    below: dict[Symbol, set[Symbol]],
+    graph: JobGraph,
+    below: dict[int, set[int]],
     start: StartState,
-    order: list[Symbol],
+    order: list[int],
     serial: bool = False,
 ) -> int:
     """Return how many moves every plan makes at least, by a matching of saved moves.
@@ -481,12 +492,12 @@ def forced_moves(
     free_places = {graph.rack, *start.arm_place.values()}
     jobs = {j: job for j, job in graph.jobs.items() if job.place not in free_places}
     take_of = {put: take for take, put in graph.carry.items()}
-    by_place: dict[str, list[Symbol]] = {}
+    by_place: dict[str, list[int]] = {}
     for j, job in jobs.items():
         by_place.setdefault(job.place, []).append(j)
     succs = graph.succs()
     position = {j: n for n, j in enumerate(order)}
-    pairs: nx.Graph[tuple[str, Symbol]] = nx.Graph()
+    pairs: nx.Graph[tuple[str, int]] = nx.Graph()
     pairs.add_nodes_from((("before", j) for j in jobs), bipartite=0)
     pairs.add_nodes_from((("after", j) for j in jobs), bipartite=1)
     for group in by_place.values():
@@ -514,24 +525,24 @@ def forced_moves(
 
 
 def _chain_between(
-    graph: TaskGraph,
-    succs: dict[Symbol, list[Symbol]],
-    below: dict[Symbol, set[Symbol]],
-    position: dict[Symbol, int],
-    i: Symbol,
-    j: Symbol,
+    graph: JobGraph,
+    succs: dict[int, list[int]],
+    below: dict[int, set[int]],
+    position: dict[int, int],
+    i: int,
+    j: int,
 ) -> int:
     """Return the longest chain of job durations that must run after i ends and before j starts."""
     between = sorted((x for x in below[i] if j in below[x]), key=position.__getitem__)
     # longest path to the start of j from the start of each job between, latest first
-    longest: dict[Symbol, int] = {}
+    longest: dict[int, int] = {}
     for x in reversed(between):
         rest = max((longest[y] for y in succs.get(x, []) if y in longest), default=0)
         longest[x] = graph.jobs[x].duration + rest
     return max((longest[x] for x in succs.get(i, []) if x in longest), default=0)
 
 
-def _forced_tool_ticks(graph: TaskGraph, start: StartState) -> int:
+def _forced_tool_ticks(graph: JobGraph, start: StartState) -> int:
     """Return the tool-change ticks no plan avoids: taking each needed tool no arm holds.
 
     A tool is needed when some job needs it whichever allowed arm does it; the

@@ -14,16 +14,14 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
-from clingo import Symbol
-
-from rplanes.tasks import TaskGraph
+from rplanes.bounds_graph import JobGraph
 
 OPEN_EXACT = 8  # open pairs up to which span() tries every cut
 
 
-def tool_jobs(graph: TaskGraph) -> dict[str, list[Symbol]]:
+def tool_jobs(graph: JobGraph) -> dict[str, list[int]]:
     """Return, per tool, the jobs that need it whichever allowed arm does them."""
-    out: dict[str, list[Symbol]] = {}
+    out: dict[str, list[int]] = {}
     for j, job in graph.jobs.items():
         tools = {job.tools.get(arm) for arm in job.ranks}
         if len(tools) == 1 and None not in tools:
@@ -75,7 +73,7 @@ def _trails(units: Iterable[tuple[str, str]]) -> int:
 class ToolLine:
     """Lower bounds on how long a set of one tool's jobs keeps the tool's timeline busy."""
 
-    def __init__(self, graph: TaskGraph, tool: str, jobs: list[Symbol]) -> None:
+    def __init__(self, graph: JobGraph, tool: str, jobs: list[int]) -> None:
         self.graph = graph
         self.tool = tool
         self.jobs = jobs
@@ -83,11 +81,11 @@ class ToolLine:
         self.put_of = {t: p for t, p in graph.carry.items() if t in self.members}
         self.take_of = {p: t for t, p in self.put_of.items()}
 
-    def _gap(self, a: Symbol, b: Symbol) -> int:
+    def _gap(self, a: int, b: int) -> int:
         jobs = self.graph.jobs
         return self.graph.move_ticks if jobs[a].place != jobs[b].place else 0
 
-    def units(self, chosen: set[Symbol], reverse: bool, open_pairs: bool) -> list[_Unit]:
+    def units(self, chosen: set[int], reverse: bool, open_pairs: bool) -> list[_Unit]:
         """Return `chosen` glued into units, in the timeline's direction (`reverse`:
         from the end back); with `open_pairs` a take (a put when `reverse`) whose
         partner is not chosen brings the partner along, as a pair whose second
@@ -132,7 +130,7 @@ class ToolLine:
             best = min(best, total - units[i].spare + move * (_trails(cut_edges) - 1))
         return best
 
-    def finish(self, chosen: set[Symbol], heads: dict[Symbol, int], reverse: bool = False) -> int:
+    def finish(self, chosen: set[int], heads: dict[int, int], reverse: bool = False) -> int:
         """Return a tick no plan ends every job of `chosen` before, given earliest
         starts `heads`; with `reverse`, the same on the timeline read from the
         end (heads are then tails less durations).
@@ -146,7 +144,7 @@ class ToolLine:
             best = max(best, h + self.span(self.units(rest, reverse, True)))
         return best
 
-    def line(self, heads: dict[Symbol, int], tails: dict[Symbol, int]) -> int:
+    def line(self, heads: dict[int, int], tails: dict[int, int]) -> int:
         """Return a makespan no plan beats: for thresholds h and q, the jobs with head
         at least h and tail at least q run inside [h, makespan - q], one by one."""
         best = 0
@@ -173,17 +171,16 @@ def _some(values: list[int]) -> list[int]:
 
 LABELS = 20_000  # the most labels sequence() builds before giving up
 
-
 UNITS = 24  # the most units of one tool sequence() orders
 STATE_LABELS = 64  # the most labels sequence() keeps for one set of units and last unit
 
 
 def sequence(
     line: ToolLine,
-    heads: dict[Symbol, int],
-    after_end: dict[Symbol, int],
-    above: dict[Symbol, set[Symbol]],
-    lag: Callable[[Symbol, Symbol], int],
+    heads: dict[int, int],
+    after_end: dict[int, int],
+    above: dict[int, set[int]],
+    lag: Callable[[int, int], int],
 ) -> int:
     """Return the least makespan of any order of the tool's jobs, or 0 when the
     tool has more than UNITS units or the search passes LABELS.
@@ -199,7 +196,7 @@ def sequence(
     """
     graph = line.graph
     jobs = graph.jobs
-    units: list[tuple[Symbol, ...]] = []
+    units: list[tuple[int, ...]] = []
     for j in line.jobs:
         if j in line.take_of and line.take_of[j] in line.members:
             continue
@@ -222,7 +219,7 @@ def sequence(
     move = graph.move_ticks
     Label = tuple[int, int, tuple[int, ...]]
 
-    def extend(label: Label, last: int | None, unit: tuple[Symbol, ...]) -> Label:
+    def extend(label: Label, last: int | None, unit: tuple[int, ...]) -> Label:
         # `last`: the unit before, None for the first
         end, span, ends = label
         mine = list(ends)
