@@ -12,10 +12,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from graphlib import CycleError, TopologicalSorter
 
-import networkx as nx
 from clingo import Symbol
 
 from rplanes.bounds_graph import JobGraph, number_jobs
+from rplanes.bounds_moves import MoveCount
 from rplanes.bounds_tools import ToolLine, sequence, tool_jobs
 from rplanes.errors import NoPlanError
 from rplanes.model import StartState
@@ -134,15 +134,6 @@ def _bounds(
         tail[j] = graph.jobs[j].duration + rest
         after_end[j] = rest
     critical = max((earliest[j] + tail[j] for j in graph.jobs), default=0)
-    unsaved = sum(work.values()) - sum(job.duration for job in graph.jobs.values())
-    moves = max(
-        forced_arrivals(graph, below, start),
-        unsaved // max(1, graph.move_ticks),
-        forced_moves(graph, below, start, order, serial),
-    )
-    total = sum(job.duration for job in graph.jobs.values())
-    total += graph.move_ticks * moves + _forced_tool_ticks(graph, start)
-    need = -(-total // k)
     own = max(
         (sum(job.duration for job in graph.jobs.values() if set(job.ranks) == {a}) for a in arms),
         default=0,
@@ -152,7 +143,11 @@ def _bounds(
     for line in lines:
         tools = max(tools, sequence(line, earliest, after_end, above, lag))
     windows = _window_energy(graph, earliest, tail, work, k, len(arms))
-    return earliest, tail, work, max(critical, need, own, tools, windows)
+    lower = max(critical, own, tools, windows)
+    count = MoveCount(graph, below, start, order, serial, unsaved_of, between.work, len(arms))
+    total = sum(job.duration for job in graph.jobs.values())
+    total += graph.move_ticks * count.moves() + _forced_tool_ticks(graph, start)
+    return earliest, tail, work, max(lower, -(-total // k))
 
 
 def _lag(
@@ -429,117 +424,6 @@ def _unsaved_move(j: int, graph: JobGraph, below: dict[int, set[int]], start: St
         if any(a in job.ranks and other.tools[a] == job.tools[a] for a in other.ranks):
             return 0
     return graph.move_ticks
-
-
-def forced_arrivals(
-    graph: JobGraph, below: dict[int, set[int]], start: StartState | None = None
-) -> int:
-    """Return how many moves every plan makes at least: arrivals at the places of jobs.
-
-    An arm carrying a part to another place must arrive there for the put, so
-    a place needs one arrival per carried put. Any other job at the place can
-    ride on such an arrival only if it may come after that put; a job that
-    must precede every carried put at its place needs an arrival of its own.
-    Each place with work needs one arrival in any case, but for a place where
-    an arm starts (`start`): there only the carried puts need arrivals.
-    """
-    homes = set(start.arm_place.values()) if start is not None else set()
-    carried_in = {
-        put for take, put in graph.carry.items() if graph.jobs[take].place != graph.jobs[put].place
-    }
-    by_place: dict[str, list[int]] = {}
-    for j, job in graph.jobs.items():
-        by_place.setdefault(job.place, []).append(j)
-    arrivals = 0
-    for place, jobs in by_place.items():
-        puts = [j for j in jobs if j in carried_in]
-        others = [j for j in jobs if j not in carried_in]
-        if place in homes:
-            arrivals += len(puts)
-            continue
-        alone = any(all(p in below[j] for p in puts) for j in others)
-        arrivals += max(1, len(puts) + int(alone))
-    return arrivals
-
-
-def forced_moves(
-    graph: JobGraph,
-    below: dict[int, set[int]],
-    start: StartState,
-    order: list[int],
-    serial: bool = False,
-) -> int:
-    """Return how many moves every plan makes at least, by a matching of saved moves.
-
-    A job needs no move before it only when the activity its arm did just
-    before is a job at the same place with the same tool (a tool change in
-    between happens at the rack). Each job is "just before" at most one other,
-    so the jobs that save their move form a matching in the graph of pairs
-    (i, j) where i may come right before j: same place, an arm allowed for
-    both holding one tool for both, j not forced to come before i, and no
-    carried pair broken (a take's next job is its put; a carried put's last
-    is its take). Every other job is preceded by a move. Jobs at the rack or at
-    an arm's start place may follow a tool change or the start with no move:
-    they are left out.
-
-    In parallel mode a pair also saves nothing when some chain of jobs must run
-    between i and j that lasts at least a move: the arm then waits idle between
-    them at least as long as the move it saves, so counting j's move instead
-    still bounds that arm's time, and the bound shares the arms' time. Not in
-    serial mode, whose bound is the robot's busy time: there an arm's wait
-    overlaps the other arm's work and costs nothing.
-    """
-    free_places = {graph.rack, *start.arm_place.values()}
-    jobs = {j: job for j, job in graph.jobs.items() if job.place not in free_places}
-    take_of = {put: take for take, put in graph.carry.items()}
-    by_place: dict[str, list[int]] = {}
-    for j, job in jobs.items():
-        by_place.setdefault(job.place, []).append(j)
-    succs = graph.succs()
-    position = {j: n for n, j in enumerate(order)}
-    pairs: nx.Graph[tuple[str, int]] = nx.Graph()
-    pairs.add_nodes_from((("before", j) for j in jobs), bipartite=0)
-    pairs.add_nodes_from((("after", j) for j in jobs), bipartite=1)
-    for group in by_place.values():
-        for i in group:
-            for j in group:
-                if i == j or i in below[j]:  # j must come before i
-                    continue
-                if i in graph.carry and graph.carry[i] != j:
-                    continue
-                if j in take_of and take_of[j] != i:
-                    continue
-                if (
-                    not serial
-                    and j in below[i]
-                    and _chain_between(graph, succs, below, position, i, j) >= graph.move_ticks
-                ):
-                    continue
-                a, b = jobs[i], jobs[j]
-                if any(arm in b.ranks and a.tools[arm] == b.tools[arm] for arm in a.ranks):
-                    pairs.add_edge(("before", i), ("after", j))
-    tops = [("before", j) for j in jobs]
-    matching = nx.bipartite.hopcroft_karp_matching(pairs, top_nodes=tops)
-    saved = sum(1 for node in tops if node in matching)
-    return len(jobs) - saved
-
-
-def _chain_between(
-    graph: JobGraph,
-    succs: dict[int, list[int]],
-    below: dict[int, set[int]],
-    position: dict[int, int],
-    i: int,
-    j: int,
-) -> int:
-    """Return the longest chain of job durations that must run after i ends and before j starts."""
-    between = sorted((x for x in below[i] if j in below[x]), key=position.__getitem__)
-    # longest path to the start of j from the start of each job between, latest first
-    longest: dict[int, int] = {}
-    for x in reversed(between):
-        rest = max((longest[y] for y in succs.get(x, []) if y in longest), default=0)
-        longest[x] = graph.jobs[x].duration + rest
-    return max((longest[x] for x in succs.get(i, []) if x in longest), default=0)
 
 
 def _forced_tool_ticks(graph: JobGraph, start: StartState) -> int:

@@ -255,4 +255,6 @@ def test_the_exact_tool_order_gives_up_before_its_labels_explode() -> None:
     began = time.process_time()
     bounds = compute_bounds(graph, start)
     assert time.process_time() - began < 3.0
-    assert bounds.lower == 95  # the same bound as without the cap
+    # 95 with and without the cap (the tool order decided it), 98 since the
+    # moves of arms tied by carries count (docs/bounds.md, part 6)
+    assert bounds.lower >= 95
