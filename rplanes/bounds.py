@@ -8,15 +8,16 @@ valid plan can achieve, so the windows cut no plan.
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from graphlib import CycleError, TopologicalSorter
 
 from clingo import Symbol
 
+from rplanes.bounds_changes import Masks, change_ticks
 from rplanes.bounds_graph import JobGraph, number_jobs
 from rplanes.bounds_moves import MoveCount
-from rplanes.bounds_tools import ToolLine, sequence, tool_jobs
+from rplanes.bounds_tools import ToolLine, sequence, tool_jobs, tool_precedences
 from rplanes.errors import NoPlanError
 from rplanes.model import StartState
 from rplanes.tasks import Job, TaskGraph
@@ -53,10 +54,13 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     numbered, names = number_jobs(graph)
     preds = numbered.preds()
     try:
-        order = list(TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).static_order())
+        TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).prepare()
     except CycleError as exc:
         cycle = " -> ".join(str(names[j]) for j in exc.args[1])
         raise NoPlanError("the jobs wait for each other in a cycle: " + cycle, proven=True) from exc
+    numbered = tool_precedences(numbered)
+    preds = numbered.preds()
+    order = list(TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).static_order())
     earliest, tail, work, lower = _bounds(numbered, order, start, serial)
 
     def named(values: dict[int, int]) -> dict[Symbol, int]:
@@ -147,7 +151,33 @@ def _bounds(
     count = MoveCount(graph, below, start, order, serial, unsaved_of, between.work, len(arms))
     total = sum(job.duration for job in graph.jobs.values())
     total += graph.move_ticks * count.moves() + _forced_tool_ticks(graph, start)
+    if k == 2:
+        total += _window_changes(graph, start, order, lines, between, lag)
     return earliest, tail, work, max(lower, -(-total // k))
+
+
+def _window_changes(
+    graph: JobGraph,
+    start: StartState,
+    order: list[int],
+    lines: list[ToolLine],
+    between: _Between,
+    lag: Callable[[int, int], int],
+) -> int:
+    """Return the tool changes or waits of the heaviest chain of one tool's windows
+    (rplanes.bounds_changes), less the first takes of the other tools that
+    `_forced_tool_ticks` counts: the arm giving the tool back may take one of
+    those up in a window."""
+    masks = Masks(
+        between.bit, between.above, between.below, between.tool_users, between.work, between.carry
+    )
+    forced = _forced_tools(graph, start)
+    change = graph.release_ticks + graph.acquire_ticks
+    best = 0
+    for line in lines:
+        chain = change_ticks(graph, line.tool, line.jobs, order, masks, lag)
+        best = max(best, chain - change * sum(1 for t in forced if t != line.tool))
+    return best
 
 
 def _lag(
@@ -178,12 +208,18 @@ def _lag(
     tool = tool_of.get(a)
     if k != 2 or tool is None or tool_of.get(b) != tool:
         return plain
-    if between.tool_users(tool) & between.inside(a, b):
+    own = between.bit[graph.carry.get(a, a)] | between.bit[between.take_of.get(b, b)]
+    if between.tool_users(tool) & between.inside(a, b) & ~own:
         return plain
     change = 2 * (graph.release_ticks + graph.acquire_ticks)
     last = graph.jobs[graph.carry.get(a, a)]
     change += graph.move_ticks if last.place != graph.rack else 0
-    return max(plain, min(work, -(-(work + change) // 2)))
+    # keeping the tool, its arm does at most a's carry, b's take and the moves
+    # before them and b; the other arm does the rest
+    keeper = between.carry.get(a, 0) + 2 * graph.move_ticks
+    if b in between.take_of:
+        keeper += graph.jobs[between.take_of[b]].duration
+    return max(plain, min(work - keeper, -(-(work + change) // 2)))
 
 
 def _window_energy(
@@ -426,22 +462,29 @@ def _unsaved_move(j: int, graph: JobGraph, below: dict[int, set[int]], start: St
     return graph.move_ticks
 
 
-def _forced_tool_ticks(graph: JobGraph, start: StartState) -> int:
-    """Return the tool-change ticks no plan avoids: taking each needed tool no arm holds.
-
-    A tool is needed when some job needs it whichever allowed arm does it; the
-    arm that takes it must first give back what it holds, at the rack.
-    """
+def _forced_tools(graph: JobGraph, start: StartState) -> list[str]:
+    """Return the tools some job needs whichever allowed arm does it and no arm holds."""
     held = set(start.arm_tool.values())
-    empty_handed = None in held
-    ticks = 0
+    out = []
     for tool in sorted({t for job in graph.jobs.values() for t in job.tools.values()}):
         needed = any(
             job.ranks and all(job.tools[a] == tool for a in job.ranks)
             for job in graph.jobs.values()
         )
         if needed and tool not in held:
-            ticks += graph.acquire_ticks + (0 if empty_handed else graph.release_ticks)
+            out.append(tool)
+    return out
+
+
+def _forced_tool_ticks(graph: JobGraph, start: StartState) -> int:
+    """Return the tool-change ticks no plan avoids: taking each needed tool no arm holds.
+
+    A tool is needed when some job needs it whichever allowed arm does it; the
+    arm that takes it must first give back what it holds, at the rack.
+    """
+    empty_handed = None in start.arm_tool.values()
+    each = graph.acquire_ticks + (0 if empty_handed else graph.release_ticks)
+    ticks = each * len(_forced_tools(graph, start))
     at_rack = any(job.place == graph.rack for job in graph.jobs.values())
     at_rack = at_rack or graph.rack in start.arm_place.values()
     return ticks + (graph.move_ticks if ticks and not at_rack else 0)

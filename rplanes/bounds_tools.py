@@ -12,7 +12,8 @@ each other on the tool's timeline. docs/bounds.md gives the proofs.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from graphlib import CycleError, TopologicalSorter
 
 from rplanes.bounds_graph import JobGraph
 
@@ -29,6 +30,58 @@ def tool_jobs(graph: JobGraph) -> dict[str, list[int]]:
             assert tool is not None
             out.setdefault(tool, []).append(j)
     return out
+
+
+ROUNDS = 4  # the most rounds tool_precedences() adds precedences in
+
+
+def tool_precedences(graph: JobGraph) -> JobGraph:
+    """Return `graph` with the precedences that a tool's carried pairs imply.
+
+    The arm carrying a part from a take of tool T to its put holds T all the
+    while and only moves or waits, so no other job of T runs from the start of
+    the take to the end of the put: a job of T that must follow the take
+    follows the put, and one that must precede the put precedes the take.
+    Every plan keeps these, so the bounds may use them; were they to close a
+    cycle (no plan at all), the graph is returned as it was.
+    """
+    pairs = []
+    for jobs in tool_jobs(graph).values():
+        members = set(jobs)
+        pairs += [(t, p, jobs) for t, p in graph.carry.items() if t in members and p in members]
+    current = graph
+    for _ in range(ROUNDS):
+        above = _above(current)
+        if above is None:
+            return graph
+        new = set()
+        for t, p, jobs in pairs:
+            for a in jobs:
+                if a not in (t, p) and t in above[a] and p not in above[a]:
+                    new.add((p, a))
+                if a not in (t, p) and a in above[p] and a not in above[t]:
+                    new.add((a, t))
+        if not new:
+            return current
+        current = replace(current, prec=sorted(set(current.prec) | new))
+    return current if _above(current) is not None else graph
+
+
+def _above(graph: JobGraph) -> dict[int, set[int]] | None:
+    """Return the jobs that must end before each job starts, None for a cycle."""
+    preds = graph.preds()
+    try:
+        order = list(TopologicalSorter({j: preds.get(j, []) for j in graph.jobs}).static_order())
+    except CycleError:
+        return None
+    above: dict[int, set[int]] = {}
+    for j in order:
+        mine: set[int] = set()
+        for x in preds.get(j, []):
+            mine.add(x)
+            mine |= above[x]
+        above[j] = mine
+    return above
 
 
 @dataclass

@@ -222,9 +222,41 @@ def test_quick_plans_keep_every_window(name: str, script: str, target: str) -> N
         _check_windows(model, graph, bounds, Plan(model.name, goals, steps))
 
 
-@pytest.mark.parametrize("units", [10, 25, 50])
-def test_generated_quick_plans_keep_every_window(units: int) -> None:
-    generated = generate_model(units, 1)
+# Optima of generated satellites (the deep target of `generate_model(units, seed)`),
+# proven on all three levels by `rplanes.solve_goals` at commit 48d78e3, before
+# the bound of bound2 (its bound cut no horizon above them): (units, seed,
+# script) -> makespan.
+GENERATED_OPTIMA = {
+    (10, 1, "swap"): 46,
+    (10, 1, "stow"): 42,
+    (10, 2, "swap"): 46,
+    (10, 2, "stow"): 42,
+    (10, 3, "swap"): 46,
+    (10, 3, "stow"): 42,
+    (10, 4, "swap"): 46,
+    (10, 4, "stow"): 42,
+    (10, 5, "swap"): 46,
+    (10, 5, "stow"): 42,
+    (10, 6, "swap"): 46,
+    (10, 6, "stow"): 42,
+    (12, 1, "swap"): 52,
+    (12, 1, "stow"): 47,
+    (12, 3, "swap"): 52,
+    (12, 3, "stow"): 47,
+}
+
+
+@pytest.mark.parametrize(("units", "seed", "script"), sorted(GENERATED_OPTIMA), ids=str)
+def test_the_bound_is_never_above_a_generated_optimum(units: int, seed: int, script: str) -> None:
+    generated = generate_model(units, seed)
+    target = generated.goals()[0].target
+    _, bounds = task(generated.model, [Goal(script, target)])
+    assert bounds.lower <= GENERATED_OPTIMA[(units, seed, script)]
+
+
+@pytest.mark.parametrize(("units", "seed"), [(u, s) for u in (10, 25, 50) for s in (1, 2, 3)])
+def test_generated_quick_plans_keep_every_window(units: int, seed: int) -> None:
+    generated = generate_model(units, seed)
     model = generated.model
     goals = resolve_goals(model, generated.goals()[:1])
     start = default_start(model)

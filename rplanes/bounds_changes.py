@@ -1,0 +1,119 @@
+"""Tool changes or idle time that every two-arm plan spends in windows of one tool.
+
+A *window* of a tool T is a pair of T's jobs `a` and `b`, `b` below `a`, with
+no job between them that any arm can do with T. The arm X that holds T when
+`a` ends either keeps it until `b` (and then can do nothing between them but
+T's other jobs that may fall there: it waits) or puts it back, and then X
+releases T and acquires a tool of its own and some arm releases its tool and
+acquires T again before `b`: four tool-change primitives, and X's move to the
+rack. Either way the window holds arm time that the arms' work (part 6 of
+docs/bounds.md) does not count; windows one after another along the
+precedences do not overlap in time, so their shares add up. docs/bounds.md
+(part 7) gives the proof.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from rplanes.bounds_graph import JobGraph
+
+BOUNDARY = 4  # moves a window's keeping arm may count besides its jobs' (b's, and idle claims)
+
+
+@dataclass(frozen=True)
+class Masks:
+    """The jobs as bits (`rplanes.bounds._Between`): above and below each job, who uses a tool."""
+
+    bit: dict[int, int]
+    above: dict[int, int]
+    below: dict[int, int]
+    users: Callable[[str], int]  # the jobs some arm does with a tool
+    work: Callable[[int, int], int]  # arm work between the end of a and the start of b
+    carry: dict[int, int]  # take -> the ticks of its move and its put
+
+
+def change_ticks(
+    graph: JobGraph,
+    tool: str,
+    jobs: list[int],
+    order: list[int],
+    masks: Masks,
+    lag: Callable[[int, int], int],
+) -> int:
+    """Return the uncounted arm time in the heaviest chain of `tool`'s windows.
+
+    The windows (a1, b1), (a2, b2), ... of a chain follow each other: each b
+    is a2 or above it, so each window ends before the next one begins.
+    """
+    position = {j: n for n, j in enumerate(order)}
+    mine = sorted(jobs, key=position.__getitem__)
+    users = masks.users(tool)
+    member = 0
+    for j in mine:
+        member |= masks.bit[j]
+    by_bit = {masks.bit[j]: j for j in mine}
+    weights: dict[int, int] = {}  # a user's duration and move -> the users with it
+    for j, bit in masks.bit.items():
+        if users & bit:
+            w = graph.jobs[j].duration + graph.move_ticks
+            weights[w] = weights.get(w, 0) | bit
+    take_of = {p: t for t, p in graph.carry.items()}
+    ending: dict[int, int] = {}  # b -> the heaviest chain whose last window ends with b
+    before: dict[int, int] = {}  # a -> the heaviest chain that ends by the start of a
+    for b in mine:
+        chain = 0
+        for bit in _bits(masks.above[b] & member):
+            a = by_bit[bit]
+            own = masks.bit[graph.carry.get(a, a)] | masks.bit[take_of.get(b, b)]
+            if masks.below[a] & masks.above[b] & users & ~own:
+                continue  # a job between them may be done with the tool: no window
+            if a not in before:
+                earlier = (ending[by_bit[x]] for x in _bits(masks.above[a] & member))
+                before[a] = max([ending[a], *earlier])
+            extra = _extra(graph, tool, a, b, masks, lag, weights)
+            chain = max(chain, before[a] + extra)
+        ending[b] = chain
+    return max(ending.values(), default=0)
+
+
+def _extra(
+    graph: JobGraph,
+    tool: str,
+    a: int,
+    b: int,
+    masks: Masks,
+    lag: Callable[[int, int], int],
+    weights: dict[int, int],
+) -> int:
+    """Return the arm time in the window (a, b) that the arms' work does not count.
+
+    Keeping the tool, its arm X can do in the window only a's carried put, the
+    move before b and the tool's jobs that may fall there (neither above a nor
+    below b); the other arm does all the work in between, so the window lasts
+    at least that long (and the lag of part 3); X waits the rest, less a few
+    moves' worth of idle that the move count may already hold (BOUNDARY).
+    Putting it back costs two releases, two acquires and X's move to the rack.
+    """
+    move = graph.move_ticks
+    carried = masks.carry.get(a, 0)
+    last = graph.carry.get(a, a)
+    free = masks.users(tool) & ~(masks.above[a] | masks.below[b])
+    free &= ~(masks.bit[a] | masks.bit[b] | masks.bit[last])
+    loose = sum(w * (free & m).bit_count() for w, m in weights.items())
+    length = max(lag(a, b), masks.work(a, b) - carried - 2 * move)
+    keep = max(0, length - carried - loose - BOUNDARY * move)
+    change = 2 * (graph.release_ticks + graph.acquire_ticks)
+    change += move if graph.jobs[last].place != graph.rack else 0
+    return min(keep, change)
+
+
+def _bits(mask: int) -> list[int]:
+    """Return the one-bit parts of `mask`."""
+    out = []
+    while mask:
+        low = mask & -mask
+        out.append(low)
+        mask ^= low
+    return out
