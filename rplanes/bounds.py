@@ -148,7 +148,9 @@ def _bounds(
         tools = max(tools, sequence(line, earliest, after_end, above, lag))
     windows = _window_energy(graph, earliest, tail, work, k, len(arms))
     lower = max(critical, own, tools, windows)
-    count = MoveCount(graph, below, start, order, serial, unsaved_of, between.work, len(arms))
+    count = MoveCount(
+        graph, below, start, order, serial, unsaved_of, between.work, len(arms), between.inside
+    )
     total = sum(job.duration for job in graph.jobs.values())
     total += graph.move_ticks * count.moves() + _forced_tool_ticks(graph, start)
     if k == 2:

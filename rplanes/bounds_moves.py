@@ -84,6 +84,7 @@ class MoveCount:
         unsaved: dict[int, int] | None = None,
         window: Callable[[int, int], int] | None = None,
         arms: int = 2,
+        inside: Callable[[int, int], int] | None = None,
     ) -> None:
         self.graph = graph
         self.below = below
@@ -91,6 +92,8 @@ class MoveCount:
         self.unsaved = unsaved or {}
         self.window = window
         self.arms = arms
+        self.inside = inside  # the jobs below i and above j, as bits
+        self.shortest = min((job.duration for job in graph.jobs.values()), default=0)
         self.take_of = {put: take for take, put in graph.carry.items()}
         self.succs = graph.succs()
         self.position = {j: n for n, j in enumerate(order)}
@@ -127,9 +130,16 @@ class MoveCount:
         if self.serial:  # one primitive at a time: a wait costs nothing
             return True
         move = graph.move_ticks
-        if j in below[i] and _chain_between(graph, self.succs, below, self.position, i, j) >= move:
+        if self._tied_idle(i, j) >= self.TIED * move:
             return False
-        return self._tied_idle(i, j) < self.TIED * move
+        return j not in below[i] or self._chain(i, j) < move
+
+    def _chain(self, i: int, j: int) -> int:
+        """Return the longest chain of job durations that must run after i and before j."""
+        if self.inside is not None and self.shortest >= self.graph.move_ticks:
+            # every job lasts a move or more: any job between them is such a chain
+            return self.shortest if self.inside(i, j) else 0
+        return _chain_between(self.graph, self.succs, self.below, self.position, i, j)
 
     def _tied_idle(self, i: int, j: int) -> int:
         """Return the ticks at least that an arm doing i right before j with no move
