@@ -17,12 +17,15 @@ later than `makespan - tail`, on small and on big generated tasks.
 from __future__ import annotations
 
 import time
+from graphlib import TopologicalSorter
 from pathlib import Path
 
 import pytest
 
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
 from rplanes.bounds import Bounds, compute_bounds
+from rplanes.bounds_graph import number_jobs
+from rplanes.bounds_tools import tool_precedences
 from rplanes.check import format_violations
 from rplanes.decode import plan_starts
 from rplanes.facts import build_facts
@@ -290,3 +293,61 @@ def test_the_exact_tool_order_gives_up_before_its_labels_explode() -> None:
     # 95 with and without the cap (the tool order decided it), 98 since the
     # moves of arms tied by carries count (docs/bounds.md, part 6)
     assert bounds.lower >= 95
+
+
+# The bound of bound2 against the one before it (commit 48d78e3), where its
+# new terms decide: (model or generated size/seed, goal) -> (before, at least now).
+RAISED = {
+    ("laser-station", "swap radar-antenna"): (54, 59),
+    ("laser-station", "swap comm-antenna"): (54, 59),
+    ("generated 25/1", "swap"): (82, 89),
+    ("generated 50/1", "swap"): (200, 214),
+}
+
+
+@pytest.mark.parametrize("case", sorted(RAISED), ids=str)
+def test_the_moves_and_tool_windows_raise_the_bound(case: tuple[str, str]) -> None:
+    name, goal = case
+    if name.startswith("generated"):
+        units, seed = (int(x) for x in name.split()[1].split("/"))
+        generated = generate_model(units, seed)
+        model, goals = generated.model, [Goal(goal, generated.goals()[0].target)]
+    else:
+        script, target = goal.split()
+        model, goals = MODELS[name], [Goal(script, target)]
+    _, bounds = task(model, goals)
+    before, now = RAISED[case]
+    assert bounds.lower >= now > before
+
+
+def test_a_tools_carry_keeps_the_tools_other_jobs_out() -> None:
+    # The arm carrying screw1 from its unscrew to its slide-in holds the
+    # screwdriver: the receiver-transmitter, unfastened with it after the
+    # unscrew, is unfastened after the slide-in too (and fastened back before
+    # the screw's slide-out, which is carried to its screwing).
+    model = MODELS["laser-station"]
+    start = default_start(model)
+    goals = resolve_goals(model, [Goal("swap", "radar-antenna")])
+    graph, names = number_jobs(build_task_graph(build_facts(model, goals, start)))
+    number = {str(s): n for n, s in enumerate(names)}
+    slide_in, slide_out = number['act("screw1",2)'], number['act("screw1",3)']
+    unfasten = number['act("radar-receiver-transmitter",1)']
+    fasten = number['act("radar-receiver-transmitter",4)']
+    assert (slide_in, unfasten) not in graph.prec and (fasten, slide_out) not in graph.prec
+    ordered = set(tool_precedences(graph).prec)
+    assert (slide_in, unfasten) in ordered and (fasten, slide_out) in ordered
+
+
+def test_tool_precedences_never_close_a_cycle() -> None:
+    # On every bundled goal the added precedences leave the jobs acyclic: the
+    # graph they return always has a topological order.
+    for name, model in MODELS.items():
+        start = default_start(model)
+        for unit in model.units:
+            for script in ("stow", "swap"):
+                goals = resolve_goals(model, [Goal(script, unit)])
+                graph, _ = number_jobs(build_task_graph(build_facts(model, goals, start)))
+                ordered = tool_precedences(graph)
+                preds = ordered.preds()
+                TopologicalSorter({j: preds.get(j, []) for j in ordered.jobs}).prepare()
+                assert set(graph.prec) <= set(ordered.prec), (name, script, unit)
