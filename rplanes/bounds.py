@@ -14,7 +14,7 @@ from graphlib import CycleError, TopologicalSorter
 
 from clingo import Symbol
 
-from rplanes.bounds_changes import Masks, change_ticks
+from rplanes.bounds_changes import Masks, change_ticks, cut_ticks
 from rplanes.bounds_graph import JobGraph, number_jobs
 from rplanes.bounds_moves import MoveCount
 from rplanes.bounds_tools import ToolLine, sequence, tool_jobs, tool_precedences
@@ -171,13 +171,22 @@ def _window_changes(
     `_forced_tool_ticks` counts: the arm giving the tool back may take one of
     those up in a window."""
     masks = Masks(
-        between.bit, between.above, between.below, between.tool_users, between.work, between.carry
+        between.bit,
+        between.above,
+        between.below,
+        between.tool_users,
+        between.work,
+        between.carry,
+        between.alone,
     )
     forced = _forced_tools(graph, start)
     change = graph.release_ticks + graph.acquire_ticks
     best = 0
     for line in lines:
-        chain = change_ticks(graph, line.tool, line.jobs, order, masks, lag)
+        chain = max(
+            change_ticks(graph, line.tool, line.jobs, order, masks, lag),
+            cut_ticks(graph, line.tool, line.jobs, order, masks),
+        )
         best = max(best, chain - change * sum(1 for t in forced if t != line.tool))
     return best
 
@@ -361,6 +370,11 @@ class _Between:
             default=0,
         )
         self.durations = {j: job.duration for j, job in jobs.items()}
+        by_duration: dict[int, int] = {}
+        for j, job in jobs.items():
+            by_duration[job.duration] = by_duration.get(job.duration, 0) | self.bit[j]
+        self.by_duration = sorted(by_duration.items())
+        self.move = graph.move_ticks
         moves: dict[int, int] = {}
         self.unsaved = unsaved
         for j, u in unsaved.items():
@@ -382,6 +396,14 @@ class _Between:
     def inside(self, a: int, b: int) -> int:
         """Return the jobs below `a` and above `b`, as a bit mask."""
         return self.below[a] & self.above[b]
+
+    def alone(self, jobs: int) -> int:
+        """Return the least work of the jobs `jobs` (a bit mask) that all lie in one
+        interval, when one arm does them: their durations and unsaved moves, but
+        for that arm's first move and a carried move under way when it begins."""
+        durations = sum(d * (jobs & m).bit_count() for d, m in self.by_duration)
+        moves = sum(u * (jobs & m).bit_count() for u, m in self.moves)
+        return durations + max(0, moves - 2 * self.move)
 
     def tool_users(self, tool: str) -> int:
         """Return the jobs some arm does with `tool`, as a bit mask."""

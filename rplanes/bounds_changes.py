@@ -32,6 +32,7 @@ class Masks:
     users: Callable[[str], int]  # the jobs some arm does with a tool
     work: Callable[[int, int], int]  # arm work between the end of a and the start of b
     carry: dict[int, int]  # take -> the ticks of its move and its put
+    inside_work: Callable[[int], int]  # the least arm work of a set of jobs, by one arm
 
 
 def change_ticks(
@@ -76,6 +77,51 @@ def change_ticks(
             chain = max(chain, before[a] + extra)
         ending[b] = chain
     return max(ending.values(), default=0)
+
+
+def cut_ticks(graph: JobGraph, tool: str, jobs: list[int], order: list[int], masks: Masks) -> int:
+    """Return the uncounted arm time in the phase changes of `tool`, summed.
+
+    A *cut* splits the tool's jobs, in topological order, into the first ones
+    (A) and the rest (B) where every job of B must follow every job of A. In
+    every plan the interval from the last end of an A job to the first start
+    of a B job holds none of the tool's jobs, and the intervals of two cuts do
+    not overlap (the jobs between the cuts lie between them). The work that
+    lies in it is that of the jobs below all of A and above all of B; the arm
+    holding the tool when the interval begins keeps it (and the other arm does
+    that work alone) or gives it back (two releases, two acquires, a move).
+    """
+    position = {j: n for n, j in enumerate(order)}
+    mine = sorted(jobs, key=position.__getitem__)
+    users = masks.users(tool)
+    move = graph.move_ticks
+    every = (1 << len(masks.bit)) - 1
+    after = [every] * (len(mine) + 1)  # jobs above every job from n on
+    for n in range(len(mine) - 1, -1, -1):
+        after[n] = after[n + 1] & masks.above[mine[n]]
+    rest = 0
+    for j in mine:
+        rest |= masks.bit[j]
+    # jobs that some arm, not every one, does with the tool: the keeping arm may do them
+    loose = sum(
+        graph.jobs[j].duration + move for j, bit in masks.bit.items() if users & ~rest & bit
+    )
+    first = every  # jobs below every job so far
+    at_rack = False
+    total = 0
+    for n, a in enumerate(mine[:-1]):
+        first &= masks.below[a]
+        rest &= ~masks.bit[a]
+        at_rack = at_rack or graph.jobs[graph.carry.get(a, a)].place == graph.rack
+        inside = first & after[n + 1]
+        if rest & ~first or inside & users:
+            continue  # not every later job follows, or a job between may use the tool
+        # keeping the tool, its arm does at most a move and those jobs in the
+        # interval and may hold three moves' worth of waits the move count charged
+        kept = max(0, masks.inside_work(inside) - loose - 4 * move)
+        change = 2 * (graph.release_ticks + graph.acquire_ticks) + (0 if at_rack else move)
+        total += min(kept, change)
+    return total
 
 
 def _extra(
