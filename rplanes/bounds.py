@@ -8,14 +8,16 @@ valid plan can achieve, so the windows cut no plan.
 from __future__ import annotations
 
 import functools
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from graphlib import CycleError, TopologicalSorter
 
-import networkx as nx
 from clingo import Symbol
 
-from rplanes.bounds_tools import ToolLine, sequence, tool_jobs
+from rplanes.bounds_changes import Masks, change_ticks, cut_ticks
+from rplanes.bounds_graph import JobGraph, number_jobs
+from rplanes.bounds_moves import MoveCount
+from rplanes.bounds_tools import ToolLine, sequence, tool_jobs, tool_precedences
 from rplanes.errors import NoPlanError
 from rplanes.model import StartState
 from rplanes.tasks import Job, TaskGraph
@@ -32,7 +34,7 @@ class Bounds:
     order: list[Symbol]  # the jobs in an order that respects every precedence
 
 
-def _setup(job: Job, graph: TaskGraph, start: StartState) -> int:
+def _setup(job: Job, graph: JobGraph, start: StartState) -> int:
     """Return the fewest ticks any allowed arm needs before it can start `job`."""
     best: int | None = None
     for arm in job.ranks:
@@ -49,14 +51,29 @@ def _setup(job: Job, graph: TaskGraph, start: StartState) -> int:
 
 def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) -> Bounds:
     """Return earliest starts, tails and a lower bound on the makespan."""
-    preds = graph.preds()
+    numbered, names = number_jobs(graph)
+    preds = numbered.preds()
     try:
-        order = list(TopologicalSorter({j: preds.get(j, []) for j in graph.jobs}).static_order())
+        TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).prepare()
     except CycleError as exc:
-        raise NoPlanError(
-            "the jobs wait for each other in a cycle: " + " -> ".join(map(str, exc.args[1])),
-            proven=True,
-        ) from exc
+        cycle = " -> ".join(str(names[j]) for j in exc.args[1])
+        raise NoPlanError("the jobs wait for each other in a cycle: " + cycle, proven=True) from exc
+    numbered = tool_precedences(numbered)
+    preds = numbered.preds()
+    order = list(TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).static_order())
+    earliest, tail, work, lower = _bounds(numbered, order, start, serial)
+
+    def named(values: dict[int, int]) -> dict[Symbol, int]:
+        return {names[j]: v for j, v in values.items()}
+
+    return Bounds(named(earliest), named(tail), named(work), lower, [names[j] for j in order])
+
+
+def _bounds(
+    graph: JobGraph, order: list[int], start: StartState, serial: bool
+) -> tuple[dict[int, int], dict[int, int], dict[int, int], int]:
+    """Return earliest starts, tails, work and the lower bound of the numbered jobs."""
+    preds = graph.preds()
     gap = {
         (a, b): graph.move_ticks if graph.jobs[a].place != graph.jobs[b].place else 0
         for a, b in graph.carry.items()
@@ -77,7 +94,7 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     tool_of = {j: line.tool for line in lines for j in line.jobs}
     lag = functools.partial(_lag, graph, between, below, k, tool_of)
 
-    def finished(line: ToolLine, mask: int, heads: dict[Symbol, int], reverse: bool) -> int:
+    def finished(line: ToolLine, mask: int, heads: dict[int, int], reverse: bool) -> int:
         # The same set of a tool's jobs lies above (below) many jobs: once each.
         if (mask, reverse) not in memo:
             chosen = {members[b] for b in _bits(mask)}
@@ -85,7 +102,7 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
         return memo[(mask, reverse)]
 
     rank = {j: i for i, j in enumerate(order)}
-    earliest: dict[Symbol, int] = {}
+    earliest: dict[int, int] = {}
     for j in order:
         job = graph.jobs[j]
         e = _setup(job, graph, start)
@@ -104,8 +121,8 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
                 e = max(e, finished(line, between.above[j] & mask, earliest, False))
         earliest[j] = e
     succs = graph.succs()
-    tail: dict[Symbol, int] = {}
-    after_end: dict[Symbol, int] = {}  # ticks every plan runs after a job ends
+    tail: dict[int, int] = {}
+    after_end: dict[int, int] = {}  # ticks every plan runs after a job ends
     for j in reversed(order):
         rest = 0
         for s in succs.get(j, []):
@@ -121,15 +138,6 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
         tail[j] = graph.jobs[j].duration + rest
         after_end[j] = rest
     critical = max((earliest[j] + tail[j] for j in graph.jobs), default=0)
-    unsaved = sum(work.values()) - sum(job.duration for job in graph.jobs.values())
-    moves = max(
-        forced_arrivals(graph, below, start),
-        unsaved // max(1, graph.move_ticks),
-        forced_moves(graph, below, start, order, serial),
-    )
-    total = sum(job.duration for job in graph.jobs.values())
-    total += graph.move_ticks * moves + _forced_tool_ticks(graph, start)
-    need = -(-total // k)
     own = max(
         (sum(job.duration for job in graph.jobs.values() if set(job.ranks) == {a}) for a in arms),
         default=0,
@@ -139,17 +147,58 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     for line in lines:
         tools = max(tools, sequence(line, earliest, after_end, above, lag))
     windows = _window_energy(graph, earliest, tail, work, k, len(arms))
-    return Bounds(earliest, tail, work, max(critical, need, own, tools, windows), order)
+    lower = max(critical, own, tools, windows)
+    count = MoveCount(
+        graph, below, start, order, serial, unsaved_of, between.work, len(arms), between.inside
+    )
+    total = sum(job.duration for job in graph.jobs.values())
+    total += graph.move_ticks * count.moves() + _forced_tool_ticks(graph, start)
+    if k == 2:
+        total += _window_changes(graph, start, order, lines, between, lag)
+    return earliest, tail, work, max(lower, -(-total // k))
+
+
+def _window_changes(
+    graph: JobGraph,
+    start: StartState,
+    order: list[int],
+    lines: list[ToolLine],
+    between: _Between,
+    lag: Callable[[int, int], int],
+) -> int:
+    """Return the tool changes or waits of the heaviest chain of one tool's windows
+    (rplanes.bounds_changes), less the first takes of the other tools that
+    `_forced_tool_ticks` counts: the arm giving the tool back may take one of
+    those up in a window."""
+    masks = Masks(
+        between.bit,
+        between.above,
+        between.below,
+        between.tool_users,
+        between.work,
+        between.carry,
+        between.alone,
+    )
+    forced = _forced_tools(graph, start)
+    change = graph.release_ticks + graph.acquire_ticks
+    best = 0
+    for line in lines:
+        chain = max(
+            change_ticks(graph, line.tool, line.jobs, order, masks, lag),
+            cut_ticks(graph, line.tool, line.jobs, order, masks),
+        )
+        best = max(best, chain - change * sum(1 for t in forced if t != line.tool))
+    return best
 
 
 def _lag(
-    graph: TaskGraph,
+    graph: JobGraph,
     between: _Between,
-    below: dict[Symbol, set[Symbol]],
+    below: dict[int, set[int]],
     k: int,
-    tool_of: dict[Symbol, str],
-    a: Symbol,
-    b: Symbol,
+    tool_of: dict[int, str],
+    a: int,
+    b: int,
 ) -> int:
     """Return the least ticks from the end of `a` to the start of `b` below it.
 
@@ -170,19 +219,25 @@ def _lag(
     tool = tool_of.get(a)
     if k != 2 or tool is None or tool_of.get(b) != tool:
         return plain
-    if between.tool_users(tool) & between.inside(a, b):
+    own = between.bit[graph.carry.get(a, a)] | between.bit[between.take_of.get(b, b)]
+    if between.tool_users(tool) & between.inside(a, b) & ~own:
         return plain
     change = 2 * (graph.release_ticks + graph.acquire_ticks)
     last = graph.jobs[graph.carry.get(a, a)]
     change += graph.move_ticks if last.place != graph.rack else 0
-    return max(plain, min(work, -(-(work + change) // 2)))
+    # keeping the tool, its arm does at most a's carry, b's take and the moves
+    # before them and b; the other arm does the rest
+    keeper = between.carry.get(a, 0) + 2 * graph.move_ticks
+    if b in between.take_of:
+        keeper += graph.jobs[between.take_of[b]].duration
+    return max(plain, min(work - keeper, -(-(work + change) // 2)))
 
 
 def _window_energy(
-    graph: TaskGraph,
-    earliest: dict[Symbol, int],
-    tail: dict[Symbol, int],
-    work: dict[Symbol, int],
+    graph: JobGraph,
+    earliest: dict[int, int],
+    tail: dict[int, int],
+    work: dict[int, int],
     k: int,
     arms: int,
 ) -> int:
@@ -214,12 +269,12 @@ PAIRS = 60  # the most ancestors (descendants) per job whose energy between is c
 
 
 def _nearest(
-    jobs: set[Symbol],
-    bound: dict[Symbol, int],
-    graph: TaskGraph,
+    jobs: set[int],
+    bound: dict[int, int],
+    graph: JobGraph,
     heads: bool,
-    rank: dict[Symbol, int],
-) -> list[Symbol]:
+    rank: dict[int, int],
+) -> list[int]:
     """Return `jobs`, or when there are more than PAIRS of them, the PAIRS with
     the latest ends (`heads`) or the longest tails: the likeliest to bind.
     A subset only leaves constraints out, so the bound stays valid."""
@@ -262,16 +317,16 @@ class _Between:
 
     def __init__(
         self,
-        graph: TaskGraph,
-        order: list[Symbol],
-        above: dict[Symbol, set[Symbol]],
-        below: dict[Symbol, set[Symbol]],
+        graph: JobGraph,
+        order: list[int],
+        above: dict[int, set[int]],
+        below: dict[int, set[int]],
         arms: int,
-        unsaved: dict[Symbol, int],
+        unsaved: dict[int, int],
     ) -> None:
         jobs = graph.jobs
         take_of = {p: t for t, p in graph.carry.items()}
-        self.bit: dict[Symbol, int] = {}
+        self.bit: dict[int, int] = {}
         for j in order:
             if j in self.bit or j in take_of:
                 continue
@@ -282,7 +337,7 @@ class _Between:
             self.bit.setdefault(j, 1 << len(self.bit))
         self.above = {j: self.mask(above[j]) for j in order}
         self.below = {j: self.mask(below[j]) for j in order}
-        self.carry: dict[Symbol, int] = {}  # take -> its move and its put
+        self.carry: dict[int, int] = {}  # take -> its move and its put
         for t, p in graph.carry.items():
             self.carry[t] = jobs[p].duration + (
                 graph.move_ticks if jobs[t].place != jobs[p].place else 0
@@ -315,6 +370,11 @@ class _Between:
             default=0,
         )
         self.durations = {j: job.duration for j, job in jobs.items()}
+        by_duration: dict[int, int] = {}
+        for j, job in jobs.items():
+            by_duration[job.duration] = by_duration.get(job.duration, 0) | self.bit[j]
+        self.by_duration = sorted(by_duration.items())
+        self.move = graph.move_ticks
         moves: dict[int, int] = {}
         self.unsaved = unsaved
         for j, u in unsaved.items():
@@ -326,22 +386,30 @@ class _Between:
             for tool in set(job.tools.values()):
                 self.users[tool] = self.users.get(tool, 0) | self.bit[j]
 
-    def mask(self, jobs: set[Symbol]) -> int:
+    def mask(self, jobs: set[int]) -> int:
         """Return `jobs` as a bit mask."""
         out = 0
         for j in jobs:
             out |= self.bit[j]
         return out
 
-    def inside(self, a: Symbol, b: Symbol) -> int:
+    def inside(self, a: int, b: int) -> int:
         """Return the jobs below `a` and above `b`, as a bit mask."""
         return self.below[a] & self.above[b]
+
+    def alone(self, jobs: int) -> int:
+        """Return the least work of the jobs `jobs` (a bit mask) that all lie in one
+        interval, when one arm does them: their durations and unsaved moves, but
+        for that arm's first move and a carried move under way when it begins."""
+        durations = sum(d * (jobs & m).bit_count() for d, m in self.by_duration)
+        moves = sum(u * (jobs & m).bit_count() for u, m in self.moves)
+        return durations + max(0, moves - 2 * self.move)
 
     def tool_users(self, tool: str) -> int:
         """Return the jobs some arm does with `tool`, as a bit mask."""
         return self.users.get(tool, 0)
 
-    def work(self, a: Symbol, b: Symbol) -> int:
+    def work(self, a: int, b: int) -> int:
         """Return the ticks of arm work that lie between the end of `a` and the start of `b`."""
         inside = self.below[a] & self.above[b]
         total = sum(w * (inside & m).bit_count() for w, m in self.weights)
@@ -365,17 +433,17 @@ class _Between:
             moves += self.unsaved[b]
         return max(0, total + max(0, moves - self.escape))
 
-    def graph_put(self, take: Symbol) -> Symbol:
+    def graph_put(self, take: int) -> int:
         """Return the put carried after `take`."""
         return self.put_after[take]
 
 
-def _reach(order: Iterable[Symbol], edges: dict[Symbol, list[Symbol]]) -> dict[Symbol, set[Symbol]]:
+def _reach(order: Iterable[int], edges: dict[int, list[int]]) -> dict[int, set[int]]:
     """Return every job reachable from each job along `edges`, visited in `order`
     (each job after every job its edges lead to)."""
-    reach: dict[Symbol, set[Symbol]] = {}
+    reach: dict[int, set[int]] = {}
     for j in order:
-        mine: set[Symbol] = set()
+        mine: set[int] = set()
         for x in edges.get(j, []):
             mine.add(x)
             mine |= reach[x]
@@ -383,17 +451,15 @@ def _reach(order: Iterable[Symbol], edges: dict[Symbol, list[Symbol]]) -> dict[S
     return reach
 
 
-def _ancestors(graph: TaskGraph, order: list[Symbol]) -> dict[Symbol, set[Symbol]]:
+def _ancestors(graph: JobGraph, order: list[int]) -> dict[int, set[int]]:
     return _reach(order, graph.preds())
 
 
-def _descendants(graph: TaskGraph, order: list[Symbol]) -> dict[Symbol, set[Symbol]]:
+def _descendants(graph: JobGraph, order: list[int]) -> dict[int, set[int]]:
     return _reach(reversed(order), graph.succs())
 
 
-def _unsaved_move(
-    j: Symbol, graph: TaskGraph, below: dict[Symbol, set[Symbol]], start: StartState
-) -> int:
+def _unsaved_move(j: int, graph: JobGraph, below: dict[int, set[int]], start: StartState) -> int:
     """Return the move ticks before job `j` that no plan saves.
 
     An arm saves the move only by doing, right before `j`, another job at the
@@ -420,133 +486,29 @@ def _unsaved_move(
     return graph.move_ticks
 
 
-def forced_arrivals(
-    graph: TaskGraph, below: dict[Symbol, set[Symbol]], start: StartState | None = None
-) -> int:
-    """Return how many moves every plan makes at least: arrivals at the places of jobs.
-
-    An arm carrying a part to another place must arrive there for the put, so
-    a place needs one arrival per carried put. Any other job at the place can
-    ride on such an arrival only if it may come after that put; a job that
-    must precede every carried put at its place needs an arrival of its own.
-    Each place with work needs one arrival in any case, but for a place where
-    an arm starts (`start`): there only the carried puts need arrivals.
-    """
-    homes = set(start.arm_place.values()) if start is not None else set()
-    carried_in = {
-        put for take, put in graph.carry.items() if graph.jobs[take].place != graph.jobs[put].place
-    }
-    by_place: dict[str, list[Symbol]] = {}
-    for j, job in graph.jobs.items():
-        by_place.setdefault(job.place, []).append(j)
-    arrivals = 0
-    for place, jobs in by_place.items():
-        puts = [j for j in jobs if j in carried_in]
-        others = [j for j in jobs if j not in carried_in]
-        if place in homes:
-            arrivals += len(puts)
-            continue
-        alone = any(all(p in below[j] for p in puts) for j in others)
-        arrivals += max(1, len(puts) + int(alone))
-    return arrivals
-
-
-def forced_moves(
-    graph: TaskGraph,
-    below: dict[Symbol, set[Symbol]],
-    start: StartState,
-    order: list[Symbol],
-    serial: bool = False,
-) -> int:
-    """Return how many moves every plan makes at least, by a matching of saved moves.
-
-    A job needs no move before it only when the activity its arm did just
-    before is a job at the same place with the same tool (a tool change in
-    between happens at the rack). Each job is "just before" at most one other,
-    so the jobs that save their move form a matching in the graph of pairs
-    (i, j) where i may come right before j: same place, an arm allowed for
-    both holding one tool for both, j not forced to come before i, and no
-    carried pair broken (a take's next job is its put; a carried put's last
-    is its take). Every other job is preceded by a move. Jobs at the rack or at
-    an arm's start place may follow a tool change or the start with no move:
-    they are left out.
-
-    In parallel mode a pair also saves nothing when some chain of jobs must run
-    between i and j that lasts at least a move: the arm then waits idle between
-    them at least as long as the move it saves, so counting j's move instead
-    still bounds that arm's time, and the bound shares the arms' time. Not in
-    serial mode, whose bound is the robot's busy time: there an arm's wait
-    overlaps the other arm's work and costs nothing.
-    """
-    free_places = {graph.rack, *start.arm_place.values()}
-    jobs = {j: job for j, job in graph.jobs.items() if job.place not in free_places}
-    take_of = {put: take for take, put in graph.carry.items()}
-    by_place: dict[str, list[Symbol]] = {}
-    for j, job in jobs.items():
-        by_place.setdefault(job.place, []).append(j)
-    succs = graph.succs()
-    position = {j: n for n, j in enumerate(order)}
-    pairs: nx.Graph[tuple[str, Symbol]] = nx.Graph()
-    pairs.add_nodes_from((("before", j) for j in jobs), bipartite=0)
-    pairs.add_nodes_from((("after", j) for j in jobs), bipartite=1)
-    for group in by_place.values():
-        for i in group:
-            for j in group:
-                if i == j or i in below[j]:  # j must come before i
-                    continue
-                if i in graph.carry and graph.carry[i] != j:
-                    continue
-                if j in take_of and take_of[j] != i:
-                    continue
-                if (
-                    not serial
-                    and j in below[i]
-                    and _chain_between(graph, succs, below, position, i, j) >= graph.move_ticks
-                ):
-                    continue
-                a, b = jobs[i], jobs[j]
-                if any(arm in b.ranks and a.tools[arm] == b.tools[arm] for arm in a.ranks):
-                    pairs.add_edge(("before", i), ("after", j))
-    tops = [("before", j) for j in jobs]
-    matching = nx.bipartite.hopcroft_karp_matching(pairs, top_nodes=tops)
-    saved = sum(1 for node in tops if node in matching)
-    return len(jobs) - saved
-
-
-def _chain_between(
-    graph: TaskGraph,
-    succs: dict[Symbol, list[Symbol]],
-    below: dict[Symbol, set[Symbol]],
-    position: dict[Symbol, int],
-    i: Symbol,
-    j: Symbol,
-) -> int:
-    """Return the longest chain of job durations that must run after i ends and before j starts."""
-    between = sorted((x for x in below[i] if j in below[x]), key=position.__getitem__)
-    # longest path to the start of j from the start of each job between, latest first
-    longest: dict[Symbol, int] = {}
-    for x in reversed(between):
-        rest = max((longest[y] for y in succs.get(x, []) if y in longest), default=0)
-        longest[x] = graph.jobs[x].duration + rest
-    return max((longest[x] for x in succs.get(i, []) if x in longest), default=0)
-
-
-def _forced_tool_ticks(graph: TaskGraph, start: StartState) -> int:
-    """Return the tool-change ticks no plan avoids: taking each needed tool no arm holds.
-
-    A tool is needed when some job needs it whichever allowed arm does it; the
-    arm that takes it must first give back what it holds, at the rack.
-    """
+def _forced_tools(graph: JobGraph, start: StartState) -> list[str]:
+    """Return the tools some job needs whichever allowed arm does it and no arm holds."""
     held = set(start.arm_tool.values())
-    empty_handed = None in held
-    ticks = 0
+    out = []
     for tool in sorted({t for job in graph.jobs.values() for t in job.tools.values()}):
         needed = any(
             job.ranks and all(job.tools[a] == tool for a in job.ranks)
             for job in graph.jobs.values()
         )
         if needed and tool not in held:
-            ticks += graph.acquire_ticks + (0 if empty_handed else graph.release_ticks)
+            out.append(tool)
+    return out
+
+
+def _forced_tool_ticks(graph: JobGraph, start: StartState) -> int:
+    """Return the tool-change ticks no plan avoids: taking each needed tool no arm holds.
+
+    A tool is needed when some job needs it whichever allowed arm does it; the
+    arm that takes it must first give back what it holds, at the rack.
+    """
+    empty_handed = None in start.arm_tool.values()
+    each = graph.acquire_ticks + (0 if empty_handed else graph.release_ticks)
+    ticks = each * len(_forced_tools(graph, start))
     at_rack = any(job.place == graph.rack for job in graph.jobs.values())
     at_rack = at_rack or graph.rack in start.arm_place.values()
     return ticks + (graph.move_ticks if ticks and not at_rack else 0)

@@ -12,18 +12,17 @@ each other on the tool's timeline. docs/bounds.md gives the proofs.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from graphlib import CycleError, TopologicalSorter
 
-from clingo import Symbol
-
-from rplanes.tasks import TaskGraph
+from rplanes.bounds_graph import JobGraph
 
 OPEN_EXACT = 8  # open pairs up to which span() tries every cut
 
 
-def tool_jobs(graph: TaskGraph) -> dict[str, list[Symbol]]:
+def tool_jobs(graph: JobGraph) -> dict[str, list[int]]:
     """Return, per tool, the jobs that need it whichever allowed arm does them."""
-    out: dict[str, list[Symbol]] = {}
+    out: dict[str, list[int]] = {}
     for j, job in graph.jobs.items():
         tools = {job.tools.get(arm) for arm in job.ranks}
         if len(tools) == 1 and None not in tools:
@@ -31,6 +30,58 @@ def tool_jobs(graph: TaskGraph) -> dict[str, list[Symbol]]:
             assert tool is not None
             out.setdefault(tool, []).append(j)
     return out
+
+
+ROUNDS = 4  # the most rounds tool_precedences() adds precedences in
+
+
+def tool_precedences(graph: JobGraph) -> JobGraph:
+    """Return `graph` with the precedences that a tool's carried pairs imply.
+
+    The arm carrying a part from a take of tool T to its put holds T all the
+    while and only moves or waits, so no other job of T runs from the start of
+    the take to the end of the put: a job of T that must follow the take
+    follows the put, and one that must precede the put precedes the take.
+    Every plan keeps these, so the bounds may use them; were they to close a
+    cycle (no plan at all), the graph is returned as it was.
+    """
+    pairs = []
+    for jobs in tool_jobs(graph).values():
+        members = set(jobs)
+        pairs += [(t, p, jobs) for t, p in graph.carry.items() if t in members and p in members]
+    current = graph
+    for _ in range(ROUNDS):
+        above = _above(current)
+        if above is None:
+            return graph
+        new = set()
+        for t, p, jobs in pairs:
+            for a in jobs:
+                if a not in (t, p) and t in above[a] and p not in above[a]:
+                    new.add((p, a))
+                if a not in (t, p) and a in above[p] and a not in above[t]:
+                    new.add((a, t))
+        if not new:
+            return current
+        current = replace(current, prec=sorted(set(current.prec) | new))
+    return current if _above(current) is not None else graph
+
+
+def _above(graph: JobGraph) -> dict[int, set[int]] | None:
+    """Return the jobs that must end before each job starts, None for a cycle."""
+    preds = graph.preds()
+    try:
+        order = list(TopologicalSorter({j: preds.get(j, []) for j in graph.jobs}).static_order())
+    except CycleError:
+        return None
+    above: dict[int, set[int]] = {}
+    for j in order:
+        mine: set[int] = set()
+        for x in preds.get(j, []):
+            mine.add(x)
+            mine |= above[x]
+        above[j] = mine
+    return above
 
 
 @dataclass
@@ -75,7 +126,7 @@ def _trails(units: Iterable[tuple[str, str]]) -> int:
 class ToolLine:
     """Lower bounds on how long a set of one tool's jobs keeps the tool's timeline busy."""
 
-    def __init__(self, graph: TaskGraph, tool: str, jobs: list[Symbol]) -> None:
+    def __init__(self, graph: JobGraph, tool: str, jobs: list[int]) -> None:
         self.graph = graph
         self.tool = tool
         self.jobs = jobs
@@ -83,11 +134,11 @@ class ToolLine:
         self.put_of = {t: p for t, p in graph.carry.items() if t in self.members}
         self.take_of = {p: t for t, p in self.put_of.items()}
 
-    def _gap(self, a: Symbol, b: Symbol) -> int:
+    def _gap(self, a: int, b: int) -> int:
         jobs = self.graph.jobs
         return self.graph.move_ticks if jobs[a].place != jobs[b].place else 0
 
-    def units(self, chosen: set[Symbol], reverse: bool, open_pairs: bool) -> list[_Unit]:
+    def units(self, chosen: set[int], reverse: bool, open_pairs: bool) -> list[_Unit]:
         """Return `chosen` glued into units, in the timeline's direction (`reverse`:
         from the end back); with `open_pairs` a take (a put when `reverse`) whose
         partner is not chosen brings the partner along, as a pair whose second
@@ -132,7 +183,7 @@ class ToolLine:
             best = min(best, total - units[i].spare + move * (_trails(cut_edges) - 1))
         return best
 
-    def finish(self, chosen: set[Symbol], heads: dict[Symbol, int], reverse: bool = False) -> int:
+    def finish(self, chosen: set[int], heads: dict[int, int], reverse: bool = False) -> int:
         """Return a tick no plan ends every job of `chosen` before, given earliest
         starts `heads`; with `reverse`, the same on the timeline read from the
         end (heads are then tails less durations).
@@ -146,7 +197,7 @@ class ToolLine:
             best = max(best, h + self.span(self.units(rest, reverse, True)))
         return best
 
-    def line(self, heads: dict[Symbol, int], tails: dict[Symbol, int]) -> int:
+    def line(self, heads: dict[int, int], tails: dict[int, int]) -> int:
         """Return a makespan no plan beats: for thresholds h and q, the jobs with head
         at least h and tail at least q run inside [h, makespan - q], one by one."""
         best = 0
@@ -173,17 +224,16 @@ def _some(values: list[int]) -> list[int]:
 
 LABELS = 20_000  # the most labels sequence() builds before giving up
 
-
 UNITS = 24  # the most units of one tool sequence() orders
 STATE_LABELS = 64  # the most labels sequence() keeps for one set of units and last unit
 
 
 def sequence(
     line: ToolLine,
-    heads: dict[Symbol, int],
-    after_end: dict[Symbol, int],
-    above: dict[Symbol, set[Symbol]],
-    lag: Callable[[Symbol, Symbol], int],
+    heads: dict[int, int],
+    after_end: dict[int, int],
+    above: dict[int, set[int]],
+    lag: Callable[[int, int], int],
 ) -> int:
     """Return the least makespan of any order of the tool's jobs, or 0 when the
     tool has more than UNITS units or the search passes LABELS.
@@ -199,7 +249,7 @@ def sequence(
     """
     graph = line.graph
     jobs = graph.jobs
-    units: list[tuple[Symbol, ...]] = []
+    units: list[tuple[int, ...]] = []
     for j in line.jobs:
         if j in line.take_of and line.take_of[j] in line.members:
             continue
@@ -222,7 +272,7 @@ def sequence(
     move = graph.move_ticks
     Label = tuple[int, int, tuple[int, ...]]
 
-    def extend(label: Label, last: int | None, unit: tuple[Symbol, ...]) -> Label:
+    def extend(label: Label, last: int | None, unit: tuple[int, ...]) -> Label:
         # `last`: the unit before, None for the first
         end, span, ends = label
         mine = list(ends)
