@@ -8,8 +8,8 @@ whether the freed jobs fit so that the whole plan ends one tick sooner. The
 subproblem is small (a window's worth of jobs), so it is decided fast where
 the whole horizon is not; every answer is a whole plan of the encoding, as
 valid as any other. Windows of growing widths sweep the plan (`shorten`)
-until a whole round of them saves nothing or the time is up; what is left is
-the bisecting search's job: a horizon refuted proves the plan optimal.
+until rounds of them stop saving or the time is up; what is left is the
+bisecting search's job: a horizon refuted proves the plan optimal.
 """
 
 from __future__ import annotations
@@ -20,14 +20,18 @@ from dataclasses import dataclass
 
 from clingo import Function, Number, Symbol
 
-# ask(horizon, fixed start atoms, seconds) -> the answer's start atoms, or None
-# when there is no plan with those starts (or none was found in the seconds)
-Ask = Callable[[int, Sequence[Symbol], float], list[Symbol] | None]
+# ask(horizon, fixed start atoms, seconds) -> the answer's atoms; False when no
+# plan keeps those starts; None when the seconds ran out before either was known
+Ask = Callable[[int, Sequence[Symbol], float], list[Symbol] | bool | None]
 
 
 # The narrowest window on long plans, and how many times wider the widest is.
 NARROWEST = 24
 WIDEST = 8
+# A call's seconds double after a round whose calls ran out of time, up to this
+# many times the first; rounds of refuted windows only, this many in a row, end it.
+LONGEST = 8
+REFUTED_ROUNDS = 3
 
 
 @dataclass(frozen=True)
@@ -81,17 +85,20 @@ def shorten(
     """Save ticks window by window until the lower bound, the time or the windows run out.
 
     A round sweeps windows of one width, then of twice that width, and so on
-    below the whole plan (and below WIDEST times the first width). A round
-    that saved a tick starts again from the narrowest width, its windows
-    offset by a third of a width (a shorter plan has new windows worth
-    trying); a round that saved nothing ends the search.
+    below the whole plan (and below WIDEST times the first width); each round
+    offsets its windows by a third of a width from the last (a shorter plan
+    has new windows worth trying). After a round that saved nothing: if some
+    call ran out of time, calls get twice the seconds (up to LONGEST times
+    the first; past that the search ends); if every window was refuted,
+    REFUTED_ROUNDS such rounds in a row end the search.
     """
-    asked, phase = 0, 0
+    asked, phase, refuted_rounds = 0, 0, 0
     # an eighth of the plan, but on long plans windows of a few dozen ticks,
     # whose subproblems are still decided within the seconds of a call
     narrowest = max(4, min(makespan // 8, NARROWEST))
+    seconds = call_seconds
     while makespan > lower:
-        saved = False
+        saved = timed_out = False
         width = narrowest
         while width < min(makespan, WIDEST * narrowest) and makespan > lower:
             begin = (phase * width) // 3
@@ -99,18 +106,24 @@ def shorten(
                 left = deadline - time.perf_counter()
                 if left <= 0:
                     return Found(starts, makespan, asked)
-                answer = ask(
-                    makespan - 1,
-                    fixed_around(starts, begin, width, 1, exists),
-                    min(call_seconds, left),
-                )
+                fixed = fixed_around(starts, begin, width, 1, exists)
+                answer = ask(makespan - 1, fixed, min(seconds, left))
                 asked += 1
-                if answer is None:
-                    begin += max(1, width // 2)
-                    continue
-                starts, makespan, saved = starts_of(answer), measure(answer), True
+                if isinstance(answer, list):
+                    starts, makespan, saved = starts_of(answer), measure(answer), True
+                    continue  # the same window again, a tick shorter
+                timed_out = timed_out or answer is None
+                begin += max(1, width // 2)
             width *= 2
-        if not saved:
-            break
         phase = (phase + 1) % 3
+        if saved:
+            refuted_rounds = 0
+        elif timed_out:
+            if seconds >= LONGEST * call_seconds:
+                break
+            seconds *= 2
+        else:
+            refuted_rounds += 1
+            if refuted_rounds >= REFUTED_ROUNDS:
+                break
     return Found(starts, makespan, asked)

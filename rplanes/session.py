@@ -205,11 +205,14 @@ def ask(run: Run, h: int, mode: str) -> tuple[bool | None, bool]:
     return run.solve()
 
 
-def ask_fixed(run: Run, h: int, fixed: Sequence[Symbol], seconds: float) -> list[Symbol] | None:
-    """Return a plan within `h` ticks keeping the `fixed` starts, or None (none, or not in time)."""
+def ask_fixed(
+    run: Run, h: int, fixed: Sequence[Symbol], seconds: float
+) -> list[Symbol] | bool | None:
+    """Return a plan within `h` ticks keeping the `fixed` starts; False when there is
+    none, None when `seconds` ran out first (rplanes.lns.Ask)."""
     atoms = run.ctl.symbolic_atoms
     if any(atoms[atom] is None for atom in fixed):  # a start the windows rule out
-        return None
+        return False
     whole = run.deadline
     run.deadline = time.perf_counter() + seconds
     if whole is not None:
@@ -223,4 +226,4 @@ def ask_fixed(run: Run, h: int, fixed: Sequence[Symbol], seconds: float) -> list
         sat, _ = run.solve(fixed)
     finally:
         run.deadline = whole
-    return run.best_atoms if sat else None
+    return run.best_atoms if sat else sat

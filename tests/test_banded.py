@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from clingo import Function, Number
 
-from rplanes import SolveOptions, Status, check_plan, plan
+from rplanes import SolveOptions, Status, check_plan, plan, resolve_goals
 from rplanes.banded import band, job_starts, radius_for
-from rplanes.bounds import Bounds
+from rplanes.bounds import Bounds, compute_bounds
 from rplanes.facts import build_facts
 from rplanes.generate import generate_model
 from rplanes.model import default_start
@@ -42,13 +42,15 @@ def test_job_starts_reads_the_tick_of_each_job() -> None:
 
 def test_over_the_limit_the_band_search_beats_list_scheduling_alone() -> None:
     made = generate_model(10, seed=1)
-    goals = made.goals()[:1]
+    goals = resolve_goals(made.model, made.goals()[:1])
+    start = default_start(made.model)
+    bound = compute_bounds(build_task_graph(build_facts(made.model, goals, start)), start).lower
     listed = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=0.0, time_limit=6))
     banded = plan(made.model, goals, SolveOptions(ground_limit=1200, time_limit=30))
     for result in (listed, banded):
         assert result.status is Status.FEASIBLE  # a band proves nothing
         assert result.plan is not None and check_plan(made.model, result.plan) == []
-        assert result.lower_bound == 32
+        assert result.lower_bound == bound  # the computed one: a band proves nothing
     assert listed.plan is not None and banded.plan is not None
     assert banded.plan.makespan < listed.plan.makespan
     assert "large-neighbourhood search in" in banded.reason

@@ -51,13 +51,13 @@ class FakeSolver:
 
     def __call__(
         self, horizon: int, fixed: Sequence[Symbol], seconds: float
-    ) -> list[Symbol] | None:
+    ) -> list[Symbol] | bool | None:
         self.asked.append(horizon)
         kept = {a.arguments[1] for a in fixed}
         freed = [a for a in self.current if a.arguments[1] not in kept]
         names = {str(a.arguments[1]) for a in freed} & self.movable
         if not names:
-            return None
+            return False
         self.movable.discard(min(names))
         earlier = [
             Function("start", [*a.arguments[:2], Number(a.arguments[2].number - 1)]) for a in freed
@@ -79,6 +79,53 @@ def test_the_search_saves_until_no_window_helps() -> None:
     assert found.asked == len(solver.asked)
     # each question asks for one tick less than the plan in hand
     assert solver.asked[0] == 19 and min(solver.asked) == 17
+
+
+def test_rounds_of_refuted_windows_end_the_search() -> None:
+    starts = [start("a", f"j{t}", t) for t in range(20)]
+    solver = FakeSolver(starts, set())
+    found = shorten(starts, 20, 0, solver, ends, float("inf"), 1.0)
+    assert found.makespan == 20
+    # three rounds (widths 4, 8, 16, half a width apart, each round offset): no more
+    assert 3 * 15 <= found.asked <= 3 * 18
+
+
+class SlowSolver:
+    """Knows the answer only when given `needs` seconds; saves one tick, once."""
+
+    def __init__(self, needs: float) -> None:
+        self.needs = needs
+        self.seconds: list[float] = []
+
+    def __call__(
+        self, horizon: int, fixed: Sequence[Symbol], seconds: float
+    ) -> list[Symbol] | bool | None:
+        self.seconds.append(seconds)
+        if seconds < self.needs:
+            return None
+        if horizon < 20:  # one save only: 21 -> 20
+            return False
+        kept = {a.arguments[1] for a in fixed}
+        freed = [
+            start("a", str(a.arguments[1]), a.arguments[2].number - 1)
+            for a in STARTS
+            if a.arguments[1] not in kept
+        ]
+        return [*fixed, *freed]
+
+
+STARTS = [start("a", f"j{t}", t) for t in range(1, 21)]
+
+
+def test_calls_that_run_out_of_time_get_more_seconds() -> None:
+    solver = SlowSolver(needs=4.0)
+    found = shorten(STARTS, 21, 0, solver, ends, float("inf"), 1.0)
+    assert found.makespan == 20  # found once the calls had 4 s
+    assert sorted(set(solver.seconds)) == [1.0, 2.0, 4.0]
+    hopeless = SlowSolver(needs=100.0)
+    found = shorten(STARTS, 21, 0, hopeless, ends, float("inf"), 1.0)
+    assert found.makespan == 21
+    assert sorted(set(hopeless.seconds)) == [1.0, 2.0, 4.0, 8.0]  # up to 8 times, then it ends
 
 
 def test_the_search_stops_at_the_lower_bound() -> None:
