@@ -12,21 +12,31 @@ on, its tool is in the rack and its predecessors have ended.
 Several priority rules are tried and the shortest plan kept; the result is a
 valid plan (the tests run it through the independent checker), so its makespan
 bounds the optimum from above.
+
+A schedule is also a *sequence*: the (job, arm) pairs in the order they were
+placed. Replaying a sequence (each pair placed as soon as its job may go)
+rebuilds the same plan, so `improve_list_plan` searches over sequences
+(iterated greedy): it rebuilds a random segment greedily with perturbed
+priorities, or shifts one pair, or hands one to the other arm, and keeps the
+result when it is not worse. With the same seed and number of passes it gives
+the same plan; a time limit only decides how many passes run.
 """
 
 from __future__ import annotations
 
 import random
 import time
-from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from rplanes.bounds import Bounds
+from rplanes.decode import plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.model import Model, StartState
-from rplanes.plan import Step
+from rplanes.plan import Plan, Step
 from rplanes.primitives import acquire_text, act_text, move_text, release_text, wire_text
-from rplanes.tasks import Job, TaskGraph
+from rplanes.tasks import TaskGraph
 
 
 @dataclass
@@ -37,13 +47,31 @@ class _Arm:
     place: str
     tool: str | None
 
+    def copy(self) -> _Arm:
+        return _Arm(self.free, self.place, self.tool)
+
+
+class _Prim(NamedTuple):
+    """A primitive placed or tried; turned into a Step only for the plan returned.
+
+    `what` is the job number of an act, unplug or plug, the tool of a release
+    or acquire, and None for a move.
+    """
+
+    start: int
+    end: int
+    arm: str
+    kind: str
+    place: str
+    what: int | str | None
+
 
 @dataclass
 class _State:
     """Everything placed so far."""
 
     arms: dict[str, _Arm]
-    steps: list[Step] = field(default_factory=list)
+    prims: list[_Prim] = field(default_factory=list)
     place_busy: dict[str, set[int]] = field(default_factory=dict)  # R4: someone acts there
     part_busy: dict[str, set[int]] = field(default_factory=dict)  # a part's one-by-one rule
     tool_back: dict[str, int] = field(default_factory=dict)  # tick a tool is back in the rack
@@ -54,7 +82,7 @@ class _State:
 class _Trial:
     """The primitives one choice would add, not yet placed."""
 
-    steps: list[Step]
+    prims: list[_Prim]
     arms: dict[str, _Arm]
     act_start: int
     finish: int
@@ -64,6 +92,9 @@ class _Trial:
 
 # A rule ranks the choices (arm, job, trial) that could go next; the least goes.
 Rule = Callable[["_Choice"], tuple[int, ...]]
+
+# One placed decision: a job (a take stands for its carried put too) and its arm.
+Item = tuple[int, str]
 
 
 @dataclass(frozen=True)
@@ -95,17 +126,18 @@ class _Placer:
         self.extra_place: dict[str, set[int]] = {}
         self.extra_part: dict[str, set[int]] = {}
 
-    def _busy(self, table: dict[str, set[int]], extra: dict[str, set[int]], key: str) -> set[int]:
-        return table.get(key, set()) | extra.get(key, set())
-
     def slot(self, at: int, ticks: int, place: str, part: str | None) -> int:
         """Return the first tick from `at` with `place` (and `part`) free for `ticks`."""
-        place_busy = self._busy(self.state.place_busy, self.extra_place, place)
-        part_busy = (
-            self._busy(self.state.part_busy, self.extra_part, part) if part is not None else set()
-        )
+        empty: set[int] = set()
+        busy = [
+            self.state.place_busy.get(place, empty),
+            self.extra_place.get(place, empty),
+        ]
+        if part is not None:
+            busy += [self.state.part_busy.get(part, empty), self.extra_part.get(part, empty)]
+        busy = [b for b in busy if b]
         t = at
-        while any(u in place_busy or u in part_busy for u in range(t, t + ticks)):
+        while busy and any(u in b for u in range(t, t + ticks) for b in busy):
             t += 1
         return t
 
@@ -117,7 +149,7 @@ class _Placer:
 
 
 class ListScheduler:
-    """Build one plan with one priority rule; see the module docstring."""
+    """Build one plan with one priority rule, or by replaying a sequence."""
 
     def __init__(
         self, model: Model, graph: TaskGraph, bounds: Bounds, start: StartState, rule: Rule
@@ -129,7 +161,8 @@ class ListScheduler:
         # Jobs by number (their place in a topological order): clingo symbols
         # hash slowly, and this loop looks jobs up a great many times.
         self.symbols = list(bounds.order)
-        number = {j: n for n, j in enumerate(self.symbols)}
+        self.number = {j: n for n, j in enumerate(self.symbols)}
+        number = self.number
         self.jobs = [graph.jobs[j] for j in self.symbols]
         preds, succs = graph.preds(), graph.succs()
         self.preds = [[number[p] for p in preds.get(j, [])] for j in self.symbols]
@@ -142,6 +175,8 @@ class ListScheduler:
         arms = {a: _Arm(0, start.arm_place[a], start.arm_tool[a]) for a in start.arm_place}
         self.state = _State(arms)
         self.holder: dict[str, str] = {t: a for a, t in start.arm_tool.items() if t is not None}
+        self.sequence: list[Item] = []  # what was placed, in order
+        self.placed: list[_Trial] = []  # and how, so a prefix can be placed again at once
 
     # -- building a trial -------------------------------------------------
 
@@ -158,17 +193,13 @@ class ListScheduler:
         me = trial.arms[arm]
         t = me.free
         if me.place != g.rack:
-            trial.steps.append(
-                Step(t, t + g.move_ticks, arm, "move", g.rack, move_text(arm, g.rack))
-            )
+            trial.prims.append(_Prim(t, t + g.move_ticks, arm, "move", g.rack, None))
             t += g.move_ticks
             me.place = g.rack
         if me.tool is not None:
             held = me.tool
             s = placer.slot(t, g.release_ticks, g.rack, None)
-            trial.steps.append(
-                Step(s, s + g.release_ticks, arm, "release", g.rack, release_text(held), tool=held)
-            )
+            trial.prims.append(_Prim(s, s + g.release_ticks, arm, "release", g.rack, held))
             placer.take(s, g.release_ticks, g.rack, None)
             t = s + g.release_ticks
             trial.tools_back[held] = t
@@ -176,35 +207,21 @@ class ListScheduler:
             me.tool = None
         back = trial.tools_back.get(tool, self.state.tool_back.get(tool, 0))
         s = placer.slot(max(t, back), g.acquire_ticks, g.rack, None)
-        trial.steps.append(
-            Step(s, s + g.acquire_ticks, arm, "acquire", g.rack, acquire_text(tool), tool=tool)
-        )
+        trial.prims.append(_Prim(s, s + g.acquire_ticks, arm, "acquire", g.rack, tool))
         placer.take(s, g.acquire_ticks, g.rack, None)
         me.free = s + g.acquire_ticks
         me.tool = tool
         holder[tool] = arm
 
-    def _act(self, trial: _Trial, placer: _Placer, arm: str, job: Job, ready: int) -> int:
-        """Append the move (if any) and the job itself; return the job's start."""
-        g = self.graph
+    def _act(self, trial: _Trial, placer: _Placer, arm: str, j: int, ready: int) -> int:
+        """Append the move (if any) and job `j` itself; return the job's start."""
+        job = self.jobs[j]
         me = trial.arms[arm]
-        move = g.move_ticks if me.place != job.place else 0
+        move = self.graph.move_ticks if me.place != job.place else 0
         s = placer.slot(max(me.free + move, ready), job.duration, job.place, job.part)
         if move:
-            trial.steps.append(Step(s - move, s, arm, "move", job.place, move_text(arm, job.place)))
-        if job.kind == "act":
-            assert job.action is not None and job.where is not None
-            text = act_text(job.verb, job.part, job.action, job.where)
-            step = Step(
-                s, s + job.duration, arm, "act", job.place, text,
-                unit=job.part, action=job.action, verb=job.verb,
-            )  # fmt: skip
-        else:
-            text = wire_text(job.verb, job.part)
-            step = Step(
-                s, s + job.duration, arm, job.kind, job.place, text, unit=job.part, verb=job.verb
-            )
-        trial.steps.append(step)
+            trial.prims.append(_Prim(s - move, s, arm, "move", job.place, None))
+        trial.prims.append(_Prim(s, s + job.duration, arm, job.kind, job.place, j))
         placer.take(s, job.duration, job.place, job.part)
         me.free = s + job.duration
         me.place = job.place
@@ -220,7 +237,7 @@ class ListScheduler:
         job = jobs[j]
         if arm not in job.ranks:
             return None
-        arms = {a: replace(s) for a, s in self.state.arms.items()}
+        arms = {a: s.copy() for a, s in self.state.arms.items()}
         trial = _Trial([], arms, 0, 0, {}, {})
         placer = _Placer(self.state)
         holder = dict(self.holder)
@@ -236,23 +253,23 @@ class ListScheduler:
                         return None
                     self._change(trial, placer, other, bare, holder)
                 self._change(trial, placer, arm, need, holder)
-            s = self._act(trial, placer, arm, jobs[current], self._ready(current, trial))
+            s = self._act(trial, placer, arm, current, self._ready(current, trial))
             if current == j:
                 trial.act_start = s
             trial.ends[current] = s + jobs[current].duration
         trial.finish = arms[arm].free
         return trial
 
-    def commit(self, trial: _Trial) -> None:
+    def commit(self, trial: _Trial, item: Item) -> None:
         st = self.state
-        for step in trial.steps:
-            st.steps.append(step)
-            if step.kind == "move":
+        for prim in trial.prims:
+            st.prims.append(prim)
+            if prim.kind == "move":
                 continue
-            span = range(step.start, step.end)
-            st.place_busy.setdefault(step.place, set()).update(span)
-            if step.unit is not None:
-                st.part_busy.setdefault(step.unit, set()).update(span)
+            span = range(prim.start, prim.end)
+            st.place_busy.setdefault(prim.place, set()).update(span)
+            if isinstance(prim.what, int):
+                st.part_busy.setdefault(self.jobs[prim.what].part, set()).update(span)
         st.arms = trial.arms
         st.end.update(trial.ends)
         for j in trial.ends:
@@ -263,31 +280,122 @@ class ListScheduler:
                     self.ready.add(x)
         st.tool_back.update(trial.tools_back)
         self.holder = {a.tool: name for name, a in st.arms.items() if a.tool is not None}
+        self.sequence.append(item)
+        self.placed.append(trial)
 
-    # -- the loop -----------------------------------------------------------
+    def repeat(self, other: ListScheduler, count: int) -> None:
+        """Place the first `count` choices of `other`, a scheduler of the same task.
+
+        From the same start the same choices give the same primitives, so the
+        trials are committed again without being worked out.
+        """
+        assert not self.sequence, "a prefix is repeated only into an empty schedule"
+        for trial, item in zip(other.placed[:count], other.sequence[:count], strict=True):
+            self.commit(trial, item)
+
+    # -- the loops ----------------------------------------------------------
+
+    def _may_go(self, j: int) -> bool:
+        """A ready take goes only when its put may follow at once: the put waits for it alone."""
+        if j not in self.ready:
+            return False
+        put = self.carry.get(j)
+        return put is None or self.waiting[put] == 1
 
     def _candidates(self) -> Iterable[int]:
-        for j in sorted(self.ready):
-            put = self.carry.get(j)
-            # a take goes only when its put may follow at once: the put waits for it alone
-            if put is None or self.waiting[put] == 1:
-                yield j
+        return (j for j in sorted(self.ready) if self._may_go(j))
+
+    def _place_one(self, rule: Rule, among: set[int] | None) -> None:
+        """Place the best choice by `rule` (of the jobs `among`, if given)."""
+        best: _Choice | None = None
+        best_key: tuple[int, ...] = ()
+        for j in self._candidates():
+            if among is not None and j not in among:
+                continue
+            for arm, rank in self.jobs[j].ranks.items():
+                trial = self.trial(arm, j)
+                if trial is None:
+                    continue
+                choice = _Choice(arm, j, trial, self.tail[j], rank, j)
+                key = rule(choice)
+                if best is None or key < best_key:
+                    best, best_key = choice, key
+        if best is None:
+            raise NoPlanError("the quick plan found no job it could start next", proven=False)
+        self.commit(best.trial, (best.job, best.arm))
+
+    def greedy(self, rule: Rule, among: set[int] | None = None) -> None:
+        """Place jobs by `rule` until every job (of `among`, if given) is placed."""
+        end = self.state.end
+        if among is None:
+            while len(end) < len(self.jobs):
+                self._place_one(rule, None)
+            return
+        left = [j for j in among if j not in end]
+        while any(j not in end for j in left):
+            self._place_one(rule, among)
+
+    def _arms_for(self, item: Item) -> list[str]:
+        j, arm = item
+        ranks = self.jobs[j].ranks
+        return [arm, *sorted((a for a in ranks if a != arm), key=ranks.__getitem__)]
+
+    def follow(self, items: Sequence[Item]) -> None:
+        """Place `items` in order, each the first of those left whose job may go.
+
+        A pair whose arm cannot take it goes to another allowed arm; if none of
+        those left may go, the rule places one, so any order ends in a plan.
+        """
+        left = [item for item in items if item[0] not in self.state.end]
+        while left:
+            for i, item in enumerate(left):
+                if item[0] in self.state.end:
+                    continue
+                if not self._may_go(item[0]):
+                    continue
+                trial = next(
+                    (t for a in self._arms_for(item) if (t := self.trial(a, item[0])) is not None),
+                    None,
+                )
+                if trial is not None:
+                    self.commit(trial, (item[0], trial.prims[-1].arm))
+                    del left[i]
+                    break
+            else:
+                self._place_one(self.rule, {j for j, _ in left})
+            left = [item for item in left if item[0] not in self.state.end]
 
     def run(self) -> list[Step]:
-        while len(self.state.end) < len(self.jobs):
-            best: _Choice | None = None
-            for j in self._candidates():
-                for arm, rank in self.jobs[j].ranks.items():
-                    trial = self.trial(arm, j)
-                    if trial is None:
-                        continue
-                    choice = _Choice(arm, j, trial, self.tail[j], rank, j)
-                    if best is None or self.rule(choice) < self.rule(best):
-                        best = choice
-            if best is None:
-                raise NoPlanError("the quick plan found no job it could start next", proven=False)
-            self.commit(best.trial)
-        return sorted(self.state.steps, key=lambda s: (s.start, s.arm))
+        self.greedy(self.rule)
+        return self.steps()
+
+    # -- results --------------------------------------------------------------
+
+    def makespan(self) -> int:
+        return max((a.free for a in self.state.arms.values()), default=0)
+
+    def steps(self) -> list[Step]:
+        """Return the placed primitives as plan steps, by start then arm."""
+        out = [self._step(p) for p in self.state.prims]
+        return sorted(out, key=lambda s: (s.start, s.arm))
+
+    def _step(self, p: _Prim) -> Step:
+        if p.kind == "move":
+            return Step(p.start, p.end, p.arm, "move", p.place, move_text(p.arm, p.place))
+        if isinstance(p.what, str):
+            text = (release_text if p.kind == "release" else acquire_text)(p.what)
+            return Step(p.start, p.end, p.arm, p.kind, p.place, text, tool=p.what)
+        assert p.what is not None
+        job = self.jobs[p.what]
+        if job.kind == "act":
+            assert job.action is not None and job.where is not None
+            text = act_text(job.verb, job.part, job.action, job.where)
+            return Step(
+                p.start, p.end, p.arm, "act", p.place, text,
+                unit=job.part, action=job.action, verb=job.verb,
+            )  # fmt: skip
+        text = wire_text(job.verb, job.part)
+        return Step(p.start, p.end, p.arm, job.kind, p.place, text, unit=job.part, verb=job.verb)
 
 
 def _noisy(seed: int) -> Rule:
@@ -342,23 +450,127 @@ def improve_list_plan(
     seconds: float,
     stop: Callable[[], bool] = lambda: False,
     progress: Callable[[int], None] = lambda makespan: None,
+    passes: int | None = None,
+    seed: int = 0,
+    method: str = "search",
 ) -> tuple[list[Step], int]:
-    """Run randomised list-scheduling passes for `seconds`; return the best plan and passes.
+    """Improve `best` for `seconds` (or `passes` passes); return the best plan and passes.
 
-    For tasks too big to ground: each pass takes a fraction of a second to a
-    few seconds, and a pass that meets the lower bound (or `stop()`) ends it.
+    For tasks too big to ground. `method` "search" is the iterated greedy over
+    sequences of the module docstring, started from `best`; "noisy" is the
+    first method, independent randomised list-scheduling passes. A pass that
+    meets the lower bound (or `stop()`) ends it. The same `seed` and number of
+    passes give the same plan.
     """
+    if method not in IMPROVERS:
+        raise ValueError(f"unknown method {method!r}: one of {', '.join(IMPROVERS)}")
     began = time.perf_counter()
-    passes = 0
-    while time.perf_counter() - began < seconds and not stop():
-        if _makespan(best) <= bounds.lower:
-            break
-        steps = ListScheduler(model, graph, bounds, start, _noisy(1000 + passes)).run()
-        passes += 1
+
+    def more(done: int, makespan: int) -> bool:
+        if makespan <= bounds.lower or stop():
+            return False
+        if passes is not None:
+            return done < passes
+        return time.perf_counter() - began < seconds
+
+    return IMPROVERS[method](_Task(model, graph, bounds, start), best, more, progress, seed)
+
+
+@dataclass(frozen=True)
+class _Task:
+    model: Model
+    graph: TaskGraph
+    bounds: Bounds
+    start: StartState
+
+    def scheduler(self, rule: Rule = _by_start) -> ListScheduler:
+        return ListScheduler(self.model, self.graph, self.bounds, self.start, rule)
+
+
+More = Callable[[int, int], bool]  # (passes done, best makespan) -> run another pass?
+
+
+def _improve_noisy(
+    task: _Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
+) -> tuple[list[Step], int]:
+    """Independent passes with perturbed tails, the best kept."""
+    done = 0
+    while more(done, _makespan(best)):
+        steps = task.scheduler(_noisy(1000 + seed + done)).run()
+        done += 1
         if _makespan(steps) < _makespan(best):
             best = steps
             progress(_makespan(best))
-    return best, passes
+    return best, done
+
+
+def _improve_search(
+    task: _Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
+) -> tuple[list[Step], int]:
+    """Iterated greedy over sequences, from `best` replayed; see the module docstring."""
+    rng = random.Random(seed)
+    current = _replayed(task, best)
+    done = 0
+    while more(done, min(_makespan(best), current.makespan())):
+        trial = _neighbour(task, current, rng)
+        done += 1
+        if _score(trial) <= _score(current):
+            current = trial
+            if current.makespan() < _makespan(best):
+                best = current.steps()
+                progress(_makespan(best))
+    return best, done
+
+
+def _score(s: ListScheduler) -> tuple[int, int]:
+    """Makespan first; then the arms' summed finish, which leads towards a balanced plan."""
+    return (s.makespan(), sum(a.free for a in s.state.arms.values()))
+
+
+def _replayed(task: _Task, steps: list[Step]) -> ListScheduler:
+    """Return `steps` as a schedule to search from: its jobs replayed in start order."""
+    s = task.scheduler()
+    starts = plan_starts(Plan(task.model.name, [], list(steps)), task.graph)
+    items: list[Item] = []
+    for atom in starts:
+        arm, job, _ = atom.arguments
+        n = s.number.get(job)
+        if n is not None and n not in s.puts:
+            items.append((n, arm.string))
+    s.follow(items)
+    return s
+
+
+def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListScheduler:
+    """Return a schedule one random change away from `current`'s sequence."""
+    items = list(current.sequence)
+    n = len(items)
+    s = task.scheduler()
+    pick = rng.random()
+    if pick < 0.5 or n < 3:
+        size = rng.randint(2, max(2, min(30, n // 4)))
+        a = rng.randrange(max(1, n - size + 1))
+        s.repeat(current, a)
+        s.greedy(_noisy(rng.randrange(1 << 30)), {j for j, _ in items[a : a + size]})
+        s.follow(items[a + size :])
+        return s
+    i = rng.randrange(n)
+    if pick < 0.8:
+        to = max(0, min(n - 1, i + rng.randint(-8, 8)))
+        items.insert(to, items.pop(i))
+    else:
+        to = i
+        j, arm = items[i]
+        others = [a for a in s.jobs[j].ranks if a != arm]
+        if others:
+            items[i] = (j, rng.choice(others))
+    first = min(i, to)
+    s.repeat(current, first)
+    s.follow(items[first:])
+    return s
+
+
+IMPROVERS = {"noisy": _improve_noisy, "search": _improve_search}
 
 
 def _makespan(steps: list[Step]) -> int:
