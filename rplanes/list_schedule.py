@@ -30,13 +30,15 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from clingo import Symbol
+
 from rplanes.bounds import Bounds
 from rplanes.decode import plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.model import Model, StartState
 from rplanes.plan import Plan, Step
 from rplanes.primitives import acquire_text, act_text, move_text, release_text, wire_text
-from rplanes.tasks import TaskGraph
+from rplanes.tasks import Job, TaskGraph
 
 
 @dataclass
@@ -148,28 +150,65 @@ class _Placer:
             self.extra_part.setdefault(part, set()).update(span)
 
 
+@dataclass(frozen=True)
+class _Numbered:
+    """A task's jobs by number (their place in the bounds' topological order).
+
+    Clingo symbols hash slowly, and the scheduler looks jobs up a great many
+    times; the search builds many schedulers of one task, so this is made once.
+    """
+
+    symbols: list[Symbol]
+    number: dict[Symbol, int]
+    jobs: list[Job]
+    preds: list[list[int]]
+    succs: list[list[int]]
+    carry: dict[int, int]  # take -> its put
+    puts: frozenset[int]
+    tail: list[int]
+
+    @classmethod
+    def of(cls, graph: TaskGraph, bounds: Bounds) -> _Numbered:
+        symbols = list(bounds.order)
+        number = {j: n for n, j in enumerate(symbols)}
+        preds, succs = graph.preds(), graph.succs()
+        carry = {number[a]: number[b] for a, b in graph.carry.items()}
+        return cls(
+            symbols,
+            number,
+            [graph.jobs[j] for j in symbols],
+            [[number[p] for p in preds.get(j, [])] for j in symbols],
+            [[number[x] for x in succs.get(j, [])] for j in symbols],
+            carry,
+            frozenset(carry.values()),
+            [bounds.tail[j] for j in symbols],
+        )
+
+
 class ListScheduler:
     """Build one plan with one priority rule, or by replaying a sequence."""
 
     def __init__(
-        self, model: Model, graph: TaskGraph, bounds: Bounds, start: StartState, rule: Rule
+        self,
+        model: Model,
+        graph: TaskGraph,
+        bounds: Bounds,
+        start: StartState,
+        rule: Rule,
+        numbered: _Numbered | None = None,
     ) -> None:
         self.model = model
         self.graph = graph
         self.bounds = bounds
         self.rule = rule
-        # Jobs by number (their place in a topological order): clingo symbols
-        # hash slowly, and this loop looks jobs up a great many times.
-        self.symbols = list(bounds.order)
-        self.number = {j: n for n, j in enumerate(self.symbols)}
-        number = self.number
-        self.jobs = [graph.jobs[j] for j in self.symbols]
-        preds, succs = graph.preds(), graph.succs()
-        self.preds = [[number[p] for p in preds.get(j, [])] for j in self.symbols]
-        self.succs = [[number[x] for x in succs.get(j, [])] for j in self.symbols]
-        self.carry = {number[a]: number[b] for a, b in graph.carry.items()}
-        self.puts = set(self.carry.values())
-        self.tail = [bounds.tail[j] for j in self.symbols]
+        self.numbered = numbered or _Numbered.of(graph, bounds)
+        self.number = self.numbered.number
+        self.jobs = self.numbered.jobs
+        self.preds = self.numbered.preds
+        self.succs = self.numbered.succs
+        self.carry = self.numbered.carry
+        self.puts = self.numbered.puts
+        self.tail = self.numbered.tail
         self.waiting = [len(p) for p in self.preds]  # predecessors not yet placed
         self.ready = {n for n, w in enumerate(self.waiting) if w == 0 and n not in self.puts}
         arms = {a: _Arm(0, start.arm_place[a], start.arm_tool[a]) for a in start.arm_place}
@@ -363,7 +402,7 @@ class ListScheduler:
                     break
             else:
                 self._place_one(self.rule, {j for j, _ in left})
-            left = [item for item in left if item[0] not in self.state.end]
+                left = [item for item in left if item[0] not in self.state.end]
 
     def run(self) -> list[Step]:
         self.greedy(self.rule)
@@ -476,15 +515,18 @@ def improve_list_plan(
     return IMPROVERS[method](_Task(model, graph, bounds, start), best, more, progress, seed)
 
 
-@dataclass(frozen=True)
+@dataclass
 class _Task:
     model: Model
     graph: TaskGraph
     bounds: Bounds
     start: StartState
+    numbered: _Numbered | None = None
 
     def scheduler(self, rule: Rule = _by_start) -> ListScheduler:
-        return ListScheduler(self.model, self.graph, self.bounds, self.start, rule)
+        if self.numbered is None:
+            self.numbered = _Numbered.of(self.graph, self.bounds)
+        return ListScheduler(self.model, self.graph, self.bounds, self.start, rule, self.numbered)
 
 
 More = Callable[[int, int], bool]  # (passes done, best makespan) -> run another pass?
@@ -541,22 +583,31 @@ def _replayed(task: _Task, steps: list[Step]) -> ListScheduler:
     return s
 
 
+# How the search changes a sequence: the share of segment rebuilds and of
+# shifts (the rest hand a pair to the other arm), the longest segment, the
+# farthest shift.
+SEGMENT_SHARE = 0.5
+SHIFT_SHARE = 0.3
+SEGMENT_MOST = 30
+SHIFT_MOST = 8
+
+
 def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListScheduler:
     """Return a schedule one random change away from `current`'s sequence."""
     items = list(current.sequence)
     n = len(items)
     s = task.scheduler()
     pick = rng.random()
-    if pick < 0.5 or n < 3:
-        size = rng.randint(2, max(2, min(30, n // 4)))
+    if pick < SEGMENT_SHARE or n < 3:
+        size = rng.randint(2, max(2, min(SEGMENT_MOST, n // 4)))
         a = rng.randrange(max(1, n - size + 1))
         s.repeat(current, a)
         s.greedy(_noisy(rng.randrange(1 << 30)), {j for j, _ in items[a : a + size]})
         s.follow(items[a + size :])
         return s
     i = rng.randrange(n)
-    if pick < 0.8:
-        to = max(0, min(n - 1, i + rng.randint(-8, 8)))
+    if pick < SEGMENT_SHARE + SHIFT_SHARE:
+        to = max(0, min(n - 1, i + rng.randint(-SHIFT_MOST, SHIFT_MOST)))
         items.insert(to, items.pop(i))
     else:
         to = i
