@@ -117,7 +117,16 @@ def _by_finish(c: _Choice) -> tuple[int, ...]:
     return (c.trial.finish, -c.tail, c.rank, c.order)
 
 
-RULES: dict[str, Rule] = {"start": _by_start, "finish": _by_finish}
+def _by_start_then_finish(c: _Choice) -> tuple[int, ...]:
+    # of the jobs that start as soon, the one done soonest: no tool change, a near put
+    return (c.trial.act_start, c.trial.finish, -c.tail, c.rank, c.order)
+
+
+RULES: dict[str, Rule] = {
+    "start": _by_start,
+    "finish": _by_finish,
+    "start-finish": _by_start_then_finish,
+}
 
 
 class _Placer:
@@ -449,6 +458,10 @@ def _noisy(seed: int) -> Rule:
     return rule
 
 
+# The rules of the first list scheduler, before "start-finish" (bench/list_quality.py).
+FIRST_RULES = ("start", "finish")
+
+
 def list_plan(
     model: Model,
     graph: TaskGraph,
@@ -457,8 +470,9 @@ def list_plan(
     tries: int = 8,
     seconds: float = 1.0,
     first_seed: int = 0,
+    rules: Sequence[str] = tuple(RULES),
 ) -> list[Step]:
-    """Return the shortest list-scheduled plan over the priority rules.
+    """Return the shortest list-scheduled plan over the priority `rules` (names in RULES).
 
     After the fixed rules, up to `tries` passes with randomly perturbed
     priorities (seeded from `first_seed` on, so the result is repeatable for
@@ -467,11 +481,12 @@ def list_plan(
     """
     best: list[Step] | None = None
     began = time.perf_counter()
-    rules = list(RULES.values()) + [_noisy(first_seed + n) for n in range(tries)]
-    for i, rule in enumerate(rules):
-        if i >= len(RULES) and time.perf_counter() - began > seconds:
+    numbered = _Numbered.of(graph, bounds)
+    fixed = [RULES[name] for name in rules]
+    for i, rule in enumerate(fixed + [_noisy(first_seed + n) for n in range(tries)]):
+        if i >= len(fixed) and time.perf_counter() - began > seconds:
             break
-        steps = ListScheduler(model, graph, bounds, start, rule).run()
+        steps = ListScheduler(model, graph, bounds, start, rule, numbered).run()
         if best is None or _makespan(steps) < _makespan(best):
             best = steps
         if _makespan(best) <= bounds.lower:
@@ -492,6 +507,7 @@ def improve_list_plan(
     passes: int | None = None,
     seed: int = 0,
     method: str = "search",
+    clock: Callable[[], float] = time.perf_counter,
 ) -> tuple[list[Step], int]:
     """Improve `best` for `seconds` (or `passes` passes); return the best plan and passes.
 
@@ -499,18 +515,20 @@ def improve_list_plan(
     sequences of the module docstring, started from `best`; "noisy" is the
     first method, independent randomised list-scheduling passes. A pass that
     meets the lower bound (or `stop()`) ends it. The same `seed` and number of
-    passes give the same plan.
+    passes give the same plan. `seconds` are read on `clock` (a benchmark on a
+    shared machine may pass `time.process_time`); `passes`, if given, counts
+    instead.
     """
     if method not in IMPROVERS:
         raise ValueError(f"unknown method {method!r}: one of {', '.join(IMPROVERS)}")
-    began = time.perf_counter()
+    began = clock()
 
     def more(done: int, makespan: int) -> bool:
         if makespan <= bounds.lower or stop():
             return False
         if passes is not None:
             return done < passes
-        return time.perf_counter() - began < seconds
+        return clock() - began < seconds
 
     return IMPROVERS[method](_Task(model, graph, bounds, start), best, more, progress, seed)
 
