@@ -7,13 +7,14 @@ from pathlib import Path
 import pytest
 
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
-from rplanes.bounds import compute_bounds
+from rplanes.bounds import Bounds, compute_bounds
 from rplanes.check import format_violations
 from rplanes.facts import build_facts
+from rplanes.generate import generate_model
 from rplanes.greedy import greedy_plan
-from rplanes.list_schedule import RULES, ListScheduler, list_plan
-from rplanes.model import default_start
-from rplanes.tasks import build_task_graph
+from rplanes.list_schedule import FIRST_RULES, RULES, ListScheduler, improve_list_plan, list_plan
+from rplanes.model import Model, StartState, default_start
+from rplanes.tasks import TaskGraph, build_task_graph
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
 MODELS = {
@@ -63,3 +64,116 @@ def test_the_deepest_laser_swap_is_scheduled_in_parallel() -> None:
     assert plan.makespan <= 78
     assert {s.arm for s in plan.steps} == {"left-arm", "right-arm"}
     assert check_plan(model, plan) == []
+
+
+def task_of(model_name: str, goal: Goal) -> tuple[Model, list[Goal], TaskGraph, Bounds, StartState]:
+    model = MODELS[model_name]
+    goals = resolve_goals(model, [goal])
+    start = default_start(model)
+    graph = build_task_graph(build_facts(model, goals, start))
+    return model, goals, graph, compute_bounds(graph, start), start
+
+
+def generated_task() -> tuple[Model, list[Goal], TaskGraph, Bounds, StartState]:
+    generated = generate_model(25, seed=1)
+    model = generated.model
+    goals = resolve_goals(model, generated.goals()[:1])
+    start = default_start(model)
+    graph = build_task_graph(build_facts(model, goals, start))
+    return model, goals, graph, compute_bounds(graph, start), start
+
+
+DEEP = [
+    ("laser-station", Goal("swap", "radar-antenna")),
+    ("laser-station", Goal("swap", "comm-receiver-transmitter")),
+    ("simple-satellite", Goal("swap", "power-distribution-unit")),
+]
+
+
+@pytest.mark.parametrize("rule", sorted(RULES))
+def test_a_replayed_sequence_rebuilds_the_same_plan(rule: str) -> None:
+    # the search works on sequences, so replaying one must give its plan back
+    model, _, graph, bounds, start = generated_task()
+    built = ListScheduler(model, graph, bounds, start, RULES[rule])
+    steps = built.run()
+    again = ListScheduler(model, graph, bounds, start, RULES[rule])
+    again.follow(built.sequence)
+    assert again.steps() == steps
+
+
+def test_any_order_of_the_pairs_replays_to_a_valid_plan() -> None:
+    # a shifted pair may come before its predecessors: it waits for them
+    model, goals, graph, bounds, start = task_of("laser-station", Goal("swap", "radar-antenna"))
+    built = ListScheduler(model, graph, bounds, start, RULES["start"])
+    built.run()
+    shuffled = list(reversed(built.sequence))
+    again = ListScheduler(model, graph, bounds, start, RULES["start"])
+    again.follow(shuffled)
+    plan = Plan(model.name, goals, again.steps())
+    assert check_plan(model, plan) == [], format_violations(check_plan(model, plan))
+    assert len(again.sequence) == len(built.sequence)
+
+
+@pytest.mark.parametrize(("name", "goal"), DEEP, ids=str)
+def test_the_search_gives_checked_plans_no_worse_than_its_start(name: str, goal: Goal) -> None:
+    model, goals, graph, bounds, start = task_of(name, goal)
+    first = list_plan(model, graph, bounds, start)
+    best, passes = improve_list_plan(model, graph, bounds, start, first, 0, passes=300)
+    plan = Plan(model.name, goals, best)
+    assert check_plan(model, plan) == [], format_violations(check_plan(model, plan))
+    assert bounds.lower <= plan.makespan <= max(s.end for s in first)
+    assert passes == 300 or plan.makespan == bounds.lower
+
+
+def test_the_search_shortens_the_deepest_laser_swap() -> None:
+    # measured: 76 from list_plan, 71 after 2000 passes (the optimum is 70)
+    model, goals, graph, bounds, start = task_of("laser-station", Goal("swap", "radar-antenna"))
+    first = list_plan(model, graph, bounds, start)
+    best, _ = improve_list_plan(model, graph, bounds, start, first, 0, passes=2000)
+    assert max(s.end for s in best) < max(s.end for s in first)
+    assert check_plan(model, Plan(model.name, goals, best)) == []
+
+
+@pytest.mark.parametrize("method", ["search", "noisy"])
+def test_a_generated_task_is_improved_the_same_way_twice(method: str) -> None:
+    model, goals, graph, bounds, start = generated_task()
+    first = list_plan(model, graph, bounds, start)
+    runs = [
+        improve_list_plan(model, graph, bounds, start, first, 0, passes=40, seed=3, method=method)
+        for _ in range(2)
+    ]
+    assert runs[0] == runs[1]
+    best, passes = runs[0]
+    assert passes == 40
+    assert check_plan(model, Plan(model.name, goals, best)) == []
+    assert max(s.end for s in best) <= max(s.end for s in first)
+
+
+def test_the_search_on_a_generated_task_beats_the_independent_passes() -> None:
+    # measured on gen:25/1, from list_plan's 122: 122 after 100 noisy passes, 115 after
+    # 100 search passes
+    model, goals, graph, bounds, start = generated_task()
+    first = list_plan(model, graph, bounds, start)
+    made = {
+        method: improve_list_plan(model, graph, bounds, start, first, 0, passes=100, method=method)
+        for method in ("noisy", "search")
+    }
+    assert max(s.end for s in made["search"][0]) < max(s.end for s in made["noisy"][0])
+    assert check_plan(model, Plan(model.name, goals, made["search"][0])) == []
+
+
+def test_an_unknown_method_is_refused() -> None:
+    model, _, graph, bounds, start = task_of("laser-station", Goal("stow", "door1"))
+    first = list_plan(model, graph, bounds, start)
+    with pytest.raises(ValueError, match="unknown method"):
+        improve_list_plan(model, graph, bounds, start, first, 0, method="annealing")
+
+
+def test_the_first_rules_stay_reachable() -> None:
+    model, _, graph, bounds, start = generated_task()
+    old = list_plan(model, graph, bounds, start, tries=0, rules=FIRST_RULES)
+    expected = min(
+        (ListScheduler(model, graph, bounds, start, RULES[r]).run() for r in FIRST_RULES),
+        key=lambda steps: max(s.end for s in steps),
+    )
+    assert max(s.end for s in old) == max(s.end for s in expected)
