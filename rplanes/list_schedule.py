@@ -372,27 +372,30 @@ class ListScheduler:
             raise NoPlanError("the quick plan found no job it could start next", proven=False)
         self.commit(best.trial, (best.job, best.arm))
 
-    def greedy(self, rule: Rule, among: set[int] | None = None) -> None:
-        """Place jobs by `rule` until every job (of `among`, if given) is placed."""
+    def greedy(self, rule: Rule, among: set[int] | None = None, limit: int | None = None) -> bool:
+        """Place jobs by `rule` until every job (of `among`, if given) is placed.
+
+        Return False, unfinished, as soon as the plan ends after tick `limit`.
+        """
         end = self.state.end
-        if among is None:
-            while len(end) < len(self.jobs):
-                self._place_one(rule, None)
-            return
-        left = [j for j in among if j not in end]
-        while any(j not in end for j in left):
+        left = [] if among is None else list(among)
+        while len(end) < len(self.jobs) if among is None else any(j not in end for j in left):
             self._place_one(rule, among)
+            if limit is not None and self.makespan() > limit:
+                return False
+        return True
 
     def _arms_for(self, item: Item) -> list[str]:
         j, arm = item
         ranks = self.jobs[j].ranks
         return [arm, *sorted((a for a in ranks if a != arm), key=ranks.__getitem__)]
 
-    def follow(self, items: Sequence[Item]) -> None:
+    def follow(self, items: Sequence[Item], limit: int | None = None) -> bool:
         """Place `items` in order, each the first of those left whose job may go.
 
         A pair whose arm cannot take it goes to another allowed arm; if none of
         those left may go, the rule places one, so any order ends in a plan.
+        Return False, unfinished, as soon as the plan ends after tick `limit`.
         """
         left = [item for item in items if item[0] not in self.state.end]
         while left:
@@ -412,6 +415,9 @@ class ListScheduler:
             else:
                 self._place_one(self.rule, {j for j, _ in left})
                 left = [item for item in left if item[0] not in self.state.end]
+            if limit is not None and self.makespan() > limit:
+                return False
+        return True
 
     def run(self) -> list[Step]:
         self.greedy(self.rule)
@@ -574,7 +580,7 @@ def _improve_search(
     while more(done, min(_makespan(best), current.makespan())):
         trial = _neighbour(task, current, rng)
         done += 1
-        if _score(trial) <= _score(current):
+        if trial is not None and _score(trial) <= _score(current):
             current = trial
             if current.makespan() < _makespan(best):
                 best = current.steps()
@@ -610,8 +616,13 @@ SEGMENT_MOST = 30
 SHIFT_MOST = 8
 
 
-def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListScheduler:
-    """Return a schedule one random change away from `current`'s sequence."""
+def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListScheduler | None:
+    """Return a schedule one random change away from `current`'s sequence.
+
+    Return None for one that is sure to end later than `current`: its
+    building stops there, which saves most of the time of a bad change.
+    """
+    limit = current.makespan()
     items = list(current.sequence)
     n = len(items)
     s = task.scheduler()
@@ -620,9 +631,9 @@ def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListS
         size = rng.randint(2, max(2, min(SEGMENT_MOST, n // 4)))
         a = rng.randrange(max(1, n - size + 1))
         s.repeat(current, a)
-        s.greedy(_noisy(rng.randrange(1 << 30)), {j for j, _ in items[a : a + size]})
-        s.follow(items[a + size :])
-        return s
+        rule = _noisy(rng.randrange(1 << 30))
+        rebuilt = s.greedy(rule, {j for j, _ in items[a : a + size]}, limit)
+        return s if rebuilt and s.follow(items[a + size :], limit) else None
     i = rng.randrange(n)
     if pick < SEGMENT_SHARE + SHIFT_SHARE:
         to = max(0, min(n - 1, i + rng.randint(-SHIFT_MOST, SHIFT_MOST)))
@@ -635,8 +646,7 @@ def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListS
             items[i] = (j, rng.choice(others))
     first = min(i, to)
     s.repeat(current, first)
-    s.follow(items[first:])
-    return s
+    return s if s.follow(items[first:], limit) else None
 
 
 IMPROVERS = {"noisy": _improve_noisy, "search": _improve_search}
