@@ -541,6 +541,8 @@ def improve_list_plan(
 
 @dataclass
 class _Task:
+    """What every scheduler of one search shares; the numbered jobs are made on first use."""
+
     model: Model
     graph: TaskGraph
     bounds: Bounds
