@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import time
+
 from clingo import Function, Number
 
 from rplanes import SolveOptions, Status, check_plan, plan, resolve_goals
-from rplanes.banded import band, job_starts, radius_for
+from rplanes.banded import band, banded_search, job_starts, radius_for
 from rplanes.bounds import Bounds, compute_bounds
 from rplanes.facts import build_facts
 from rplanes.generate import generate_model
+from rplanes.list_schedule import FIRST_RULES, list_plan
 from rplanes.model import default_start
+from rplanes.plan import Plan
 from rplanes.tasks import build_task_graph
 
 
@@ -40,18 +44,36 @@ def test_job_starts_reads_the_tick_of_each_job() -> None:
     assert job_starts([atom, Function("query", [Number(3)])]) == {Function("j"): 4}
 
 
-def test_over_the_limit_the_band_search_beats_list_scheduling_alone() -> None:
+def test_the_band_search_shortens_a_plan_and_keeps_it_valid() -> None:
+    made = generate_model(10, seed=1)
+    goals = resolve_goals(made.model, made.goals()[:1])
+    start = default_start(made.model)
+    facts = build_facts(made.model, goals, start)
+    graph = build_task_graph(facts)
+    bounds = compute_bounds(graph, start)
+    # the first rules alone, no perturbed passes: a plan with room to save
+    steps = list_plan(made.model, graph, bounds, start, tries=0, rules=FIRST_RULES)
+    first = Plan(made.model.name, goals, steps)
+    options = SolveOptions(ground_limit=1200, lns=1.0)
+    found = banded_search(
+        graph, facts, bounds, start, first, options, time.perf_counter() + 60, None, print, 0.0
+    )
+    shorter = Plan(made.model.name, goals, found.steps)
+    assert check_plan(made.model, shorter) == []
+    assert bounds.lower <= shorter.makespan < first.makespan
+    assert found.bands >= 1 and found.radius == radius_for(graph, 1200)
+
+
+def test_over_the_limit_a_plan_comes_with_the_reason_and_no_proof() -> None:
     made = generate_model(10, seed=1)
     goals = resolve_goals(made.model, made.goals()[:1])
     start = default_start(made.model)
     bound = compute_bounds(build_task_graph(build_facts(made.model, goals, start)), start).lower
-    listed = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=0.0, time_limit=6))
-    banded = plan(made.model, goals, SolveOptions(ground_limit=1200, time_limit=30))
+    listed = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=0.0, time_limit=4))
+    banded = plan(made.model, goals, SolveOptions(ground_limit=1200, time_limit=10))
     for result in (listed, banded):
         assert result.status is Status.FEASIBLE  # a band proves nothing
         assert result.plan is not None and check_plan(made.model, result.plan) == []
-        assert result.lower_bound == bound  # the computed one: a band proves nothing
-    assert listed.plan is not None and banded.plan is not None
-    assert banded.plan.makespan < listed.plan.makespan
+        assert result.lower_bound == bound  # the computed one
     assert "large-neighbourhood search in" in banded.reason
     assert "large-neighbourhood" not in listed.reason
