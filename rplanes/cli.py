@@ -298,9 +298,9 @@ def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="N",
         type=count_arg,
         default=SolveOptions.ground_limit,
-        help="the most start atoms the schedule encoding may ground; a bigger task is "
-        "searched in bands around its quick plan (default: %(default)s, about 400 MB; "
-        "see docs/lns.md)",
+        help="the most start atoms the schedule encoding may ground; a bigger task gets "
+        "list-scheduled plans (or, with --lns, bands around them; default: %(default)s, "
+        "about 400 MB; see docs/lns.md)",
     )
     sub.add_argument(
         "--hint",
@@ -313,8 +313,9 @@ def _add_solve(commands: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="S",
         type=seconds_or_off_arg,
         help="seconds per neighbourhood of the large-neighbourhood search that shortens "
-        "the quick plan before the bisecting search; 0: off (default: 1 on big tasks, "
-        "off on small ones; see docs/benchmarks.md)",
+        "the quick plan before the bisecting search, and over the ground limit searches "
+        "bands around it; 0: off (default: 1 on big groundings, off on small ones and "
+        "over the limit; see docs/lns.md)",
     )
     sub.add_argument(
         "--json", action="store_true", help="print the plan file (JSON) instead of the table"

@@ -41,8 +41,9 @@ class SolveOptions:
     # proofs); "none" (docs/benchmarks.md)
     hint: str = "sign"
     # seconds per neighbourhood of the large-neighbourhood search that shortens the
-    # quick plan before the bisecting search (rplanes.lns); 0: off; None: as `auto`
-    # picks (on for big groundings, docs/benchmarks.md)
+    # quick plan before the bisecting search (rplanes.lns), and over the ground
+    # limit searches bands around it (rplanes.banded); 0: off; None: as `auto`
+    # picks (on for big groundings, off over the limit; docs/lns.md)
     lns: float | None = None
     clingo_args: tuple[str, ...] = ()  # more options for clingo, e.g. "--opt-strategy=usc"
 

@@ -95,13 +95,15 @@ def _too_big(
 ) -> SolveResult:
     """Return the best plan found in the time left for a task too big to ground whole.
 
-    A fifth of the time goes to list scheduling (two-arm plans only), the rest
-    to large-neighbourhood search in bands around the best plan
-    (rplanes.banded), unless that is turned off (`lns=0`).
+    The time goes to list scheduling (two-arm plans only); when asked for
+    (`lns` seconds per neighbourhood), a fifth of it does, and the rest to
+    large-neighbourhood search in bands around the best plan (rplanes.banded).
     """
     total = UNGROUNDED_SECONDS if options.time_limit is None else options.time_limit
     steps, passes = quick.steps, 0
-    banding = options.lns != 0
+    # Only when asked: since the list scheduler searches its placement orders, it
+    # alone beats a fifth of its time plus bands at 50-100 units (docs/lns.md).
+    banding = bool(options.lns)
     if not options.serial:  # list-scheduled plans are two-arm plans
         share = total / 5 if banding else 0.9 * total - (time.perf_counter() - began)
         steps, passes = _improve(model, graph, bounds, start, quick, share, began, stop, report)

@@ -64,13 +64,13 @@ def test_the_band_search_shortens_a_plan_and_keeps_it_valid() -> None:
     assert found.bands >= 1 and found.radius == radius_for(graph, 1200)
 
 
-def test_over_the_limit_a_plan_comes_with_the_reason_and_no_proof() -> None:
+def test_over_the_limit_bands_only_when_asked_each_plan_with_its_reason_and_no_proof() -> None:
     made = generate_model(10, seed=1)
     goals = resolve_goals(made.model, made.goals()[:1])
     start = default_start(made.model)
     bound = compute_bounds(build_task_graph(build_facts(made.model, goals, start)), start).lower
-    listed = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=0.0, time_limit=4))
-    banded = plan(made.model, goals, SolveOptions(ground_limit=1200, time_limit=10))
+    listed = plan(made.model, goals, SolveOptions(ground_limit=1200, time_limit=4))
+    banded = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=1.0, time_limit=10))
     for result in (listed, banded):
         assert result.status is Status.FEASIBLE  # a band proves nothing
         assert result.plan is not None and check_plan(made.model, result.plan) == []
