@@ -20,8 +20,9 @@ a two-arm list-scheduled one (``rplanes.list_schedule``).
 docs/benchmarks.md compares them. The default, ``auto``, picks by the size of
 the grounding: ``incremental`` (which proves optima soonest) for tasks up to a
 third of the ground limit, and above that, where no proof comes within a
-minute, ``bisect`` after a large-neighbourhood search from the quick plan,
-which finds the best plans soonest.
+minute, ``bisect`` after a large-neighbourhood search from the quick plan;
+over the ground limit, the best list-scheduled plan found in the time left
+(with ``lns``, also searched in bands around it: rplanes.banded).
 """
 
 from __future__ import annotations
@@ -102,7 +103,7 @@ def _too_big(
     total = UNGROUNDED_SECONDS if options.time_limit is None else options.time_limit
     steps, passes = quick.steps, 0
     # Only when asked: since the list scheduler searches its placement orders, it
-    # alone beats a fifth of its time plus bands at 50-100 units (docs/lns.md).
+    # alone beats a fifth of its time plus bands at 50-200 units (docs/lns.md).
     banding = bool(options.lns)
     if not options.serial:  # list-scheduled plans are two-arm plans
         share = total / 5 if banding else 0.9 * total - (time.perf_counter() - began)
