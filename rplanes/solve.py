@@ -279,7 +279,11 @@ def solve_goals(
     if run.best_atoms is None:
         quick.makespan = max((s.end for s in quick.steps), default=0)
         result.plan = quick
-        result.reason = "no better plan than the quick one within the time limit"
+        # the quick plan, or on a big grounding the list scheduler's better one
+        result.reason = (
+            f"the solver found no plan shorter than the best one before it "
+            f"({quick.makespan} ticks) within the time limit"
+        )
         return result
     steps = decode_starts(run.best_atoms, graph, start)
     result.plan = Plan(model.name, list(goals), steps, optimal=exhausted)
