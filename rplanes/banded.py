@@ -24,18 +24,11 @@ from clingo import Number, Symbol
 from rplanes import lns
 from rplanes.bounds import Bounds
 from rplanes.decode import decode_starts, plan_starts
+from rplanes.formulations import neighbourhoods
 from rplanes.model import StartState
 from rplanes.options import Progress, SolveOptions
 from rplanes.plan import Plan, Step
-from rplanes.session import (
-    Run,
-    ask_fixed,
-    bound_facts,
-    ceiling,
-    control,
-    grounded,
-    makespan_of_starts,
-)
+from rplanes.session import Run, bound_facts, ceiling, control, makespan_of_starts
 from rplanes.tasks import TaskGraph
 
 
@@ -99,17 +92,7 @@ def banded_search(
         run.ground([("base", [])])
         run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
         run.horizon = makespan
-        call = options.lns or 1.0
-        found = lns.shorten(
-            starts,
-            makespan,
-            bounds.lower,
-            functools.partial(ask_fixed, run),
-            measure,
-            deadline,
-            call,
-            functools.partial(grounded, run),
-        )
+        found = neighbourhoods(run, starts, makespan, bounds.lower, options.lns or 1.0)
         result.bands += 1
         result.ground_seconds += run.ground_seconds
         result.solve_seconds += run.solve_seconds

@@ -10,7 +10,7 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable
 
-from clingo import Number
+from clingo import Number, Symbol
 
 from rplanes import lns
 from rplanes.errors import NoPlanError
@@ -53,23 +53,29 @@ def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
         run.ground([("step", [Number(h)])])
 
 
-def _shorten(run: Run, lower: int, upper: int) -> int:
-    """Shorten the quick plan by large-neighbourhood search (rplanes.lns); return its makespan."""
-    if run.lns_call <= 0 or not run.quick_starts:
-        return upper
+def neighbourhoods(
+    run: Run, starts: list[Symbol], makespan: int, lower: int, seconds: float
+) -> lns.Found:
+    """Run the large-neighbourhood search (rplanes.lns) from `starts` on `run`'s grounding."""
     assert run.measure is not None
     end = run.deadline if run.deadline is not None else float("inf")
-    found = lns.shorten(
-        run.quick_starts,
-        upper,
+    return lns.shorten(
+        starts,
+        makespan,
         lower,
         functools.partial(ask_fixed, run),
         run.measure,
         end,
-        run.lns_call,
+        seconds,
         functools.partial(grounded, run),
     )
-    return found.makespan
+
+
+def _shorten(run: Run, lower: int, upper: int) -> int:
+    """Shorten the quick plan by large-neighbourhood search; return its makespan."""
+    if run.lns_call <= 0 or not run.quick_starts:
+        return upper
+    return neighbourhoods(run, run.quick_starts, upper, lower, run.lns_call).makespan
 
 
 def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
