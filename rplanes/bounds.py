@@ -15,6 +15,7 @@ from graphlib import CycleError, TopologicalSorter
 from clingo import Symbol
 
 from rplanes.bounds_changes import Masks, change_ticks, cut_ticks
+from rplanes.bounds_edges import edge_idle, edges_total
 from rplanes.bounds_graph import JobGraph, number_jobs
 from rplanes.bounds_moves import MoveCount
 from rplanes.bounds_tools import ToolLine, sequence, tool_jobs, tool_precedences
@@ -152,10 +153,52 @@ def _bounds(
         graph, below, start, order, serial, unsaved_of, between.work, len(arms), between.inside
     )
     total = sum(job.duration for job in graph.jobs.values())
-    total += graph.move_ticks * count.moves() + _forced_tool_ticks(graph, start)
+    forced = _forced_tool_ticks(graph, start)
+    total += graph.move_ticks * count.moves() + forced
     if k == 2:
-        total += _window_changes(graph, start, order, lines, between, lag)
+        changes = _window_changes(graph, start, order, lines, between, lag)
+        horizon = max(lower, -(-(total + changes) // k))
+        idle = _edge_idle(graph, start, lines, earliest, tail, above, below, horizon, forced)
+        # part 7's ticks may lie in the edge windows: the larger of the two
+        total += max(changes, idle)
     return earliest, tail, work, max(lower, -(-total // k))
+
+
+def _edge_idle(
+    graph: JobGraph,
+    start: StartState,
+    lines: list[ToolLine],
+    earliest: dict[int, int],
+    tail: dict[int, int],
+    above: dict[int, set[int]],
+    below: dict[int, set[int]],
+    horizon: int,
+    forced: int,
+) -> int:
+    """Return the idle arm time of a start and an end window that the arms'
+    work does not count (rplanes.bounds_edges; part 8 of docs/bounds.md).
+
+    The first takes of the tools (`forced` ticks) may lie in a start window;
+    in an end window of width `w` only when some forced tool has no job that
+    must start before the last `w` ticks (every job of a tool starts after
+    its first take). Each window takes its best tool.
+    """
+    latest = {line.tool: max(tail[j] for j in line.jobs) for line in lines if line.jobs}
+    tools = _forced_tools(graph, start)
+
+    def at_end(w: int) -> int:
+        return forced if any(latest.get(t, 0) < w for t in tools) else 0
+
+    starts: dict[int, int] = {}
+    ends: dict[int, int] = {}
+    for line in lines:
+        for w, idle in edge_idle(
+            graph, line, earliest, tail, above, horizon, lambda _: forced, False
+        ).items():
+            starts[w] = max(starts.get(w, 0), idle)
+        for w, idle in edge_idle(graph, line, earliest, tail, below, horizon, at_end, True).items():
+            ends[w] = max(ends.get(w, 0), idle)
+    return edges_total(starts, ends, horizon)
 
 
 def _window_changes(

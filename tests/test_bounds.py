@@ -22,8 +22,10 @@ from pathlib import Path
 
 import pytest
 
+import rplanes.bounds
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
 from rplanes.bounds import Bounds, compute_bounds
+from rplanes.bounds_edges import edges_total
 from rplanes.bounds_graph import number_jobs
 from rplanes.bounds_tools import tool_precedences
 from rplanes.check import format_violations
@@ -358,3 +360,41 @@ def test_tool_precedences_never_close_a_cycle() -> None:
                 preds = ordered.preds()
                 TopologicalSorter({j: preds.get(j, []) for j in ordered.jobs}).prepare()
                 assert set(graph.prec) <= set(ordered.prec), (name, script, unit)
+
+
+# Part 8 (idle at the start and end, bound3) against the bound without it:
+# (model or generated size/seed, goal) -> (without, at least with).
+EDGES = {
+    ("laser-station", "adjust-in radar-antenna"): (56, 57),
+    ("laser-station", "stow comm-receiver-transmitter"): (53, 54),
+    ("generated 10/1", "swap"): (33, 34),
+}
+
+
+@pytest.mark.parametrize("case", sorted(EDGES), ids=str)
+def test_the_idle_at_the_start_and_end_raises_the_bound(
+    case: tuple[str, str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    name, goal = case
+    if name.startswith("generated"):
+        units, seed = (int(x) for x in name.split()[1].split("/"))
+        generated = generate_model(units, seed)
+        model, goals = generated.model, [Goal(goal, generated.goals()[0].target)]
+    else:
+        script, target = goal.split()
+        model, goals = MODELS[name], [Goal(script, target)]
+    _, bounds = task(model, goals)
+    monkeypatch.setattr(rplanes.bounds, "_edge_idle", lambda *_: 0)
+    _, without = task(model, goals)
+    before, now = EDGES[case]
+    assert without.lower == before
+    assert bounds.lower >= now > before
+
+
+def test_edge_windows_add_up_only_when_they_fit_in_the_plan() -> None:
+    starts = {4: 3, 9: 5}
+    ends = {3: 2, 8: 4}
+    assert edges_total(starts, ends, 12) == 7  # 4 + 8: 3 + 4; 9 + 3: 5 + 2
+    assert edges_total(starts, ends, 11) == 5  # 4 + 3: 3 + 2; 4 + 8 and 9 + 3 do not fit
+    assert edges_total(starts, ends, 7) == 5  # 4 + 3: 3 + 2; or 9 alone: 5
+    assert edges_total({}, {}, 10) == 0
