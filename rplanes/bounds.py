@@ -14,7 +14,7 @@ from graphlib import CycleError, TopologicalSorter
 
 from clingo import Symbol
 
-from rplanes.bounds_changes import Masks, change_ticks, cut_ticks
+from rplanes.bounds_changes import Clear, Masks, change_ticks, cut_ticks
 from rplanes.bounds_edges import edge_idle, edges_total
 from rplanes.bounds_graph import JobGraph, number_jobs
 from rplanes.bounds_moves import MoveCount
@@ -158,9 +158,20 @@ def _bounds(
     if k == 2:
         changes = _window_changes(graph, start, order, lines, between, lag)
         horizon = max(lower, -(-(total + changes) // k))
-        idle = _edge_idle(graph, start, lines, earliest, tail, above, below, horizon, forced)
-        # part 7's ticks may lie in the edge windows: the larger of the two
-        total += max(changes, idle)
+        starts, ends = _edge_idle(
+            graph, start, lines, earliest, tail, above, below, horizon, forced
+        )
+        # part 7's ticks may lie in the edge windows: the larger of the two, or
+        # part 7's windows clear of the edge windows beside their idle
+        extra = max(changes, edges_total(starts, ends, horizon))
+        ended = {j: earliest[j] + graph.jobs[j].duration for j in graph.jobs}
+        for h in [0, *_best(starts)]:
+            for q in [0, *_best(ends)]:
+                if (h or q) and h + q <= horizon:
+                    clear = Clear(ended, tail, h, q)
+                    kept = _window_changes(graph, start, order, lines, between, lag, clear)
+                    extra = max(extra, kept + starts.get(h, 0) + ends.get(q, 0))
+        total += extra
     return earliest, tail, work, max(lower, -(-total // k))
 
 
@@ -174,9 +185,9 @@ def _edge_idle(
     below: dict[int, set[int]],
     horizon: int,
     forced: int,
-) -> int:
-    """Return the idle arm time of a start and an end window that the arms'
-    work does not count (rplanes.bounds_edges; part 8 of docs/bounds.md).
+) -> tuple[dict[int, int], dict[int, int]]:
+    """Return, per width, the idle arm time of start windows and of end windows
+    that the arms' work does not count (rplanes.bounds_edges; part 8 of docs/bounds.md).
 
     The first takes of the tools (`forced` ticks) may lie in a start window;
     in an end window of width `w` only when some forced tool has no job that
@@ -186,19 +197,30 @@ def _edge_idle(
     latest = {line.tool: max(tail[j] for j in line.jobs) for line in lines if line.jobs}
     tools = _forced_tools(graph, start)
 
+    def mine(tool: str, _width: int) -> int:
+        # the acquire of the window's own tool: that arm holds it (R2), not the other
+        return forced - (graph.acquire_ticks if tool in tools else 0)
+
     def at_end(w: int) -> int:
         return forced if any(latest.get(t, 0) < w for t in tools) else 0
 
     starts: dict[int, int] = {}
     ends: dict[int, int] = {}
     for line in lines:
-        for w, idle in edge_idle(
-            graph, line, earliest, tail, above, horizon, lambda _: forced, False
-        ).items():
+        own = functools.partial(mine, line.tool)
+        for w, idle in edge_idle(graph, line, earliest, tail, above, horizon, own, False).items():
             starts[w] = max(starts.get(w, 0), idle)
         for w, idle in edge_idle(graph, line, earliest, tail, below, horizon, at_end, True).items():
             ends[w] = max(ends.get(w, 0), idle)
-    return edges_total(starts, ends, horizon)
+    return starts, ends
+
+
+EDGE_WIDTHS = 3  # the most start (end) windows tried beside part 7's clear windows
+
+
+def _best(idle: dict[int, int]) -> list[int]:
+    """Return the widths of the EDGE_WIDTHS most idle windows (the narrowest on a tie)."""
+    return sorted(sorted(idle, key=lambda w: (-idle[w], w))[:EDGE_WIDTHS])
 
 
 def _window_changes(
@@ -208,11 +230,12 @@ def _window_changes(
     lines: list[ToolLine],
     between: _Between,
     lag: Callable[[int, int], int],
+    clear: Clear | None = None,
 ) -> int:
     """Return the tool changes or waits of the heaviest chain of one tool's windows
     (rplanes.bounds_changes), less the first takes of the other tools that
     `_forced_tool_ticks` counts: the arm giving the tool back may take one of
-    those up in a window."""
+    those up in a window. With `clear`, only windows clear of its edges."""
     masks = Masks(
         between.bit,
         between.above,
@@ -227,8 +250,8 @@ def _window_changes(
     best = 0
     for line in lines:
         chain = max(
-            change_ticks(graph, line.tool, line.jobs, order, masks, lag),
-            cut_ticks(graph, line.tool, line.jobs, order, masks),
+            change_ticks(graph, line.tool, line.jobs, order, masks, lag, clear),
+            cut_ticks(graph, line.tool, line.jobs, order, masks, clear),
         )
         best = max(best, chain - change * sum(1 for t in forced if t != line.tool))
     return best

@@ -35,6 +35,22 @@ class Masks:
     inside_work: Callable[[int], int]  # the least arm work of a set of jobs, by one arm
 
 
+@dataclass(frozen=True)
+class Clear:
+    """Edge windows the chosen windows must stay out of (part 8 of docs/bounds.md):
+    the first `h` ticks and the last `q`, by the earliest end and the tail of
+    each job. A window (a, b) lies after a ends and before b starts."""
+
+    ends: dict[int, int]
+    tails: dict[int, int]
+    h: int
+    q: int
+
+    def keeps(self, a: int, b: int) -> bool:
+        """Return whether the window from the end of a to the start of b is clear."""
+        return self.ends[a] >= self.h and self.tails[b] >= self.q
+
+
 def change_ticks(
     graph: JobGraph,
     tool: str,
@@ -42,8 +58,10 @@ def change_ticks(
     order: list[int],
     masks: Masks,
     lag: Callable[[int, int], int],
+    clear: Clear | None = None,
 ) -> int:
-    """Return the uncounted arm time in the heaviest chain of `tool`'s windows.
+    """Return the uncounted arm time in the heaviest chain of `tool`'s windows
+    (only windows that `clear` keeps, when given).
 
     The windows (a1, b1), (a2, b2), ... of a chain follow each other: each b
     is a2 or above it, so each window ends before the next one begins.
@@ -70,6 +88,8 @@ def change_ticks(
             own = masks.bit[graph.carry.get(a, a)] | masks.bit[take_of.get(b, b)]
             if masks.below[a] & masks.above[b] & users & ~own:
                 continue  # a job between them may be done with the tool: no window
+            if clear is not None and not clear.keeps(a, b):
+                continue
             if a not in before:
                 earlier = (ending[by_bit[x]] for x in _bits(masks.above[a] & member))
                 before[a] = max([ending[a], *earlier])
@@ -79,8 +99,17 @@ def change_ticks(
     return max(ending.values(), default=0)
 
 
-def cut_ticks(graph: JobGraph, tool: str, jobs: list[int], order: list[int], masks: Masks) -> int:
-    """Return the uncounted arm time in the phase changes of `tool`, summed.
+def cut_ticks(
+    graph: JobGraph,
+    tool: str,
+    jobs: list[int],
+    order: list[int],
+    masks: Masks,
+    clear: Clear | None = None,
+) -> int:
+    """Return the uncounted arm time in the phase changes of `tool`, summed
+    (only the cuts whose interval `clear` keeps, when given: the interval
+    lies after every job of A ends and before every job of B starts).
 
     A *cut* splits the tool's jobs, in topological order, into the first ones
     (A) and the rest (B) where every job of B must follow every job of A. In
@@ -109,11 +138,20 @@ def cut_ticks(graph: JobGraph, tool: str, jobs: list[int], order: list[int], mas
     first = every  # jobs below every job so far
     at_rack = False
     total = 0
+    latest = [0] * len(mine)  # the largest tail from n on
+    for n in range(len(mine) - 1, -1, -1):
+        tails = clear.tails[mine[n]] if clear is not None else 0
+        latest[n] = max(tails, latest[n + 1] if n + 1 < len(mine) else 0)
+    ended = 0  # the latest earliest end so far
     for n, a in enumerate(mine[:-1]):
         first &= masks.below[a]
         rest &= ~masks.bit[a]
         at_rack = at_rack or graph.jobs[graph.carry.get(a, a)].place == graph.rack
         inside = first & after[n + 1]
+        if clear is not None:
+            ended = max(ended, clear.ends[a])
+            if ended < clear.h or latest[n + 1] < clear.q:
+                continue  # the interval may reach into an edge window
         if rest & ~first or inside & users:
             continue  # not every later job follows, or a job between may use the tool
         # keeping the tool, its arm does at most a move and those jobs in the

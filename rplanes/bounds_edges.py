@@ -56,6 +56,16 @@ def edge_idle(
     take_of = {p: t for t, p in graph.carry.items()}
     bit = {j: 1 << n for n, j in enumerate(sorted(members))}
 
+    def paired(i: int) -> bool:
+        # part 6 charges a wait only to a pair of jobs at one place with one tool
+        here = jobs[i]
+        return any(
+            x != i
+            and jobs[x].place == here.place
+            and any(here.tools.get(a) == jobs[x].tools.get(a) for a in here.ranks)
+            for x in jobs
+        )
+
     def mask(j: int) -> int:
         return sum(bit[x] for x in near[j] & members)
 
@@ -72,8 +82,9 @@ def edge_idle(
         else:
             items.append((mask(j), heads[j], d))
             items.append((mask(j), heads[j] - move, 0))
-            s = take_of.get(j, j)
-            items.append((mask(s), heads[s] + jobs[s].duration, 0))
+            if paired(j):
+                s = take_of.get(j, j)
+                items.append((mask(s), heads[s] + jobs[s].duration, 0))
     unions = _unions(line, {m for m, _, _ in items}, horizon + move)
     widths = sorted({o + d for _, o, d in items if d} | {o + move for _, o, d in items})
     widths = [w for w in widths if 0 < w <= horizon] + [horizon]
@@ -92,7 +103,7 @@ def edge_idle(
         idle = w - most - tool_ticks(w)
         if idle > 0:
             out[w] = idle
-        elif idle < -w:
+        elif most > 2 * w:
             break  # wider windows are not tried (fewer constraints: still a bound)
     return out
 

@@ -366,8 +366,11 @@ def test_tool_precedences_never_close_a_cycle() -> None:
 # (model or generated size/seed, goal) -> (without, at least with).
 EDGES = {
     ("laser-station", "adjust-in radar-antenna"): (56, 57),
+    ("laser-station", "stow radar-antenna"): (57, 58),
     ("laser-station", "stow comm-receiver-transmitter"): (53, 54),
     ("generated 10/1", "swap"): (33, 34),
+    ("generated 25/1", "swap"): (89, 90),
+    ("generated 50/2", "swap"): (221, 222),
 }
 
 
@@ -384,7 +387,7 @@ def test_the_idle_at_the_start_and_end_raises_the_bound(
         script, target = goal.split()
         model, goals = MODELS[name], [Goal(script, target)]
     _, bounds = task(model, goals)
-    monkeypatch.setattr(rplanes.bounds, "_edge_idle", lambda *_: 0)
+    monkeypatch.setattr(rplanes.bounds, "_edge_idle", lambda *_: ({}, {}))
     _, without = task(model, goals)
     before, now = EDGES[case]
     assert without.lower == before
