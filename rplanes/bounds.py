@@ -167,7 +167,8 @@ def _bounds(
         ended = {j: earliest[j] + graph.jobs[j].duration for j in graph.jobs}
         for h in [0, *_best(starts)]:
             for q in [0, *_best(ends)]:
-                if (h or q) and h + q <= horizon:
+                most = changes + starts.get(h, 0) + ends.get(q, 0)  # clear windows count less
+                if (h or q) and h + q <= horizon and most > extra:
                     clear = Clear(ended, tail, h, q)
                     kept = _window_changes(graph, start, order, lines, between, lag, clear)
                     extra = max(extra, kept + starts.get(h, 0) + ends.get(q, 0))

@@ -56,14 +56,16 @@ def edge_idle(
     take_of = {p: t for t, p in graph.carry.items()}
     bit = {j: 1 << n for n, j in enumerate(sorted(members))}
 
+    at: dict[str, list[int]] = {}
+    for j, job in jobs.items():
+        at.setdefault(job.place, []).append(j)
+
     def paired(i: int) -> bool:
         # part 6 charges a wait only to a pair of jobs at one place with one tool
         here = jobs[i]
         return any(
-            x != i
-            and jobs[x].place == here.place
-            and any(here.tools.get(a) == jobs[x].tools.get(a) for a in here.ranks)
-            for x in jobs
+            x != i and any(here.tools.get(a) == jobs[x].tools.get(a) for a in here.ranks)
+            for x in at[here.place]
         )
 
     def mask(j: int) -> int:
