@@ -93,7 +93,7 @@ def change_ticks(
             if a not in before:
                 earlier = (ending[by_bit[x]] for x in _bits(masks.above[a] & member))
                 before[a] = max([ending[a], *earlier])
-            extra = _extra(graph, tool, a, b, masks, lag, weights)
+            extra = _extra(graph, tool, a, b, masks, lag, weights, clear is not None)
             chain = max(chain, before[a] + extra)
         ending[b] = chain
     return max(ending.values(), default=0)
@@ -157,7 +157,7 @@ def cut_ticks(
         # keeping the tool, its arm does at most a move and those jobs in the
         # interval and may hold three moves' worth of waits the move count charged
         kept = max(0, masks.inside_work(inside) - loose - 4 * move)
-        change = 2 * (graph.release_ticks + graph.acquire_ticks) + (0 if at_rack else move)
+        change = _change(graph, clear is not None) + (0 if at_rack else move)
         total += min(kept, change)
     return total
 
@@ -170,8 +170,10 @@ def _extra(
     masks: Masks,
     lag: Callable[[int, int], int],
     weights: dict[int, int],
+    inside: bool = False,
 ) -> int:
-    """Return the arm time in the window (a, b) that the arms' work does not count.
+    """Return the arm time in the window (a, b) that the arms' work does not count
+    (`inside`: only what surely lies between the end of a and the start of b).
 
     Keeping the tool, its arm X can do in the window only a's carried put, the
     move before b and the tool's jobs that may fall there (neither above a nor
@@ -188,9 +190,20 @@ def _extra(
     loose = sum(w * (free & m).bit_count() for w, m in weights.items())
     length = max(lag(a, b), masks.work(a, b) - carried - 2 * move)
     keep = max(0, length - carried - loose - BOUNDARY * move)
-    change = 2 * (graph.release_ticks + graph.acquire_ticks)
+    change = _change(graph, inside)
     change += move if graph.jobs[last].place != graph.rack else 0
     return min(keep, change)
+
+
+def _change(graph: JobGraph, inside: bool) -> int:
+    """Return the tool-change ticks of giving a tool back in a window and taking it
+    up again: two releases and two acquires; `inside`, only those that surely
+    lie between the window's two jobs: the holder's release of the tool and the
+    acquire of the arm that brings it back (the holder's next acquire may come
+    after the window, and that arm's release of its own tool before it)."""
+    if inside:
+        return graph.release_ticks + graph.acquire_ticks
+    return 2 * (graph.release_ticks + graph.acquire_ticks)
 
 
 def _bits(mask: int) -> list[int]:

@@ -366,7 +366,6 @@ def test_tool_precedences_never_close_a_cycle() -> None:
 # (model or generated size/seed, goal) -> (without, at least with).
 EDGES = {
     ("laser-station", "adjust-in radar-antenna"): (56, 57),
-    ("laser-station", "stow radar-antenna"): (57, 58),
     ("laser-station", "stow comm-receiver-transmitter"): (53, 54),
     ("generated 10/1", "swap"): (33, 34),
     ("generated 25/1", "swap"): (89, 90),
