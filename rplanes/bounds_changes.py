@@ -35,6 +35,22 @@ class Masks:
     inside_work: Callable[[int], int]  # the least arm work of a set of jobs, by one arm
 
 
+@dataclass(frozen=True)
+class Clear:
+    """Edge windows the chosen windows must stay out of (part 8 of docs/bounds.md):
+    the first `h` ticks and the last `q`, by the earliest end and the tail of
+    each job. A window (a, b) lies after a ends and before b starts."""
+
+    ends: dict[int, int]
+    tails: dict[int, int]
+    h: int
+    q: int
+
+    def keeps(self, a: int, b: int) -> bool:
+        """Return whether the window from the end of a to the start of b is clear."""
+        return self.ends[a] >= self.h and self.tails[b] >= self.q
+
+
 def change_ticks(
     graph: JobGraph,
     tool: str,
@@ -42,8 +58,10 @@ def change_ticks(
     order: list[int],
     masks: Masks,
     lag: Callable[[int, int], int],
+    clear: Clear | None = None,
 ) -> int:
-    """Return the uncounted arm time in the heaviest chain of `tool`'s windows.
+    """Return the uncounted arm time in the heaviest chain of `tool`'s windows
+    (only windows that `clear` keeps, when given).
 
     The windows (a1, b1), (a2, b2), ... of a chain follow each other: each b
     is a2 or above it, so each window ends before the next one begins.
@@ -70,17 +88,28 @@ def change_ticks(
             own = masks.bit[graph.carry.get(a, a)] | masks.bit[take_of.get(b, b)]
             if masks.below[a] & masks.above[b] & users & ~own:
                 continue  # a job between them may be done with the tool: no window
+            if clear is not None and not clear.keeps(a, b):
+                continue
             if a not in before:
                 earlier = (ending[by_bit[x]] for x in _bits(masks.above[a] & member))
                 before[a] = max([ending[a], *earlier])
-            extra = _extra(graph, tool, a, b, masks, lag, weights)
+            extra = _extra(graph, tool, a, b, masks, lag, weights, clear is not None)
             chain = max(chain, before[a] + extra)
         ending[b] = chain
     return max(ending.values(), default=0)
 
 
-def cut_ticks(graph: JobGraph, tool: str, jobs: list[int], order: list[int], masks: Masks) -> int:
-    """Return the uncounted arm time in the phase changes of `tool`, summed.
+def cut_ticks(
+    graph: JobGraph,
+    tool: str,
+    jobs: list[int],
+    order: list[int],
+    masks: Masks,
+    clear: Clear | None = None,
+) -> int:
+    """Return the uncounted arm time in the phase changes of `tool`, summed
+    (only the cuts whose interval `clear` keeps, when given: the interval
+    lies after every job of A ends and before every job of B starts).
 
     A *cut* splits the tool's jobs, in topological order, into the first ones
     (A) and the rest (B) where every job of B must follow every job of A. In
@@ -109,17 +138,26 @@ def cut_ticks(graph: JobGraph, tool: str, jobs: list[int], order: list[int], mas
     first = every  # jobs below every job so far
     at_rack = False
     total = 0
+    latest = [0] * len(mine)  # the largest tail from n on
+    for n in range(len(mine) - 1, -1, -1):
+        tails = clear.tails[mine[n]] if clear is not None else 0
+        latest[n] = max(tails, latest[n + 1] if n + 1 < len(mine) else 0)
+    ended = 0  # the latest earliest end so far
     for n, a in enumerate(mine[:-1]):
         first &= masks.below[a]
         rest &= ~masks.bit[a]
         at_rack = at_rack or graph.jobs[graph.carry.get(a, a)].place == graph.rack
         inside = first & after[n + 1]
+        if clear is not None:
+            ended = max(ended, clear.ends[a])
+            if ended < clear.h or latest[n + 1] < clear.q:
+                continue  # the interval may reach into an edge window
         if rest & ~first or inside & users:
             continue  # not every later job follows, or a job between may use the tool
         # keeping the tool, its arm does at most a move and those jobs in the
         # interval and may hold three moves' worth of waits the move count charged
         kept = max(0, masks.inside_work(inside) - loose - 4 * move)
-        change = 2 * (graph.release_ticks + graph.acquire_ticks) + (0 if at_rack else move)
+        change = _change(graph, clear is not None) + (0 if at_rack else move)
         total += min(kept, change)
     return total
 
@@ -132,8 +170,10 @@ def _extra(
     masks: Masks,
     lag: Callable[[int, int], int],
     weights: dict[int, int],
+    inside: bool = False,
 ) -> int:
-    """Return the arm time in the window (a, b) that the arms' work does not count.
+    """Return the arm time in the window (a, b) that the arms' work does not count
+    (`inside`: only what surely lies between the end of a and the start of b).
 
     Keeping the tool, its arm X can do in the window only a's carried put, the
     move before b and the tool's jobs that may fall there (neither above a nor
@@ -150,9 +190,20 @@ def _extra(
     loose = sum(w * (free & m).bit_count() for w, m in weights.items())
     length = max(lag(a, b), masks.work(a, b) - carried - 2 * move)
     keep = max(0, length - carried - loose - BOUNDARY * move)
-    change = 2 * (graph.release_ticks + graph.acquire_ticks)
+    change = _change(graph, inside)
     change += move if graph.jobs[last].place != graph.rack else 0
     return min(keep, change)
+
+
+def _change(graph: JobGraph, inside: bool) -> int:
+    """Return the tool-change ticks of giving a tool back in a window and taking it
+    up again: two releases and two acquires; `inside`, only those that surely
+    lie between the window's two jobs: the holder's release of the tool and the
+    acquire of the arm that brings it back (the holder's next acquire may come
+    after the window, and that arm's release of its own tool before it)."""
+    if inside:
+        return graph.release_ticks + graph.acquire_ticks
+    return 2 * (graph.release_ticks + graph.acquire_ticks)
 
 
 def _bits(mask: int) -> list[int]:
