@@ -33,10 +33,9 @@ from typing import NamedTuple
 from clingo import Symbol
 
 from rplanes.bounds import Bounds
-from rplanes.decode import plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.model import Model, StartState
-from rplanes.plan import Plan, Step
+from rplanes.plan import Step
 from rplanes.primitives import acquire_text, act_text, move_text, release_text, wire_text
 from rplanes.tasks import Job, TaskGraph
 
@@ -93,6 +92,8 @@ class _Trial:
 
 
 # A rule ranks the choices (arm, job, trial) that could go next; the least goes.
+# Its first key is never less than the trial's act start (`_place_one` skips
+# the trials that could not start soon enough to win).
 Rule = Callable[["_Choice"], tuple[int, ...]]
 
 # One placed decision: a job (a take stands for its carried put too) and its arm.
@@ -338,8 +339,32 @@ class ListScheduler:
         trials are committed again without being worked out.
         """
         assert not self.sequence, "a prefix is repeated only into an empty schedule"
-        for trial, item in zip(other.placed[:count], other.sequence[:count], strict=True):
-            self.commit(trial, item)
+        if count == 0:
+            return
+        st = self.state
+        jobs, succs, waiting = self.jobs, self.succs, self.waiting
+        for trial in other.placed[:count]:  # commit's work, the ready set and holders once
+            for prim in trial.prims:
+                st.prims.append(prim)
+                if prim.kind == "move":
+                    continue
+                span = range(prim.start, prim.end)
+                st.place_busy.setdefault(prim.place, set()).update(span)
+                if isinstance(prim.what, int):
+                    st.part_busy.setdefault(jobs[prim.what].part, set()).update(span)
+            st.end.update(trial.ends)
+            st.tool_back.update(trial.tools_back)
+            for j in trial.ends:
+                for x in succs[j]:
+                    waiting[x] -= 1
+        st.arms = other.placed[count - 1].arms
+        end = st.end
+        self.ready = {
+            n for n, w in enumerate(waiting) if w == 0 and n not in self.puts and n not in end
+        }
+        self.holder = {a.tool: name for name, a in st.arms.items() if a.tool is not None}
+        self.sequence.extend(other.sequence[:count])
+        self.placed.extend(other.placed[:count])
 
     # -- the loops ----------------------------------------------------------
 
@@ -357,10 +382,18 @@ class ListScheduler:
         """Place the best choice by `rule` (of the jobs `among`, if given)."""
         best: _Choice | None = None
         best_key: tuple[int, ...] = ()
+        arms = self.state.arms
+        move = self.graph.move_ticks
         for j in self._candidates():
             if among is not None and j not in among:
                 continue
-            for arm, rank in self.jobs[j].ranks.items():
+            job = self.jobs[j]
+            ready = max((self.state.end[p] for p in self.preds[j]), default=0)
+            for arm, rank in job.ranks.items():
+                me = arms[arm]
+                soonest = max(ready, me.free + (move if me.place != job.place else 0))
+                if best is not None and soonest > best_key[0]:
+                    continue  # it starts no sooner than that: its key is worse
                 trial = self.trial(arm, j)
                 if trial is None:
                     continue
@@ -453,12 +486,17 @@ class ListScheduler:
 
 
 def _noisy(seed: int) -> Rule:
-    """Return the start rule with the tails scaled by a random factor in [0.7, 1.3)."""
-    rng = random.Random(seed)
+    """Return the start rule with the tails scaled by a random factor in [0.7, 1.3).
+
+    A job's factor depends on the seed and the job alone, not on which jobs
+    were ranked before it (`_place_one` ranks only the choices that may win).
+    """
     factors: dict[int, float] = {}
 
     def rule(c: _Choice) -> tuple[int, ...]:
-        f = factors.setdefault(c.job, rng.uniform(0.7, 1.3))
+        f = factors.get(c.job)
+        if f is None:
+            f = factors[c.job] = random.Random(seed * 100_003 + c.job).uniform(0.7, 1.3)
         return (c.trial.act_start, -round(c.tail * f * 100), c.rank, c.order)
 
     return rule
@@ -525,6 +563,8 @@ def improve_list_plan(
     shared machine may pass `time.process_time`); `passes`, if given, counts
     instead.
     """
+    from rplanes.list_search import IMPROVERS, Task  # it builds on this module
+
     if method not in IMPROVERS:
         raise ValueError(f"unknown method {method!r}: one of {', '.join(IMPROVERS)}")
     began = clock()
@@ -536,122 +576,7 @@ def improve_list_plan(
             return done < passes
         return clock() - began < seconds
 
-    return IMPROVERS[method](_Task(model, graph, bounds, start), best, more, progress, seed)
-
-
-@dataclass
-class _Task:
-    """What every scheduler of one search shares; the numbered jobs are made on first use."""
-
-    model: Model
-    graph: TaskGraph
-    bounds: Bounds
-    start: StartState
-    numbered: _Numbered | None = None
-
-    def scheduler(self, rule: Rule = _by_start) -> ListScheduler:
-        if self.numbered is None:
-            self.numbered = _Numbered.of(self.graph, self.bounds)
-        return ListScheduler(self.model, self.graph, self.bounds, self.start, rule, self.numbered)
-
-
-More = Callable[[int, int], bool]  # (passes done, best makespan) -> run another pass?
-
-
-def _improve_noisy(
-    task: _Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
-) -> tuple[list[Step], int]:
-    """Independent passes with perturbed tails, the best kept."""
-    done = 0
-    while more(done, _makespan(best)):
-        steps = task.scheduler(_noisy(1000 + seed + done)).run()
-        done += 1
-        if _makespan(steps) < _makespan(best):
-            best = steps
-            progress(_makespan(best))
-    return best, done
-
-
-def _improve_search(
-    task: _Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
-) -> tuple[list[Step], int]:
-    """Iterated greedy over sequences, from `best` replayed; see the module docstring."""
-    rng = random.Random(seed)
-    current = _replayed(task, best)
-    done = 0
-    while more(done, min(_makespan(best), current.makespan())):
-        trial = _neighbour(task, current, rng)
-        done += 1
-        if trial is not None and _score(trial) <= _score(current):
-            current = trial
-            if current.makespan() < _makespan(best):
-                best = current.steps()
-                progress(_makespan(best))
-    return best, done
-
-
-def _score(s: ListScheduler) -> tuple[int, int]:
-    """Makespan first; then the arms' summed finish, which leads towards a balanced plan."""
-    return (s.makespan(), sum(a.free for a in s.state.arms.values()))
-
-
-def _replayed(task: _Task, steps: list[Step]) -> ListScheduler:
-    """Return `steps` as a schedule to search from: its jobs replayed in start order."""
-    s = task.scheduler()
-    starts = plan_starts(Plan(task.model.name, [], list(steps)), task.graph)
-    items: list[Item] = []
-    for atom in starts:
-        arm, job, _ = atom.arguments
-        n = s.number.get(job)
-        if n is not None and n not in s.puts:
-            items.append((n, arm.string))
-    s.follow(items)
-    return s
-
-
-# How the search changes a sequence: the share of segment rebuilds and of
-# shifts (the rest hand a pair to the other arm), the longest segment, the
-# farthest shift.
-SEGMENT_SHARE = 0.5
-SHIFT_SHARE = 0.3
-SEGMENT_MOST = 30
-SHIFT_MOST = 8
-
-
-def _neighbour(task: _Task, current: ListScheduler, rng: random.Random) -> ListScheduler | None:
-    """Return a schedule one random change away from `current`'s sequence.
-
-    Return None for one that is sure to end later than `current`: its
-    building stops there, which saves most of the time of a bad change.
-    """
-    limit = current.makespan()
-    items = list(current.sequence)
-    n = len(items)
-    s = task.scheduler()
-    pick = rng.random()
-    if pick < SEGMENT_SHARE or n < 3:
-        size = rng.randint(2, max(2, min(SEGMENT_MOST, n // 4)))
-        a = rng.randrange(max(1, n - size + 1))
-        s.repeat(current, a)
-        rule = _noisy(rng.randrange(1 << 30))
-        rebuilt = s.greedy(rule, {j for j, _ in items[a : a + size]}, limit)
-        return s if rebuilt and s.follow(items[a + size :], limit) else None
-    i = rng.randrange(n)
-    if pick < SEGMENT_SHARE + SHIFT_SHARE:
-        to = max(0, min(n - 1, i + rng.randint(-SHIFT_MOST, SHIFT_MOST)))
-        items.insert(to, items.pop(i))
-    else:
-        to = i
-        j, arm = items[i]
-        others = [a for a in s.jobs[j].ranks if a != arm]
-        if others:
-            items[i] = (j, rng.choice(others))
-    first = min(i, to)
-    s.repeat(current, first)
-    return s if s.follow(items[first:], limit) else None
-
-
-IMPROVERS = {"noisy": _improve_noisy, "search": _improve_search}
+    return IMPROVERS[method](Task(model, graph, bounds, start), best, more, progress, seed)
 
 
 def _makespan(steps: list[Step]) -> int:
