@@ -78,6 +78,11 @@ def _improve_search(
     return best, done
 
 
+def _balanced(s: ListScheduler) -> tuple[int, int]:
+    """Makespan first; then the earliest arm's finish, latest first: work off the last arm."""
+    return (s.makespan(), -min(a.free for a in s.state.arms.values()))
+
+
 def _summed(s: ListScheduler) -> tuple[int, int]:
     """Makespan first; then the arms' summed finish, which leads towards a balanced plan."""
     return (s.makespan(), sum(a.free for a in s.state.arms.values()))
@@ -139,7 +144,15 @@ def _neighbour(task: Task, current: ListScheduler, rng: random.Random) -> ListSc
     return s if s.follow(items[first:], limit) else None
 
 
+def _improve_balance(
+    task: Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
+) -> tuple[list[Step], int]:
+    """The search with `_balanced` as its score."""
+    return _improve_search(task, best, more, progress, seed, score=_balanced)
+
+
 IMPROVERS = {
+    "balance": _improve_balance,
     "noisy": _improve_noisy,
     "search": _improve_search,
 }

@@ -12,7 +12,16 @@ from rplanes.check import format_violations
 from rplanes.facts import build_facts
 from rplanes.generate import generate_model
 from rplanes.greedy import greedy_plan
-from rplanes.list_schedule import FIRST_RULES, RULES, ListScheduler, improve_list_plan, list_plan
+from rplanes.list_schedule import (
+    FIRST_RULES,
+    RULES,
+    ListScheduler,
+    _Choice,
+    _noisy,
+    improve_list_plan,
+    list_plan,
+)
+from rplanes.list_search import _balanced, _summed
 from rplanes.model import Model, StartState, default_start
 from rplanes.tasks import TaskGraph, build_task_graph
 
@@ -134,7 +143,7 @@ def test_the_search_shortens_the_deepest_laser_swap() -> None:
     assert check_plan(model, Plan(model.name, goals, best)) == []
 
 
-@pytest.mark.parametrize("method", ["search", "noisy"])
+@pytest.mark.parametrize("method", ["search", "balance", "noisy"])
 def test_a_generated_task_is_improved_the_same_way_twice(method: str) -> None:
     model, goals, graph, bounds, start = generated_task()
     first = list_plan(model, graph, bounds, start)
@@ -177,3 +186,49 @@ def test_the_first_rules_stay_reachable() -> None:
         key=lambda steps: max(s.end for s in steps),
     )
     assert max(s.end for s in old) == max(s.end for s in expected)
+
+
+def test_the_skipped_trials_change_no_choice() -> None:
+    # _place_one skips the trials that cannot start before the best so far; ranking every
+    # trial (a rule whose first key is later than any start skips none) picks the same pairs
+    model, _, graph, bounds, start = generated_task()
+    noisy = _noisy(7)
+
+    def unskippable(c: _Choice) -> tuple[int, ...]:
+        return (10**9, *noisy(c))
+
+    fast = ListScheduler(model, graph, bounds, start, noisy)
+    fast.run()
+    slow = ListScheduler(model, graph, bounds, start, unskippable)
+    slow.run()
+    assert fast.sequence == slow.sequence
+
+
+def test_a_noisy_factor_does_not_depend_on_the_order_jobs_are_ranked() -> None:
+    model, _, graph, bounds, start = generated_task()
+    s = ListScheduler(model, graph, bounds, start, RULES["start"])
+    choices = [
+        _Choice(arm, j, trial, s.tail[j], rank, j)
+        for j in sorted(s.ready)
+        for arm, rank in s.jobs[j].ranks.items()
+        if (trial := s.trial(arm, j)) is not None
+    ]
+    assert len({c.job for c in choices}) > 1
+    forward, backward = _noisy(5), _noisy(5)
+    keys = [forward(c) for c in choices]
+    assert keys == [backward(c) for c in reversed(choices)][::-1]
+    assert keys != [_noisy(6)(c) for c in choices]
+
+
+def test_the_balanced_score_prefers_the_earlier_arm_later() -> None:
+    # of two plans of one makespan, the one whose other arm has taken more work
+    model, _, graph, bounds, start = generated_task()
+    a = ListScheduler(model, graph, bounds, start, RULES["start"])
+    a.run()
+    b = ListScheduler(model, graph, bounds, start, RULES["start"])
+    b.run()
+    late, early = sorted(b.state.arms, key=lambda arm: b.state.arms[arm].free, reverse=True)
+    b.state.arms[early].free += 1
+    assert b.state.arms[early].free <= b.state.arms[late].free
+    assert _balanced(b) < _balanced(a)
+    assert _summed(a) < _summed(b)
