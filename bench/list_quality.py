@@ -1,22 +1,26 @@
-"""Benchmark the two-arm list scheduler: the first method against the search, side by side.
+"""Benchmark the two-arm list scheduler's improvers side by side.
 
 Usage: python bench/list_quality.py [--sizes 25,50,100,200] [--seeds 1,2,3]
-       [--seconds 10] [--passes N] [--no-laser] [--markdown FILE]
+       [--methods noisy,search,balance] [--seconds 10] [--passes N]
+       [--no-laser] [--workers 1] [--markdown FILE]
 
 Per instance (the swap of the deep target of `rplanes generate --units N
---seed S`, and the deepest laser-station goals of bench/scale.py), both
-methods start from their own quick plan and then improve it for `--seconds`
-of this process's CPU time (not wall time: the machine may be shared):
+--seed S`, and the deepest laser-station goals of bench/scale.py), each
+method (a name of `improve_list_plan`) starts from its own quick plan and then
+improves it for `--seconds` of this process's CPU time (not wall time: the
+machine may be shared):
 
-- *old*: `list_plan` with the first rules (`FIRST_RULES`), then independent
-  randomised passes (`improve_list_plan(method="noisy")`);
-- *new*: `list_plan` with every rule, then the iterated greedy search over
-  sequences (`method="search"`); with `--passes N` it runs exactly N passes
-  instead, which gives the same makespans on any machine.
+- *noisy*, the first method: `list_plan` with the first rules
+  (`FIRST_RULES`), then independent randomised passes;
+- any other (*search*, *balance*): `list_plan` with every rule, then that
+  search over sequences; with `--passes N` it runs exactly N passes instead,
+  which gives the same makespans on any machine.
 
-Columns: jobs, the lower bound (`rplanes.bounds`), each method's quick plan,
-best makespan, passes and CPU seconds (quick plan included), best / lower
-bound, and whether every plan shown passes the independent checker.
+Columns: jobs, the lower bound (`rplanes.bounds`), then per method its quick
+plan, best makespan, passes and CPU seconds (quick plan included) and best /
+lower bound, and whether every plan shown passes the independent checker.
+`--workers N` runs N instances at once in their own processes (each method
+still gets its own CPU seconds).
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,27 +99,31 @@ def run_method(task: Task, method: str, seconds: float, passes: int | None) -> O
     )
 
 
-HEADER = (
-    "| instance | jobs | lower bound | old quick | old best | old passes | old CPU s "
-    "| new quick | new best | new passes | new CPU s | old / lower | new / lower | valid |"
-)
+def header(methods: list[str]) -> list[str]:
+    cols = ["instance", "jobs", "lower bound"]
+    for m in methods:
+        cols += [f"{m} quick", f"{m} best", f"{m} passes", f"{m} CPU s"]
+    cols += [f"{m} / lower" for m in methods] + ["valid"]
+    align = ["---", "---:", "---:"] + ["---:"] * (5 * len(methods)) + [":---:"]
+    return ["| " + " | ".join(cols) + " |", "| " + " | ".join(align) + " |"]
 
 
-def line(name: str, task: Task, old: Outcome, new: Outcome) -> str:
+def line(name: str, task: Task, outcomes: list[Outcome]) -> str:
     lower = max(1, task.bounds.lower)
-    cells = [
-        name,
-        str(len(task.graph.jobs)),
-        str(task.bounds.lower),
-        *(str(x) for x in (old.quick, old.best, old.passes)),
-        f"{old.cpu_s:.1f}",
-        *(str(x) for x in (new.quick, new.best, new.passes)),
-        f"{new.cpu_s:.1f}",
-        f"{old.best / lower:.2f}",
-        f"{new.best / lower:.2f}",
-        "yes" if old.valid and new.valid else "INVALID",
-    ]
+    cells = [name, str(len(task.graph.jobs)), str(task.bounds.lower)]
+    for o in outcomes:
+        cells += [str(o.quick), str(o.best), str(o.passes), f"{o.cpu_s:.1f}"]
+    cells += [f"{o.best / lower:.2f}" for o in outcomes]
+    cells.append("yes" if all(o.valid for o in outcomes) else "INVALID")
     return "| " + " | ".join(cells) + " |"
+
+
+def row(name: str, methods: list[str], seconds: float, passes: int | None) -> str:
+    """Return the table row of instance `name`, every method run on it in turn."""
+    task = task_of(name)
+    # the first method keeps its independent passes; only the searches count passes
+    outcomes = [run_method(task, m, seconds, None if m == "noisy" else passes) for m in methods]
+    return line(name, task, outcomes)
 
 
 def main() -> int:
@@ -123,6 +132,8 @@ def main() -> int:
     parser.add_argument("--seeds", default="1,2,3")
     parser.add_argument("--seconds", type=float, default=10.0, help="CPU seconds per method")
     parser.add_argument("--passes", type=int, help="run the search exactly this many passes")
+    parser.add_argument("--methods", default="noisy,search,balance")
+    parser.add_argument("--workers", type=int, default=1, help="instances run at once")
     parser.add_argument("--no-laser", action="store_true", help="leave out the laser goals")
     parser.add_argument("--markdown", metavar="FILE", help="also write the table here")
     args = parser.parse_args()
@@ -130,26 +141,23 @@ def main() -> int:
     names += [
         f"gen:{n}/{s}" for n in args.sizes.split(",") if n for s in args.seeds.split(",") if s
     ]
+    methods = [m for m in args.methods.split(",") if m]
     budget = f"{args.seconds:g} CPU s per method" + (
-        f", the search {args.passes} passes" if args.passes is not None else ""
+        f", the searches {args.passes} passes" if args.passes is not None else ""
     )
     lines = [
         f"`python bench/list_quality.py {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}. {budget}.",
         "",
-        HEADER,
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
-        "| ---: | ---: | :---: |",
+        *header(methods),
     ]
     print("\n".join(lines), flush=True)
-    for name in names:
-        task = task_of(name)
-        old = run_method(task, "noisy", args.seconds, None)
-        new = run_method(task, "search", args.seconds, args.passes)
-        text = line(name, task, old, new)
-        lines.append(text)
-        print(text, flush=True)
+    n = len(names)
+    with ProcessPoolExecutor(max(1, args.workers)) as pool:
+        for text in pool.map(row, names, [methods] * n, [args.seconds] * n, [args.passes] * n):
+            lines.append(text)
+            print(text, flush=True)
     if args.markdown:
         Path(args.markdown).write_text("\n".join(lines) + "\n")
     return 0
