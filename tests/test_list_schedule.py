@@ -209,7 +209,7 @@ def test_a_noisy_factor_does_not_depend_on_the_order_jobs_are_ranked() -> None:
     s = ListScheduler(model, graph, bounds, start, RULES["start"])
     choices = [
         _Choice(arm, j, trial, s.tail[j], rank, j)
-        for j in sorted(s.ready)
+        for j in s._candidates()
         for arm, rank in s.jobs[j].ranks.items()
         if (trial := s.trial(arm, j)) is not None
     ]
