@@ -557,7 +557,8 @@ def improve_list_plan(
 
     For tasks too big to ground. `method` "search" is the iterated greedy over
     sequences of the module docstring, started from `best`; "noisy" is the
-    first method, independent randomised list-scheduling passes. A pass that
+    first method, independent randomised list-scheduling passes; "balance" the
+    search with another tie-break (rplanes/list_search.py). A pass that
     meets the lower bound (or `stop()`) ends it. The same `seed` and number of
     passes give the same plan. `seconds` are read on `clock` (a benchmark on a
     shared machine may pass `time.process_time`); `passes`, if given, counts
