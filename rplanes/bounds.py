@@ -16,7 +16,7 @@ from clingo import Symbol
 
 from rplanes.bounds_changes import Clear, Masks, change_ticks, cut_ticks
 from rplanes.bounds_edges import edge_idle, edges_total
-from rplanes.bounds_graph import JobGraph, number_jobs
+from rplanes.bounds_graph import JobGraph, bits, number_jobs
 from rplanes.bounds_moves import MoveCount
 from rplanes.bounds_tools import ToolLine, sequence, tool_jobs, tool_precedences
 from rplanes.errors import NoPlanError
@@ -98,7 +98,7 @@ def _bounds(
     def finished(line: ToolLine, mask: int, heads: dict[int, int], reverse: bool) -> int:
         # The same set of a tool's jobs lies above (below) many jobs: once each.
         if (mask, reverse) not in memo:
-            chosen = {members[b] for b in _bits(mask)}
+            chosen = {members[b] for b in bits(mask)}
             memo[(mask, reverse)] = line.finish(chosen, heads, reverse)
         return memo[(mask, reverse)]
 
@@ -350,16 +350,6 @@ def _nearest(
     if heads:
         return sorted(jobs, key=lambda a: (-(bound[a] + graph.jobs[a].duration), rank[a]))[:PAIRS]
     return sorted(jobs, key=lambda b: (-bound[b], rank[b]))[:PAIRS]
-
-
-def _bits(mask: int) -> list[int]:
-    """Return the one-bit parts of `mask`."""
-    out = []
-    while mask:
-        low = mask & -mask
-        out.append(low)
-        mask ^= low
-    return out
 
 
 class _Between:

@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from rplanes.bounds_graph import JobGraph
+from rplanes.bounds_graph import JobGraph, bits
 
 BOUNDARY = 4  # moves a window's keeping arm may count besides its jobs' (b's, and idle claims)
 
@@ -83,7 +83,7 @@ def change_ticks(
     before: dict[int, int] = {}  # a -> the heaviest chain that ends by the start of a
     for b in mine:
         chain = 0
-        for bit in _bits(masks.above[b] & member):
+        for bit in bits(masks.above[b] & member):
             a = by_bit[bit]
             own = masks.bit[graph.carry.get(a, a)] | masks.bit[take_of.get(b, b)]
             if masks.below[a] & masks.above[b] & users & ~own:
@@ -91,7 +91,7 @@ def change_ticks(
             if clear is not None and not clear.keeps(a, b):
                 continue
             if a not in before:
-                earlier = (ending[by_bit[x]] for x in _bits(masks.above[a] & member))
+                earlier = (ending[by_bit[x]] for x in bits(masks.above[a] & member))
                 before[a] = max([ending[a], *earlier])
             extra = _extra(graph, tool, a, b, masks, lag, weights, clear is not None)
             chain = max(chain, before[a] + extra)
@@ -204,13 +204,3 @@ def _change(graph: JobGraph, inside: bool) -> int:
     if inside:
         return graph.release_ticks + graph.acquire_ticks
     return 2 * (graph.release_ticks + graph.acquire_ticks)
-
-
-def _bits(mask: int) -> list[int]:
-    """Return the one-bit parts of `mask`."""
-    out = []
-    while mask:
-        low = mask & -mask
-        out.append(low)
-        mask ^= low
-    return out

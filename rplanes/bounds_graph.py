@@ -58,3 +58,13 @@ def number_jobs(graph: TaskGraph) -> tuple[JobGraph, list[Symbol]]:
         rack=graph.rack,
     )
     return numbered, names
+
+
+def bits(mask: int) -> list[int]:
+    """Return the one-bit parts of `mask` (a set of numbered jobs)."""
+    out = []
+    while mask:
+        low = mask & -mask
+        out.append(low)
+        mask ^= low
+    return out
