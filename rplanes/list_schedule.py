@@ -309,8 +309,9 @@ class ListScheduler:
         trial.finish = arms[arm].free
         return trial
 
-    def commit(self, trial: _Trial, item: Item) -> None:
-        st = self.state
+    def _occupy(self, trial: _Trial) -> None:
+        """Add a trial's primitives, and the ticks their places and parts are busy."""
+        st, jobs = self.state, self.jobs
         for prim in trial.prims:
             st.prims.append(prim)
             if prim.kind == "move":
@@ -318,7 +319,11 @@ class ListScheduler:
             span = range(prim.start, prim.end)
             st.place_busy.setdefault(prim.place, set()).update(span)
             if isinstance(prim.what, int):
-                st.part_busy.setdefault(self.jobs[prim.what].part, set()).update(span)
+                st.part_busy.setdefault(jobs[prim.what].part, set()).update(span)
+
+    def commit(self, trial: _Trial, item: Item) -> None:
+        st = self.state
+        self._occupy(trial)
         st.arms = trial.arms
         st.end.update(trial.ends)
         for j in trial.ends:
@@ -342,16 +347,9 @@ class ListScheduler:
         if count == 0:
             return
         st = self.state
-        jobs, succs, waiting = self.jobs, self.succs, self.waiting
+        succs, waiting = self.succs, self.waiting
         for trial in other.placed[:count]:  # commit's work, the ready set and holders once
-            for prim in trial.prims:
-                st.prims.append(prim)
-                if prim.kind == "move":
-                    continue
-                span = range(prim.start, prim.end)
-                st.place_busy.setdefault(prim.place, set()).update(span)
-                if isinstance(prim.what, int):
-                    st.part_busy.setdefault(jobs[prim.what].part, set()).update(span)
+            self._occupy(trial)
             st.end.update(trial.ends)
             st.tool_back.update(trial.tools_back)
             for j in trial.ends:
