@@ -314,16 +314,21 @@ RAISED = {
 }
 
 
-@pytest.mark.parametrize("case", sorted(RAISED), ids=str)
-def test_the_moves_and_tool_windows_raise_the_bound(case: tuple[str, str]) -> None:
+def case_goals(case: tuple[str, str]) -> tuple[Model, list[Goal]]:
+    """Return the model and goals of a case: ("generated N/S", script) on the deep
+    target of that generated satellite, or (model name, "script target")."""
     name, goal = case
     if name.startswith("generated"):
         units, seed = (int(x) for x in name.split()[1].split("/"))
         generated = generate_model(units, seed)
-        model, goals = generated.model, [Goal(goal, generated.goals()[0].target)]
-    else:
-        script, target = goal.split()
-        model, goals = MODELS[name], [Goal(script, target)]
+        return generated.model, [Goal(goal, generated.goals()[0].target)]
+    script, target = goal.split()
+    return MODELS[name], [Goal(script, target)]
+
+
+@pytest.mark.parametrize("case", sorted(RAISED), ids=str)
+def test_the_moves_and_tool_windows_raise_the_bound(case: tuple[str, str]) -> None:
+    model, goals = case_goals(case)
     _, bounds = task(model, goals)
     before, now = RAISED[case]
     assert bounds.lower >= now > before
@@ -377,14 +382,7 @@ EDGES = {
 def test_the_idle_at_the_start_and_end_raises_the_bound(
     case: tuple[str, str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    name, goal = case
-    if name.startswith("generated"):
-        units, seed = (int(x) for x in name.split()[1].split("/"))
-        generated = generate_model(units, seed)
-        model, goals = generated.model, [Goal(goal, generated.goals()[0].target)]
-    else:
-        script, target = goal.split()
-        model, goals = MODELS[name], [Goal(script, target)]
+    model, goals = case_goals(case)
     _, bounds = task(model, goals)
     monkeypatch.setattr(rplanes.bounds, "_edge_idle", lambda *_: ({}, {}))
     _, without = task(model, goals)
