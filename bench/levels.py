@@ -19,12 +19,14 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import clingo
+from clingo import Symbol
 
-from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
+from rplanes import Goal, SolveOptions, check_plan, formulations, load_model, resolve_goals, session
 from rplanes import solve as S
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -42,21 +44,21 @@ DEFAULT = [
 CALLS: list[tuple[str, float, int]] = []
 MODELS: list[tuple[float, list[int]]] = []
 OPT_ARGS: dict[str, str] = {}
-_solve = S._Run.solve
-_on_model = S._Run.on_model
-_opt_mode = S._opt_mode
+_solve = session.Run.solve
+_on_model = session.Run.on_model
+_opt_mode = session.opt_mode
 
 
-def _timed_solve(self: S._Run) -> tuple[bool | None, bool]:
+def _timed_solve(self: session.Run, assumptions: Sequence[Symbol] = ()) -> tuple[bool | None, bool]:
     mode = str(self.ctl.configuration.solve.opt_mode)  # type: ignore[union-attr]
     began = time.process_time()
-    out = _solve(self)
+    out = _solve(self, assumptions)
     conflicts = int(self.ctl.statistics["solving"]["solvers"]["conflicts"])
     CALLS.append((mode, time.process_time() - began, conflicts))
     return out
 
 
-def _traced_model(self: S._Run, model: clingo.Model) -> None:
+def _traced_model(self: session.Run, model: clingo.Model) -> None:
     MODELS.append((time.process_time(), list(model.cost)))
     _on_model(self, model)
 
@@ -73,9 +75,10 @@ def _configured_opt_mode(ctl: clingo.Control, mode: str) -> None:
         setattr(conf, last, value)
 
 
-S._Run.solve = _timed_solve  # type: ignore[method-assign]
-S._Run.on_model = _traced_model  # type: ignore[method-assign]
-S._opt_mode = _configured_opt_mode
+session.Run.solve = _timed_solve  # type: ignore[method-assign]
+session.Run.on_model = _traced_model  # type: ignore[method-assign]
+# the formulations call opt_mode by the name they imported from the session
+formulations.opt_mode = _configured_opt_mode
 
 
 def main() -> None:
@@ -90,8 +93,8 @@ def main() -> None:
     parser.add_argument("--time-limit", type=float, default=60)
     ns = parser.parse_args()
     if ns.files is not None:
-        kept = tuple(f for f in S.SCHEDULE_FILES if f != "objectives.lp")
-        S.SCHEDULE_FILES = kept + tuple(str(Path(f).resolve()) for f in ns.files)
+        kept = tuple(f for f in session.SCHEDULE_FILES if f != "objectives.lp")
+        session.SCHEDULE_FILES = kept + tuple(str(Path(f).resolve()) for f in ns.files)
     for pair in ns.opt:
         key, value = pair.split("=", 1)
         OPT_ARGS[key] = value
