@@ -68,6 +68,7 @@ def neighbourhoods(
         end,
         seconds,
         functools.partial(grounded, run),
+        run.lns_rounds,
     )
 
 

@@ -81,6 +81,7 @@ def shorten(
     deadline: float,
     call_seconds: float,
     exists: Callable[[Symbol], bool] = lambda _atom: True,
+    refuted_rounds: int = REFUTED_ROUNDS,
 ) -> Found:
     """Save ticks window by window until the lower bound, the time or the windows run out.
 
@@ -90,9 +91,9 @@ def shorten(
     has new windows worth trying). After a round that saved nothing: if some
     call ran out of time, calls get twice the seconds (up to LONGEST times
     the first; past that the search ends); if every window was refuted,
-    REFUTED_ROUNDS such rounds in a row end the search.
+    `refuted_rounds` such rounds in a row end the search.
     """
-    asked, phase, refuted_rounds = 0, 0, 0
+    asked, phase, refuted = 0, 0, 0
     # an eighth of the plan, but on long plans windows of a few dozen ticks,
     # whose subproblems are still decided within the seconds of a call
     narrowest = max(4, min(makespan // 8, NARROWEST))
@@ -117,13 +118,13 @@ def shorten(
             width *= 2
         phase = (phase + 1) % 3
         if saved:
-            refuted_rounds = 0
+            refuted = 0
         elif timed_out:
             if seconds >= LONGEST * call_seconds:
                 break
             seconds *= 2
         else:
-            refuted_rounds += 1
-            if refuted_rounds >= REFUTED_ROUNDS:
+            refuted += 1
+            if refuted >= refuted_rounds:
                 break
     return Found(starts, makespan, asked)

@@ -18,9 +18,13 @@ The quick plan is the shorter of a serial greedy plan and, in parallel mode,
 a two-arm list-scheduled one (``rplanes.list_schedule``).
 
 docs/benchmarks.md compares them. The default, ``auto``, picks by the size of
-the grounding: ``incremental`` (which proves optima soonest) for tasks up to a
-third of the ground limit, and above that, where no proof comes within a
-minute, ``bisect`` after a large-neighbourhood search from the quick plan;
+the grounding and the gap between the quick plan and the lower bound:
+``incremental`` (which proves optima soonest when few horizons lie below
+them) for tasks up to a third of the ground limit whose quick plan is within
+TOP_DOWN_GAP ticks of the bound; otherwise ``bisect`` after a
+large-neighbourhood search from the quick plan, which on a small task then
+has only the horizon below its plan to refute, and on a big one, where no
+proof comes within a minute, is the better search;
 over the ground limit, the best list-scheduled plan found in the time left
 (with ``lns``, also searched in bands around it: rplanes.banded).
 """
@@ -35,6 +39,7 @@ from dataclasses import replace
 
 from clingo import Symbol
 
+from rplanes import lns
 from rplanes.banded import Banded, banded_search
 from rplanes.bounds import Bounds, compute_bounds
 from rplanes.decode import decode_starts, plan_starts
@@ -161,18 +166,24 @@ def _improve(
 AUTO = "auto"
 # Seconds per neighbourhood of the large-neighbourhood search on big groundings.
 LNS_SECONDS = 1.0
+# Ticks between the quick plan and the lower bound from which a small task is
+# searched from the top down: the incremental chain refutes every horizon from
+# the bound up, each dearer than the last; the bisecting search after a
+# neighbourhood search refutes the one below its plan (docs/benchmarks.md).
+TOP_DOWN_GAP = 12
 
 
-def chosen(options: SolveOptions, big: bool) -> SolveOptions:
-    """Return `options` with the `auto` formulation made concrete (see the module docstring)."""
-    lns = options.lns
+def chosen(options: SolveOptions, big: bool, gap: int = 0) -> SolveOptions:
+    """Return `options` with the `auto` formulation made concrete (see the module
+    docstring); `gap` is the quick plan's makespan less the lower bound."""
+    seconds = options.lns
     if options.formulation != AUTO:
-        return replace(options, lns=lns or 0.0)
-    if not big:
-        return replace(options, formulation="incremental", lns=lns or 0.0)
+        return replace(options, lns=seconds or 0.0)
+    if not big and gap < TOP_DOWN_GAP:
+        return replace(options, formulation="incremental", lns=seconds or 0.0)
     hint = "none" if options.hint == "sign" else options.hint
     return replace(
-        options, formulation="bisect", hint=hint, lns=LNS_SECONDS if lns is None else lns
+        options, formulation="bisect", hint=hint, lns=LNS_SECONDS if seconds is None else seconds
     )
 
 
@@ -237,7 +248,7 @@ def solve_goals(
         )
     first_makespan = quick.makespan
     big = options.ground_limit is not None and size > options.ground_limit // 3
-    options = chosen(options, big)
+    options = chosen(options, big, quick.makespan - bounds.lower)
     if not options.serial and big:
         # A big grounding rarely improves on the quick plan within the limit (docs/
         # benchmarks.md): spend a fifth of the time on list scheduling first.
@@ -257,6 +268,9 @@ def solve_goals(
     if options.lns:
         run.quick_starts = plan_starts(quick, graph)
         run.lns_call = options.lns
+        # A small grounding refutes a whole horizon affordably: one round of
+        # refuted windows is enough to hand over to that proof.
+        run.lns_rounds = lns.REFUTED_ROUNDS if big else 1
     run.ground([("base", [])])
     search = f"formulation {options.formulation}, hint {options.hint}"
     search += f", neighbourhoods {options.lns:g} s" if options.lns else ""

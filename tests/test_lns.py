@@ -88,6 +88,10 @@ def test_rounds_of_refuted_windows_end_the_search() -> None:
     assert found.makespan == 20
     # three rounds (widths 4, 8, 16, half a width apart, each round offset): no more
     assert 3 * 15 <= found.asked <= 3 * 18
+    # one such round, when the caller can afford the whole refutation instead
+    solver = FakeSolver(starts, set())
+    once = shorten(starts, 20, 0, solver, ends, float("inf"), 1.0, refuted_rounds=1)
+    assert once.makespan == 20 and 15 <= once.asked <= 18
 
 
 class SlowSolver:

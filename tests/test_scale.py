@@ -25,7 +25,7 @@ from rplanes.facts import build_facts
 from rplanes.generate import generate_model
 from rplanes.list_schedule import improve_list_plan
 from rplanes.model import default_start
-from rplanes.solve import chosen, ground_estimate, quick_steps
+from rplanes.solve import TOP_DOWN_GAP, chosen, ground_estimate, quick_steps
 from rplanes.tasks import build_task_graph
 
 LASER = load_model(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")
@@ -115,6 +115,11 @@ def test_auto_proves_small_tasks_incrementally_and_searches_big_ones_from_the_qu
     )
     big = chosen(small, big=True)
     assert (big.formulation, big.hint, big.lns) == ("bisect", "none", 1.0)
+    # a small task far from its bound: from the top down, like a big one
+    far = chosen(small, big=False, gap=TOP_DOWN_GAP)
+    assert (far.formulation, far.hint, far.lns) == ("bisect", "none", 1.0)
+    assert chosen(small, big=False, gap=TOP_DOWN_GAP - 1).formulation == "incremental"
+    assert chosen(SolveOptions(formulation="incremental"), False, 99).formulation == "incremental"
     assert chosen(SolveOptions(hint="level"), big=True).hint == "level"  # asked for: kept
     assert chosen(SolveOptions(lns=0.0), big=True).lns == 0.0
     assert chosen(SolveOptions(formulation="fixed"), big=True).formulation == "fixed"
@@ -129,3 +134,21 @@ def test_auto_proves_small_tasks_incrementally_and_searches_big_ones_from_the_qu
     result = plan(generated.model, generated.goals()[:1], options, progress=said.append)
     assert any(m.startswith("formulation bisect, hint none, neighbourhoods 1") for m in said)
     assert result.plan is not None and check_plan(generated.model, result.plan) == []
+
+
+def test_a_small_task_far_from_its_bound_is_proven_from_the_top_down(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # stow blanket: bound 18, quick plan 25, optimum 21; the gap made to count
+    monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 5)
+    said: list[str] = []
+    result = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
+    assert any(m.startswith("formulation bisect, hint none, neighbourhoods 1") for m in said)
+    assert result.status is Status.OPTIMAL and result.lower_bound == 21
+    assert result.plan is not None and result.plan.makespan == 21
+    assert check_plan(LASER, result.plan) == []
+    monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 8)
+    said.clear()
+    again = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
+    assert again.plan is not None and again.plan.makespan == 21
+    assert any(m.startswith("formulation incremental") for m in said)
