@@ -2,7 +2,7 @@
 
 Usage: python bench/levels.py [--goals "MODEL:SCRIPT UNIT" ...] [--files F.lp ...]
        [--opt solver.opt_heuristic=sign ...] [--args CLINGO_ARG ...] [--nogap]
-       [--leftshift] [--trace] [--time-limit S]
+       [--leftshift] [--trace] [--time-limit S] [--formulation auto|incremental|...]
 
 For each goal: the makespan, the optimum costs, the CPU seconds of the
 satisfiability calls that refute the horizons below the optimum and find the
@@ -91,6 +91,7 @@ def main() -> None:
     parser.add_argument("--leftshift", action="store_true")
     parser.add_argument("--trace", action="store_true")
     parser.add_argument("--time-limit", type=float, default=60)
+    parser.add_argument("--formulation", default="auto", help="as rplanes solve's")
     ns = parser.parse_args()
     if ns.files is not None:
         kept = tuple(f for f in session.SCHEDULE_FILES if f != "objectives.lp")
@@ -108,6 +109,7 @@ def main() -> None:
         began = time.process_time()
         options = SolveOptions(
             time_limit=ns.time_limit,
+            formulation=ns.formulation,
             clingo_args=tuple(ns.args),
             nogap=True if ns.nogap else None,
             leftshift=ns.leftshift,
