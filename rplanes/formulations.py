@@ -69,6 +69,7 @@ def neighbourhoods(
         seconds,
         functools.partial(grounded, run),
         run.lns_rounds,
+        run.lns_escalate,
     )
 
 

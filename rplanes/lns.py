@@ -82,6 +82,7 @@ def shorten(
     call_seconds: float,
     exists: Callable[[Symbol], bool] = lambda _atom: True,
     refuted_rounds: int = REFUTED_ROUNDS,
+    escalate: bool = True,
 ) -> Found:
     """Save ticks window by window until the lower bound, the time or the windows run out.
 
@@ -90,7 +91,8 @@ def shorten(
     offsets its windows by a third of a width from the last (a shorter plan
     has new windows worth trying). After a round that saved nothing: if some
     call ran out of time, calls get twice the seconds (up to LONGEST times
-    the first; past that the search ends); if every window was refuted,
+    the first; past that the search ends) unless `escalate` is off; if every
+    window was refuted (or, without `escalate`, some ran out of time),
     `refuted_rounds` such rounds in a row end the search.
     """
     asked, phase, refuted = 0, 0, 0
@@ -119,7 +121,7 @@ def shorten(
         phase = (phase + 1) % 3
         if saved:
             refuted = 0
-        elif timed_out:
+        elif timed_out and escalate:
             if seconds >= LONGEST * call_seconds:
                 break
             seconds *= 2

@@ -52,6 +52,7 @@ class Run:
     quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
     lns_call: float = 0.0  # seconds per neighbourhood of the large-neighbourhood search; 0: off
     lns_rounds: int = REFUTED_ROUNDS  # rounds of refuted windows in a row that end it (rplanes.lns)
+    lns_escalate: bool = True  # after a round of timed-out windows, more seconds per window
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())

@@ -268,9 +268,10 @@ def solve_goals(
     if options.lns:
         run.quick_starts = plan_starts(quick, graph)
         run.lns_call = options.lns
-        # A small grounding refutes a whole horizon affordably: one round of
-        # refuted windows is enough to hand over to that proof.
+        # A small grounding refutes a whole horizon affordably: one round that
+        # saves nothing is enough to hand over to that proof.
         run.lns_rounds = lns.REFUTED_ROUNDS if big else 1
+        run.lns_escalate = big
     run.ground([("base", [])])
     search = f"formulation {options.formulation}, hint {options.hint}"
     search += f", neighbourhoods {options.lns:g} s" if options.lns else ""

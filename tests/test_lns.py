@@ -130,6 +130,11 @@ def test_calls_that_run_out_of_time_get_more_seconds() -> None:
     found = shorten(STARTS, 21, 0, hopeless, ends, float("inf"), 1.0)
     assert found.makespan == 21
     assert sorted(set(hopeless.seconds)) == [1.0, 2.0, 4.0, 8.0]  # up to 8 times, then it ends
+    # without escalation a fruitless round of timed-out windows ends it at once
+    once = SlowSolver(needs=4.0)
+    found = shorten(STARTS, 21, 0, once, ends, float("inf"), 1.0, refuted_rounds=1, escalate=False)
+    assert found.makespan == 21 and set(once.seconds) == {1.0}
+    assert found.asked == len(once.seconds) == 11 + 6 + 3  # one round: widths 4, 8, 16
 
 
 def test_the_search_stops_at_the_lower_bound() -> None:
