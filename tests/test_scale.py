@@ -152,3 +152,19 @@ def test_a_small_task_far_from_its_bound_is_proven_from_the_top_down(
     again = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
     assert again.plan is not None and again.plan.makespan == 21
     assert any(m.startswith("formulation incremental") for m in said)
+    assert result.costs == again.costs  # the lower levels too
+
+
+def test_the_top_down_search_proves_the_serial_seed_task_alike(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    serial = SolveOptions(serial=True)
+    goals = [Goal("stow", "radar-rt-cable")]
+    incremental = plan(LASER, goals, serial)
+    monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 1)
+    said: list[str] = []
+    top_down = plan(LASER, goals, serial, progress=said.append)
+    assert any(m.startswith("formulation bisect") for m in said)
+    assert top_down.status is incremental.status is Status.OPTIMAL
+    assert top_down.costs == incremental.costs and top_down.plan is not None
+    assert top_down.plan.makespan == 37 and check_plan(LASER, top_down.plan) == []
