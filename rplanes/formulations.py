@@ -69,7 +69,6 @@ def neighbourhoods(
         seconds,
         functools.partial(grounded, run),
         run.lns_rounds,
-        run.lns_escalate,
     )
 
 

@@ -81,8 +81,7 @@ def shorten(
     deadline: float,
     call_seconds: float,
     exists: Callable[[Symbol], bool] = lambda _atom: True,
-    refuted_rounds: int = REFUTED_ROUNDS,
-    escalate: bool = True,
+    rounds: int | None = None,
 ) -> Found:
     """Save ticks window by window until the lower bound, the time or the windows run out.
 
@@ -91,11 +90,11 @@ def shorten(
     offsets its windows by a third of a width from the last (a shorter plan
     has new windows worth trying). After a round that saved nothing: if some
     call ran out of time, calls get twice the seconds (up to LONGEST times
-    the first; past that the search ends) unless `escalate` is off; if every
-    window was refuted (or, without `escalate`, some ran out of time),
-    `refuted_rounds` such rounds in a row end the search.
+    the first; past that the search ends); if every window was refuted,
+    REFUTED_ROUNDS such rounds in a row end the search. `rounds` caps the
+    rounds (a caller that can afford the whole refutation takes one sweep).
     """
-    asked, phase, refuted = 0, 0, 0
+    asked, phase, refuted, swept = 0, 0, 0, 0
     # an eighth of the plan, but on long plans windows of a few dozen ticks,
     # whose subproblems are still decided within the seconds of a call
     narrowest = max(4, min(makespan // 8, NARROWEST))
@@ -119,14 +118,17 @@ def shorten(
                 begin += max(1, width // 2)
             width *= 2
         phase = (phase + 1) % 3
+        swept += 1
+        if rounds is not None and swept >= rounds:
+            break
         if saved:
             refuted = 0
-        elif timed_out and escalate:
+        elif timed_out:
             if seconds >= LONGEST * call_seconds:
                 break
             seconds *= 2
         else:
             refuted += 1
-            if refuted >= refuted_rounds:
+            if refuted >= REFUTED_ROUNDS:
                 break
     return Found(starts, makespan, asked)

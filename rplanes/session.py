@@ -25,7 +25,6 @@ from rplanes.encodings import (
     TASK_FILES,
     encoding_paths,
 )
-from rplanes.lns import REFUTED_ROUNDS
 from rplanes.options import Progress, SolveOptions
 from rplanes.tasks import TaskGraph
 
@@ -51,8 +50,7 @@ class Run:
     hint_level: bool = False  # decide the hinted atoms before any other
     quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
     lns_call: float = 0.0  # seconds per neighbourhood of the large-neighbourhood search; 0: off
-    lns_rounds: int = REFUTED_ROUNDS  # rounds of refuted windows in a row that end it (rplanes.lns)
-    lns_escalate: bool = True  # after a round of timed-out windows, more seconds per window
+    lns_rounds: int | None = None  # at most this many rounds of windows (rplanes.lns)
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())

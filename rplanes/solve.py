@@ -39,7 +39,6 @@ from dataclasses import replace
 
 from clingo import Symbol
 
-from rplanes import lns
 from rplanes.banded import Banded, banded_search
 from rplanes.bounds import Bounds, compute_bounds
 from rplanes.decode import decode_starts, plan_starts
@@ -268,10 +267,9 @@ def solve_goals(
     if options.lns:
         run.quick_starts = plan_starts(quick, graph)
         run.lns_call = options.lns
-        # A small grounding refutes a whole horizon affordably: one round that
-        # saves nothing is enough to hand over to that proof.
-        run.lns_rounds = lns.REFUTED_ROUNDS if big else 1
-        run.lns_escalate = big
+        # A small grounding refutes a whole horizon affordably: after one sweep
+        # of windows the search hands over to that proof.
+        run.lns_rounds = None if big else 1
     run.ground([("base", [])])
     search = f"formulation {options.formulation}, hint {options.hint}"
     search += f", neighbourhoods {options.lns:g} s" if options.lns else ""

@@ -88,10 +88,19 @@ def test_rounds_of_refuted_windows_end_the_search() -> None:
     assert found.makespan == 20
     # three rounds (widths 4, 8, 16, half a width apart, each round offset): no more
     assert 3 * 15 <= found.asked <= 3 * 18
-    # one such round, when the caller can afford the whole refutation instead
+    # one round, when the caller can afford the whole refutation instead
     solver = FakeSolver(starts, set())
-    once = shorten(starts, 20, 0, solver, ends, float("inf"), 1.0, refuted_rounds=1)
+    once = shorten(starts, 20, 0, solver, ends, float("inf"), 1.0, rounds=1)
     assert once.makespan == 20 and 15 <= once.asked <= 18
+
+
+def test_one_sweep_saves_what_its_windows_can_and_ends() -> None:
+    starts = [start("a", f"j{t}", t) for t in range(20)]
+    solver = FakeSolver(starts, {"j2", "j15"})
+    found = shorten(starts, 20, 0, solver, ends, float("inf"), 1.0, rounds=1)
+    assert found.makespan == 18 and not solver.movable
+    every = shorten(starts, 20, 0, FakeSolver(starts, {"j2", "j15"}), ends, float("inf"), 1.0)
+    assert found.asked < every.asked  # no fruitless rounds after it
 
 
 class SlowSolver:
@@ -130,9 +139,9 @@ def test_calls_that_run_out_of_time_get_more_seconds() -> None:
     found = shorten(STARTS, 21, 0, hopeless, ends, float("inf"), 1.0)
     assert found.makespan == 21
     assert sorted(set(hopeless.seconds)) == [1.0, 2.0, 4.0, 8.0]  # up to 8 times, then it ends
-    # without escalation a fruitless round of timed-out windows ends it at once
+    # with one round allowed, timed-out windows buy no second one
     once = SlowSolver(needs=4.0)
-    found = shorten(STARTS, 21, 0, once, ends, float("inf"), 1.0, refuted_rounds=1, escalate=False)
+    found = shorten(STARTS, 21, 0, once, ends, float("inf"), 1.0, rounds=1)
     assert found.makespan == 21 and set(once.seconds) == {1.0}
     assert found.asked == len(once.seconds) == 11 + 6 + 3  # one round: widths 4, 8, 16
 
