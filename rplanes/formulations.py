@@ -18,15 +18,33 @@ from rplanes.session import Run, add_hints, ask, ask_fixed, grounded, opt_mode, 
 
 
 def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
-    """Branch and bound on one grounding of every tick up to `upper`."""
-    run.ground([("step", [Number(t)]) for t in range(upper + 1)] + [("horizon", [Number(upper)])])
-    run.ctl.assign_external(query(upper), True)
+    """Branch and bound on one grounding of every tick up to `upper`.
+
+    With the large-neighbourhood search on, it first shortens the quick plan,
+    and the branch and bound starts at the shorter plan's makespan: one call
+    then refutes the horizon below it and optimises the lower levels, sharing
+    what it learns between the two.
+    """
+    run.ground([("step", [Number(t)]) for t in range(upper + 1)])
     run.horizon = upper
-    run.makespan_of = lambda cost, h: cost[0]
+    hi = _shorten(run, lower, upper)
+    # At the lower bound nothing is left to refute: the lower levels only.
+    minimised = hi > lower
+    if minimised:
+        run.ground([("horizon", [Number(hi)])])
+        run.makespan_of = lambda cost, h: cost[0]
+    if run.horizon != hi:  # the neighbourhood search left another horizon assumed
+        run.ctl.assign_external(query(run.horizon), False)
+    run.ctl.assign_external(query(hi), True)
+    run.horizon = hi
+    opt_mode(run.ctl, "opt")  # the neighbourhoods asked for plain satisfiability
     sat, exhausted = run.solve()
-    if sat:
-        return run.best_makespan or upper, exhausted, lower if not exhausted else run.best_cost[0]
-    return upper, False, lower
+    best = run.best_makespan or upper  # the neighbourhoods' plan if this call found none
+    if sat and minimised:  # report the levels below the makespan, as the others do
+        run.best_cost = run.best_cost[1:]
+    if sat and exhausted:
+        return best, True, best
+    return best, False, lower
 
 
 def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:

@@ -61,4 +61,4 @@ class SolveResult:
     atoms: int = 0
     rules: int = 0
     reason: str = ""
-    costs: list[int] = field(default_factory=list)
+    costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (domain.md 6)

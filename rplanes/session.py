@@ -144,7 +144,9 @@ def control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
     args.extend(options.clingo_args)
     ctl = clingo.Control(args)
     files: tuple[str, ...] = TASK_FILES + SCHEDULE_FILES + HORIZON_FILES
-    files += DEADLINE_FILES if options.formulation == "bisect" else ()
+    # Many horizons asked of one grounding: the bisecting search's, the neighbourhoods'.
+    asked = options.formulation == "bisect" or (options.formulation == "fixed" and options.lns)
+    files += DEADLINE_FILES if asked else ()
     nogap = options.serial if options.nogap is None else options.nogap
     files += DOMINANCE_FILES if nogap else ()
     files += LEFTSHIFT_FILES if options.leftshift else ()

@@ -8,7 +8,8 @@ one of three formulations (rplanes.formulations):
   whether every job fits; the first horizon that fits is the optimal makespan,
   and the same solve call then optimises the lower objective levels.
 - ``fixed``: ground every tick up to the quick plan's makespan at once and let
-  ``#minimize`` bring the makespan down (branch and bound).
+  ``#minimize`` bring the makespan down (branch and bound), from the plan the
+  large-neighbourhood search shortened when ``lns`` is on.
 - ``bisect``: ground every tick up to the quick plan's makespan at once and
   bisect the horizon between the lower bound and it with satisfiability calls
   (``asp/deadline.lp`` keeps the ticks past the horizon asked empty), after
@@ -21,10 +22,10 @@ docs/benchmarks.md compares them. The default, ``auto``, picks by the size of
 the grounding and the gap between the quick plan and the lower bound:
 ``incremental`` (which proves optima soonest when few horizons lie below
 them) for tasks up to a third of the ground limit whose quick plan is within
-TOP_DOWN_GAP ticks of the bound; otherwise ``bisect`` after a
-large-neighbourhood search from the quick plan, which on a small task then
-has only the horizon below its plan to refute, and on a big one, where no
-proof comes within a minute, is the better search;
+TOP_DOWN_GAP ticks of the bound; otherwise, on a small task, ``fixed`` after
+a large-neighbourhood search from the quick plan, so that one call refutes
+the horizon below the shortened plan and optimises the lower levels; on a big
+one, where no proof comes within a minute, ``bisect`` after that search;
 over the ground limit, the best list-scheduled plan found in the time left
 (with ``lns``, also searched in bands around it: rplanes.banded).
 """
@@ -167,8 +168,8 @@ AUTO = "auto"
 LNS_SECONDS = 1.0
 # Ticks between the quick plan and the lower bound from which a small task is
 # searched from the top down: the incremental chain refutes every horizon from
-# the bound up, each dearer than the last; the bisecting search after a
-# neighbourhood search refutes the one below its plan (docs/benchmarks.md).
+# the bound up, each dearer than the last; after a neighbourhood search, only
+# the one below its plan is left to refute (docs/benchmarks.md).
 TOP_DOWN_GAP = 12
 
 
@@ -181,6 +182,10 @@ def chosen(options: SolveOptions, big: bool, gap: int = 0) -> SolveOptions:
     if not big and gap < TOP_DOWN_GAP:
         return replace(options, formulation="incremental", lns=seconds or 0.0)
     hint = "none" if options.hint == "sign" else options.hint
+    if not big:  # the whole proof is affordable: one call after the neighbourhoods
+        return replace(
+            options, formulation="fixed", hint=hint, lns=LNS_SECONDS if seconds is None else seconds
+        )
     return replace(
         options, formulation="bisect", hint=hint, lns=LNS_SECONDS if seconds is None else seconds
     )

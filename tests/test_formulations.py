@@ -27,17 +27,20 @@ def test_the_formulations_agree_on_every_level(model_name: str, goal: Goal) -> N
         f: plan(model, [goal], SolveOptions(formulation=f))
         for f in ("fixed", "incremental", "bisect")
     }
+    # the fixed horizon after the neighbourhood search: auto's top-down search
+    results["fixed+lns"] = plan(model, [goal], SolveOptions(formulation="fixed", lns=1.0))
     for result in results.values():
         assert result.status is Status.OPTIMAL
         assert result.plan is not None and check_plan(model, result.plan) == []
     fixed, incremental = results["fixed"], results["incremental"]
     assert fixed.plan is not None and incremental.plan is not None
     assert fixed.plan.makespan == incremental.plan.makespan
-    # fixed minimises the makespan at level 3 as well; the lower levels are the same
-    assert fixed.costs == [fixed.plan.makespan, *incremental.costs]
-    bisect = results["bisect"]
-    assert bisect.plan is not None and bisect.plan.makespan == incremental.plan.makespan
-    assert bisect.costs == incremental.costs
+    # fixed minimises the makespan at a level of its own; the lower levels are the same
+    assert fixed.costs == incremental.costs
+    for name in ("bisect", "fixed+lns"):
+        other = results[name]
+        assert other.plan is not None and other.plan.makespan == incremental.plan.makespan
+        assert other.costs == incremental.costs
 
 
 @pytest.mark.parametrize("formulation", ["fixed", "bisect"])

@@ -115,9 +115,9 @@ def test_auto_proves_small_tasks_incrementally_and_searches_big_ones_from_the_qu
     )
     big = chosen(small, big=True)
     assert (big.formulation, big.hint, big.lns) == ("bisect", "none", 1.0)
-    # a small task far from its bound: from the top down, like a big one
+    # a small task far from its bound: from the top down, one call after the LNS
     far = chosen(small, big=False, gap=TOP_DOWN_GAP)
-    assert (far.formulation, far.hint, far.lns) == ("bisect", "none", 1.0)
+    assert (far.formulation, far.hint, far.lns) == ("fixed", "none", 1.0)
     assert chosen(small, big=False, gap=TOP_DOWN_GAP - 1).formulation == "incremental"
     assert chosen(SolveOptions(formulation="incremental"), False, 99).formulation == "incremental"
     assert chosen(SolveOptions(hint="level"), big=True).hint == "level"  # asked for: kept
@@ -143,7 +143,7 @@ def test_a_small_task_far_from_its_bound_is_proven_from_the_top_down(
     monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 5)
     said: list[str] = []
     result = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
-    assert any(m.startswith("formulation bisect, hint none, neighbourhoods 1") for m in said)
+    assert any(m.startswith("formulation fixed, hint none, neighbourhoods 1") for m in said)
     assert result.status is Status.OPTIMAL and result.lower_bound == 21
     assert result.plan is not None and result.plan.makespan == 21
     assert check_plan(LASER, result.plan) == []
@@ -164,7 +164,7 @@ def test_the_top_down_search_proves_the_serial_seed_task_alike(
     monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 1)
     said: list[str] = []
     top_down = plan(LASER, goals, serial, progress=said.append)
-    assert any(m.startswith("formulation bisect") for m in said)
+    assert any(m.startswith("formulation fixed, hint none, neighbourhoods") for m in said)
     assert top_down.status is incremental.status is Status.OPTIMAL
     assert top_down.costs == incremental.costs and top_down.plan is not None
     assert top_down.plan.makespan == 37 and check_plan(LASER, top_down.plan) == []
