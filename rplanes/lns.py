@@ -9,7 +9,8 @@ subproblem is small (a window's worth of jobs), so it is decided fast where
 the whole horizon is not; every answer is a whole plan of the encoding, as
 valid as any other. Windows of growing widths sweep the plan (`shorten`)
 until rounds of them stop saving or the time is up; what is left is the
-bisecting search's job: a horizon refuted proves the plan optimal.
+proof's job (the bisecting search's, or the fixed formulation's branch and
+bound on small tasks): a horizon refuted proves the plan optimal.
 """
 
 from __future__ import annotations
