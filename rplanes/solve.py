@@ -170,7 +170,7 @@ LNS_SECONDS = 1.0
 # searched from the top down: the incremental chain refutes every horizon from
 # the bound up, each dearer than the last; after a neighbourhood search, only
 # the one below its plan is left to refute (docs/benchmarks.md).
-TOP_DOWN_GAP = 12
+TOP_DOWN_GAP = 10
 
 
 def chosen(options: SolveOptions, big: bool, gap: int = 0) -> SolveOptions:
