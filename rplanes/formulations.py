@@ -33,12 +33,8 @@ def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
     if minimised:
         run.ground([("horizon", [Number(hi)])])
         run.makespan_of = lambda cost, h: cost[0]
-    if run.horizon != hi:  # the neighbourhood search left another horizon assumed
-        run.ctl.assign_external(query(run.horizon), False)
-    run.ctl.assign_external(query(hi), True)
-    run.horizon = hi
-    opt_mode(run.ctl, "opt")  # the neighbourhoods asked for plain satisfiability
-    sat, exhausted = run.solve()
+    # optimising, with the one horizon hi assumed (the neighbourhoods asked others)
+    sat, exhausted = ask(run, hi, "opt")
     best = run.best_makespan or upper  # the neighbourhoods' plan if this call found none
     if sat and minimised:  # report the levels below the makespan, as the others do
         run.best_cost = run.best_cost[1:]

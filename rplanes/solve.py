@@ -182,13 +182,10 @@ def chosen(options: SolveOptions, big: bool, gap: int = 0) -> SolveOptions:
     if not big and gap < TOP_DOWN_GAP:
         return replace(options, formulation="incremental", lns=seconds or 0.0)
     hint = "none" if options.hint == "sign" else options.hint
-    if not big:  # the whole proof is affordable: one call after the neighbourhoods
-        return replace(
-            options, formulation="fixed", hint=hint, lns=LNS_SECONDS if seconds is None else seconds
-        )
-    return replace(
-        options, formulation="bisect", hint=hint, lns=LNS_SECONDS if seconds is None else seconds
-    )
+    # small: the whole proof is affordable, one call after the neighbourhoods
+    formulation = "bisect" if big else "fixed"
+    lns = LNS_SECONDS if seconds is None else seconds
+    return replace(options, formulation=formulation, hint=hint, lns=lns)
 
 
 def ground_estimate(graph: TaskGraph, bounds: Bounds, horizon: int) -> int:
