@@ -86,8 +86,7 @@ def banded_search(
             break
         narrowed = band(bounds, job_starts(starts), makespan, radius)
         known = [*facts, *bound_facts(narrowed), ceiling(makespan)]
-        run = Run(control(settings, known), deadline, began, report, stop)
-        run.measure = measure
+        run = Run(control(settings, known), deadline, began, report, measure, stop)
         run.best_makespan = makespan
         run.ground([("base", [])])
         run.ground([("step", [Number(t)]) for t in range(makespan + 1)])

@@ -32,7 +32,6 @@ def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
     minimised = hi > lower
     if minimised:
         run.ground([("horizon", [Number(hi)])])
-        run.makespan_of = lambda cost, h: cost[0]
     # optimising, with the one horizon hi assumed (the neighbourhoods asked others)
     sat, exhausted = ask(run, hi, "opt")
     best = run.best_makespan or upper  # the neighbourhoods' plan if this call found none
@@ -71,7 +70,6 @@ def neighbourhoods(
     run: Run, starts: list[Symbol], makespan: int, lower: int, seconds: float
 ) -> lns.Found:
     """Run the large-neighbourhood search (rplanes.lns) from `starts` on `run`'s grounding."""
-    assert run.measure is not None
     end = run.deadline if run.deadline is not None else float("inf")
     return lns.shorten(
         starts,
@@ -114,7 +112,7 @@ def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
         if sat is None or run.stopped():
             return hi, False, lo
         if sat:
-            assert run.measure is not None and run.best_atoms is not None
+            assert run.best_atoms is not None
             hi = run.measure(run.best_atoms)
             stride *= 2
         else:

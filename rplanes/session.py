@@ -37,15 +37,14 @@ class Run:
     deadline: float | None
     began: float
     progress: Progress
+    measure: Callable[[list[Symbol]], int]  # the makespan of an answer's starts
     stop: threading.Event | None = None  # set by the caller: end now, keep the best plan
     best_atoms: list[Symbol] | None = None
     best_cost: list[int] = field(default_factory=list)
     ground_seconds: float = 0.0
     solve_seconds: float = 0.0
-    makespan_of: Callable[[list[int], int], int] = lambda cost, h: h
     horizon: int = 0
     best_makespan: int | None = None
-    measure: Callable[[list[Symbol]], int] | None = None  # makespan of an answer's starts
     hints: list[Symbol] = field(default_factory=list)  # start atoms to try first
     hint_level: bool = False  # decide the hinted atoms before any other
     quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
@@ -63,10 +62,7 @@ class Run:
     def on_model(self, model: clingo.Model) -> None:
         self.best_atoms = list(model.symbols(shown=True))
         self.best_cost = list(model.cost)
-        if self.measure is not None:
-            makespan = self.measure(self.best_atoms)
-        else:
-            makespan = self.makespan_of(self.best_cost, self.horizon)
+        makespan = self.measure(self.best_atoms)
         if self.best_makespan is None or makespan < self.best_makespan:
             self.best_makespan = makespan
             elapsed = time.perf_counter() - self.began

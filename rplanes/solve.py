@@ -261,8 +261,7 @@ def solve_goals(
     if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
         known.append(ceiling(quick.makespan))
     ctl = control(options, known)
-    run = Run(ctl, deadline, began, report, stop)
-    run.measure = functools.partial(makespan_of_starts, graph)
+    run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
     if hinted(options):  # only the bisecting search reads the hints
         run.hints = plan_starts(quick, graph)
         run.hint_level = options.hint == "level"
