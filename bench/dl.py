@@ -1,0 +1,226 @@
+"""Difference logic (clingo-dl) against the time-stepped encoding, on the proof of optimality.
+
+Usage: python bench/dl.py [--instances laser:swap radar-antenna gen:10/1 ...]
+       [--time-limit S] [--markdown FILE]
+(instance names as in bench/scale.py; needs `pip install '.[dl]'`)
+
+What costs rplanes its time on the deep goals is refuting the horizon one
+below the optimum. For each instance this script proves the optimum with
+`rplanes.solve`, then asks two encodings the horizon below it (refute) and
+the optimum itself (satisfy), with the time limit each, one after the other:
+
+- *steps*: rplanes' own schedule encoding (asp/), every tick up to the
+  horizon grounded at once (the fixed formulation's grounding), satisfiability
+  only;
+- *dl*: bench/dl_relaxation.lp on clingo-dl, a start variable per job, the
+  arm and the order of clashing pairs chosen. It is a relaxation (what it
+  leaves out is in the file), so a refutation by it is a proof, and it can
+  only be faster to refute than an exact encoding of the same kind would be.
+
+Columns: seconds of grounding and of each question, `unsat` / `sat` / `-`
+(unknown at the time limit); a `sat` below the optimum means the relaxation
+is too weak to prove the optimum at all.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import clingo
+from clingo import Function, Number, String, Symbol
+from run import machine  # bench/run.py, beside this script
+from scale import instance  # bench/scale.py
+
+from rplanes import SolveOptions
+from rplanes.bounds import Bounds, compute_bounds
+from rplanes.facts import build_facts
+from rplanes.model import StartState, default_start
+from rplanes.session import bound_facts, ceiling, control, opt_mode, query
+from rplanes.solve import solve_goals
+from rplanes.tasks import Job, TaskGraph, build_task_graph
+
+ENCODING = Path(__file__).resolve().parent / "dl_relaxation.lp"
+DEFAULT = [
+    "laser:swap radar-rt-cable",
+    "laser:stow radar-power-cable",
+    "laser:swap radar-power-cable",
+    "laser:stow radar-receiver-transmitter",
+    "laser:swap comm-receiver-transmitter",
+    "laser:swap radar-antenna",
+    "gen:10/1",
+]
+
+
+@dataclass(frozen=True)
+class Ticks:
+    """What moves and tool changes cost (rplanes.tasks.TaskGraph's)."""
+
+    move: int
+    release: int
+    acquire: int
+    rack: str
+
+    def between(self, place: str, tool: str | None, then_place: str, then_tool: str) -> int:
+        """Idle ticks an arm needs from work at `place` with `tool` to work at `then_place`."""
+        if tool == then_tool:
+            return self.move if place != then_place else 0
+        # an arm holding nothing (between a release and an acquire) only acquires
+        return self.hand(place, then_place) - (self.release if tool is None else 0)
+
+    def hand(self, place: str, then_place: str) -> int:
+        """Ticks from work at `place` to work at `then_place` with a tool changed between:
+        a move to the rack, a release, an acquire, a move back (by one arm or two)."""
+        to_rack = self.move if place != self.rack else 0
+        from_rack = self.move if then_place != self.rack else 0
+        return to_rack + self.release + self.acquire + from_rack
+
+
+def _f(name: str, *args: int | str) -> Symbol:
+    return Function(name, [Number(a) if isinstance(a, int) else String(a) for a in args])
+
+
+def dl_facts(graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int) -> list[Symbol]:
+    """Return the facts bench/dl_relaxation.lp reads, for one task and horizon."""
+    ticks = Ticks(graph.move_ticks, graph.release_ticks, graph.acquire_ticks, graph.rack)
+    number = {j: i for i, j in enumerate(graph.jobs)}
+    bare = {tool for tool in start.arm_tool.values() if tool is not None}
+    out = [_f("horizon", horizon)]
+    for j, job in graph.jobs.items():
+        i = number[j]
+        out += [_f("job", i), _f("dur", i, job.duration)]
+        if bounds.earliest.get(j):
+            out.append(_f("earliest", i, bounds.earliest[j]))
+        if j in bounds.tail:
+            out.append(_f("tail", i, bounds.tail[j]))
+        for arm in job.ranks:
+            out.append(_f("allowed", arm, i))
+            before = ticks.between(
+                start.arm_place[arm], start.arm_tool[arm], job.place, job.tools[arm]
+            )
+            out.append(_f("init", arm, i, before))
+        tools = set(job.tools.values())
+        if len(tools) == 1 and not tools & bare:
+            out.append(_f("shared", i, tools.pop()))
+    out += [_f("prec", number[a], number[b]) for a, b in graph.prec]
+    out += [_f("carry", number[t], number[p]) for t, p in graph.carry.items()]
+    out += list(_pair_facts(graph, number, ticks))
+    return out
+
+
+def _pair_facts(graph: TaskGraph, number: dict[Symbol, int], ticks: Ticks) -> Iterator[Symbol]:
+    jobs: list[tuple[int, Job]] = sorted((number[j], job) for j, job in graph.jobs.items())
+    for x, (i, a) in enumerate(jobs):
+        for k, b in jobs[x + 1 :]:
+            common = [arm for arm in a.ranks if arm in b.ranks]
+            if common:
+                yield _f("pair", i, k)
+            for arm in common:
+                ta, tb = a.tools[arm], b.tools[arm]
+                yield _f("setup", arm, i, k, ticks.between(a.place, ta, b.place, tb))
+                yield _f("setup", arm, k, i, ticks.between(b.place, tb, a.place, ta))
+            if a.place == b.place or a.part == b.part:
+                yield _f("near", i, k)
+            yield _f("hand", i, k, ticks.hand(a.place, b.place))
+            yield _f("hand", k, i, ticks.hand(b.place, a.place))
+
+
+def _decide(ctl: clingo.Control, limit: float, on_model: object = None) -> tuple[str, float]:
+    began = time.perf_counter()
+    with ctl.solve(async_=True, on_model=on_model) as handle:  # type: ignore[arg-type]
+        if not handle.wait(limit):
+            handle.cancel()
+        result = handle.get()
+    seconds = time.perf_counter() - began
+    return ("sat" if result.satisfiable else "unsat" if result.unsatisfiable else "-"), seconds
+
+
+def steps_question(
+    facts: list[Symbol], bounds: Bounds, horizon: int, limit: float
+) -> tuple[float, str, float]:
+    """Ground rplanes' schedule encoding to `horizon` and ask it; (ground s, answer, s)."""
+    began = time.perf_counter()
+    known = [*facts, *bound_facts(bounds), ceiling(horizon)]
+    ctl = control(SolveOptions(formulation="fixed"), known)
+    ctl.ground([("base", [])] + [("step", [Number(t)]) for t in range(horizon + 1)])
+    ctl.assign_external(query(horizon), True)
+    opt_mode(ctl, "ignore")
+    ground = time.perf_counter() - began
+    answer, seconds = _decide(ctl, limit)
+    return ground, answer, seconds
+
+
+def dl_question(
+    graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int, limit: float
+) -> tuple[float, str, float]:
+    """Ground the difference-logic relaxation for `horizon` and ask it; (ground s, answer, s)."""
+    from clingo.ast import ProgramBuilder, parse_files
+    from clingodl import ClingoDLTheory
+
+    began = time.perf_counter()
+    theory = ClingoDLTheory()
+    ctl = clingo.Control(["--warn=none"])
+    theory.register(ctl)
+    with ProgramBuilder(ctl) as builder:
+        parse_files([str(ENCODING)], lambda stm: theory.rewrite_ast(stm, builder.add))
+    with ctl.backend() as backend:
+        for symbol in dl_facts(graph, bounds, start, horizon):
+            backend.add_rule([backend.add_atom(symbol)])
+    ctl.ground([("base", [])])
+    theory.prepare(ctl)
+    ground = time.perf_counter() - began
+    answer, seconds = _decide(ctl, limit, theory.on_model)
+    return ground, answer, seconds
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--instances", nargs="*", default=DEFAULT)
+    parser.add_argument("--time-limit", type=float, default=60)
+    parser.add_argument("--markdown", metavar="FILE", help="also write the table here")
+    args = parser.parse_args()
+    lines = [
+        machine() + f". Time limit {args.time_limit:g} s per question.",
+        "",
+        "| instance | jobs | bound | optimum | steps: ground s | refute opt-1 | s "
+        "| find opt | s | dl: ground s | refute opt-1 | s | find opt | s |",
+        "| --- | ---: | ---: | ---: | ---: | :---: | ---: | :---: | ---: "
+        "| ---: | :---: | ---: | :---: | ---: |",
+    ]
+    for line in lines:
+        print(line, flush=True)
+    for name in args.instances:
+        model, goals, _units = instance(name)
+        start = default_start(model)
+        facts = build_facts(model, goals, start)
+        graph = build_task_graph(facts)
+        bounds = compute_bounds(graph, start, False)
+        result = solve_goals(model, goals, SolveOptions(time_limit=args.time_limit * 5))
+        assert result.plan is not None
+        if not result.plan.optimal:
+            print(f"{name}: optimum not proven, skipped", flush=True)
+            continue
+        best = result.plan.makespan
+        cells = [name, str(len(graph.jobs)), str(bounds.lower), str(best)]
+        asks = (
+            functools.partial(steps_question, facts, bounds),
+            functools.partial(dl_question, graph, bounds, start),
+        )
+        for ask in asks:
+            ground_refute, refuted, refute_s = ask(best - 1, args.time_limit)
+            ground_find, found, find_s = ask(best, args.time_limit)
+            ground = max(ground_refute, ground_find)
+            cells += [f"{ground:.2f}", refuted, f"{refute_s:.2f}", found, f"{find_s:.2f}"]
+        line = "| " + " | ".join(cells) + " |"
+        lines.append(line)
+        print(line, flush=True)
+    if args.markdown:
+        Path(args.markdown).write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()

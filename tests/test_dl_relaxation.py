@@ -1,0 +1,169 @@
+"""The difference-logic relaxation of bench/dl.py (bench/dl_relaxation.lp, clingo-dl).
+
+docs/benchmarks.md compares it with the schedule encoding on refuting the
+horizon below the optimum; that comparison means something only if it is a
+relaxation: it must allow every horizon a valid plan meets, and refute what
+its rules say it refutes. Tested on small hand-made facts with exact answers
+and on bundled tasks against their proven optima.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import clingo
+import pytest
+from clingo import Function, Number, String, Symbol
+from clingo.ast import ProgramBuilder, parse_files
+from clingodl import ClingoDLTheory
+
+from rplanes import Goal, load_model, resolve_goals
+from rplanes.bounds import Bounds, compute_bounds
+from rplanes.facts import build_facts
+from rplanes.model import StartState, default_start
+from rplanes.tasks import TaskGraph, build_task_graph
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCH = ROOT / "bench"
+
+
+def _bench_dl() -> ModuleType:
+    sys.path.insert(0, str(BENCH))  # bench/dl.py imports its neighbours by name
+    try:
+        spec = importlib.util.spec_from_file_location("bench_dl", BENCH / "dl.py")
+        assert spec is not None and spec.loader is not None
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["bench_dl"] = module  # dataclasses look their module up by name
+        spec.loader.exec_module(module)
+        return module
+    finally:
+        sys.path.remove(str(BENCH))
+
+
+dl = _bench_dl()
+
+
+def _ask(facts: list[Symbol]) -> tuple[bool, dict[str, int]]:
+    """Solve the relaxation on `facts`; return (satisfiable, the starts of one answer)."""
+    theory = ClingoDLTheory()
+    ctl = clingo.Control(["--warn=none"])
+    theory.register(ctl)
+    with ProgramBuilder(ctl) as builder:
+        parse_files([str(dl.ENCODING)], lambda stm: theory.rewrite_ast(stm, builder.add))
+    with ctl.backend() as backend:
+        for symbol in facts:
+            backend.add_rule([backend.add_atom(symbol)])
+    ctl.ground([("base", [])])
+    theory.prepare(ctl)
+    starts: dict[str, int] = {}
+
+    def on_model(model: clingo.Model) -> None:
+        theory.on_model(model)
+        starts.clear()
+        starts.update(
+            {str(k): v for k, v in theory.assignment(model.thread_id) if str(k).startswith("s(")}
+        )
+
+    result = ctl.solve(on_model=on_model)
+    return bool(result.satisfiable), starts
+
+
+def f(name: str, *args: int | str) -> Symbol:
+    return Function(name, [Number(a) if isinstance(a, int) else String(a) for a in args])
+
+
+def _two_jobs(horizon: int, setup: int) -> list[Symbol]:
+    """Two one-tick jobs that only arm a may do, `setup` idle ticks between them."""
+    return [
+        f("horizon", horizon),
+        f("job", 0),
+        f("job", 1),
+        f("dur", 0, 1),
+        f("dur", 1, 1),
+        f("allowed", "a", 0),
+        f("allowed", "a", 1),
+        f("pair", 0, 1),
+        f("setup", "a", 0, 1, setup),
+        f("setup", "a", 1, 0, setup),
+    ]
+
+
+def test_one_arm_does_its_jobs_one_by_one_with_the_setup_between() -> None:
+    assert _ask(_two_jobs(2, 0))[0]
+    assert not _ask(_two_jobs(2, 1))[0]
+    sat, starts = _ask(_two_jobs(3, 1))
+    assert sat
+    assert sorted(starts[f"s({j})"] for j in (0, 1)) == [0, 2]
+
+
+def test_two_arms_share_the_work_unless_a_shared_tool_must_pass() -> None:
+    both = [
+        f("horizon", 1),
+        f("job", 0),
+        f("job", 1),
+        f("dur", 0, 1),
+        f("dur", 1, 1),
+        f("allowed", "a", 0),
+        f("allowed", "b", 1),
+    ]
+    assert _ask(both)[0]
+    # one screwdriver: it goes to the rack and to the other arm, 4 ticks between
+    tool = [f("shared", 0, "screwdriver"), f("shared", 1, "screwdriver"), f("hand", 0, 1, 4)]
+    tool.append(f("hand", 1, 0, 4))
+    assert not _ask(both + tool)[0]
+    assert not _ask([*both[1:], f("horizon", 5), *tool])[0]
+    assert _ask([*both[1:], f("horizon", 6), *tool])[0]
+
+
+def test_a_carrying_arm_does_nothing_between_the_take_and_the_put() -> None:
+    # jobs 0 (take) and 1 (put) carried, job 2 free; one arm; 0 before 1
+    facts = [
+        f("horizon", 3),
+        *(f("job", j) for j in range(3)),
+        *(f("dur", j, 1) for j in range(3)),
+        *(f("allowed", "a", j) for j in range(3)),
+        *(f("pair", i, j) for i, j in ((0, 1), (0, 2), (1, 2))),
+        *(f("setup", "a", i, j, 0) for i in range(3) for j in range(3) if i != j),
+        f("prec", 0, 1),
+        f("carry", 0, 1),
+    ]
+    sat, starts = _ask(facts)
+    assert sat
+    assert starts["s(2)"] != 1  # not between the take at 0 and the put at 1...
+    assert starts["s(1)"] == starts["s(0)"] + 1  # ...so the put follows the take at once
+    # forced between them by precedences: no answer
+    assert not _ask([*facts, f("prec", 0, 2), f("prec", 2, 1)])[0]
+
+
+def _task(model: str, script: str, unit: str) -> tuple[TaskGraph, Bounds, StartState]:
+    loaded = load_model(ROOT / "facts" / f"{model}.yaml")
+    goals = resolve_goals(loaded, [Goal(script, unit)])
+    start = default_start(loaded)
+    graph = build_task_graph(build_facts(loaded, goals, start))
+    return graph, compute_bounds(graph, start, False), start
+
+
+# proven optima (docs/benchmarks.md, the "All goals" table)
+@pytest.mark.parametrize(
+    ("model", "goal", "optimum"),
+    [
+        ("laser-station", "stow door1", 18),
+        ("laser-station", "swap blanket", 25),
+        ("laser-station", "swap radar-rt-cable", 34),
+        ("simple-satellite", "swap battery-box", 25),
+        ("simple-satellite", "stow power-distribution-unit", 30),
+    ],
+)
+def test_every_optimum_is_allowed(model: str, goal: str, optimum: int) -> None:
+    graph, bounds, start = _task(model, *goal.split())
+    assert _ask(dl.dl_facts(graph, bounds, start, optimum))[0]
+
+
+def test_a_refutation_by_the_relaxation_is_a_proof() -> None:
+    """swap radar-rt-cable: its optimum 34 is also the relaxation's least horizon."""
+    graph, bounds, start = _task("laser-station", "swap", "radar-rt-cable")
+    assert _ask(dl.dl_facts(graph, bounds, start, 34))[0]
+    assert not _ask(dl.dl_facts(graph, bounds, start, 33))[0]
