@@ -1,5 +1,5 @@
 % A difference-logic relaxation of the two-arm schedule (clingo-dl), for
-% bench/dl.py: can every job end by horizon H? Instead of a start atom per job,
+% bench/refute.py: can every job end by horizon H? Instead of a start atom per job,
 % arm and tick (asp/schedule.lp), each job has one integer start s(J), and the
 % solver chooses only which arm does each job and in which order two jobs
 % that could clash go. Grounding does not grow with the horizon or the
@@ -11,7 +11,7 @@
 % jobs here, only the setups below), the arm that takes a shared tool having
 % to be at the rack and let go of its own first, and R10's end state.
 %
-% Reads (bench/dl.py builds them from rplanes.tasks.TaskGraph and the bounds):
+% Reads (bench/refute.py builds them from rplanes.tasks.TaskGraph and the bounds):
 %   job(J), dur(J,D), allowed(A,J), prec(I,J), carry(T,P), horizon(H),
 %   earliest(J,E), tail(J,L)      (rplanes.bounds: valid for every plan)
 %   pair(I,J)                     I < J, some arm may do both

@@ -1,12 +1,12 @@
-"""Difference logic (clingo-dl) against the time-stepped encoding, on the proof of optimality.
+"""Three formulations side by side on the proof of optimality: time steps, difference logic, CP-SAT.
 
-Usage: python bench/dl.py [--instances laser:swap radar-antenna gen:10/1 ...]
+Usage: python bench/refute.py [--instances laser:swap radar-antenna gen:10/1 ...]
        [--time-limit S] [--markdown FILE]
-(instance names as in bench/scale.py; needs `pip install '.[dl]'`)
+(instance names as in bench/scale.py; needs `pip install '.[formulations]'`)
 
 What costs rplanes its time on the deep goals is refuting the horizon one
 below the optimum. For each instance this script proves the optimum with
-`rplanes.solve`, then asks two encodings the horizon below it (refute) and
+`rplanes.solve`, then asks three models the horizon below it (refute) and
 the optimum itself (satisfy), with the time limit each, one after the other:
 
 - *steps*: rplanes' own schedule encoding (asp/), every tick up to the
@@ -15,7 +15,10 @@ the optimum itself (satisfy), with the time limit each, one after the other:
 - *dl*: bench/dl_relaxation.lp on clingo-dl, a start variable per job, the
   arm and the order of clashing pairs chosen. It is a relaxation (what it
   leaves out is in the file), so a refutation by it is a proof, and it can
-  only be faster to refute than an exact encoding of the same kind would be.
+  only be faster to refute than an exact encoding of the same kind would be;
+- *cp-sat*: the same relaxation as an OR-Tools CP-SAT model
+  (bench/cpsat_relaxation.py: optional intervals, a circuit per arm with the
+  setups), one worker, as the other two have one thread.
 
 Columns: seconds of grounding and of each question, `unsat` / `sat` / `-`
 (unknown at the time limit); a `sat` below the optimum means the relaxation
@@ -32,7 +35,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import clingo
+import cpsat_relaxation  # bench/cpsat_relaxation.py
 from clingo import Function, Number, String, Symbol
+from clingo.ast import ProgramBuilder, parse_files
+from clingodl import ClingoDLTheory
 from run import machine  # bench/run.py, beside this script
 from scale import instance  # bench/scale.py
 
@@ -44,7 +50,7 @@ from rplanes.session import bound_facts, ceiling, control, opt_mode, query
 from rplanes.solve import solve_goals
 from rplanes.tasks import Job, TaskGraph, build_task_graph
 
-ENCODING = Path(__file__).resolve().parent / "dl_relaxation.lp"
+ENCODING = Path(__file__).resolve().parent / "dl_relaxation.lp"  # the difference-logic model
 DEFAULT = [
     "laser:swap radar-rt-cable",
     "laser:stow radar-power-cable",
@@ -158,9 +164,6 @@ def dl_question(
     graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int, limit: float
 ) -> tuple[float, str, float]:
     """Ground the difference-logic relaxation for `horizon` and ask it; (ground s, answer, s)."""
-    from clingo.ast import ProgramBuilder, parse_files
-    from clingodl import ClingoDLTheory
-
     began = time.perf_counter()
     theory = ClingoDLTheory()
     ctl = clingo.Control(["--warn=none"])
@@ -177,6 +180,18 @@ def dl_question(
     return ground, answer, seconds
 
 
+def cpsat_question(
+    graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int, limit: float
+) -> tuple[float, str, float]:
+    """Build the CP-SAT relaxation for `horizon` and ask it; (build s, answer, s)."""
+    ticks = Ticks(graph.move_ticks, graph.release_ticks, graph.acquire_ticks, graph.rack)
+    began = time.perf_counter()
+    model = cpsat_relaxation.build(graph, bounds, start, horizon, ticks.between, ticks.hand)
+    built = time.perf_counter()
+    answer = cpsat_relaxation.decide(model, limit)
+    return built - began, answer, time.perf_counter() - built
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--instances", nargs="*", default=DEFAULT)
@@ -187,9 +202,10 @@ def main() -> None:
         machine() + f". Time limit {args.time_limit:g} s per question.",
         "",
         "| instance | jobs | bound | optimum | steps: ground s | refute opt-1 | s "
-        "| find opt | s | dl: ground s | refute opt-1 | s | find opt | s |",
+        "| find opt | s | dl: ground s | refute opt-1 | s | find opt | s "
+        "| cp-sat: build s | refute opt-1 | s | find opt | s |",
         "| --- | ---: | ---: | ---: | ---: | :---: | ---: | :---: | ---: "
-        "| ---: | :---: | ---: | :---: | ---: |",
+        "| ---: | :---: | ---: | :---: | ---: | ---: | :---: | ---: | :---: | ---: |",
     ]
     for line in lines:
         print(line, flush=True)
@@ -209,6 +225,7 @@ def main() -> None:
         asks = (
             functools.partial(steps_question, facts, bounds),
             functools.partial(dl_question, graph, bounds, start),
+            functools.partial(cpsat_question, graph, bounds, start),
         )
         for ask in asks:
             ground_refute, refuted, refute_s = ask(best - 1, args.time_limit)

@@ -1,10 +1,12 @@
-"""The difference-logic relaxation of bench/dl.py (bench/dl_relaxation.lp, clingo-dl).
+"""The relaxations bench/refute.py compares with the schedule encoding.
 
-docs/benchmarks.md compares it with the schedule encoding on refuting the
-horizon below the optimum; that comparison means something only if it is a
-relaxation: it must allow every horizon a valid plan meets, and refute what
-its rules say it refutes. Tested on small hand-made facts with exact answers
-and on bundled tasks against their proven optima.
+One relaxation, two models: difference logic on clingo-dl
+(bench/dl_relaxation.lp) and CP-SAT (bench/cpsat_relaxation.py).
+docs/benchmarks.md compares them on refuting the horizon below the optimum;
+that comparison means something only if each is a relaxation: it must allow
+every horizon a valid plan meets, and refute what its rules say it refutes.
+Tested on small hand-made facts with exact answers and on bundled tasks
+against their proven optima.
 """
 
 from __future__ import annotations
@@ -31,12 +33,12 @@ BENCH = ROOT / "bench"
 
 
 def _bench_dl() -> ModuleType:
-    sys.path.insert(0, str(BENCH))  # bench/dl.py imports its neighbours by name
+    sys.path.insert(0, str(BENCH))  # bench/refute.py imports its neighbours by name
     try:
-        spec = importlib.util.spec_from_file_location("bench_dl", BENCH / "dl.py")
+        spec = importlib.util.spec_from_file_location("bench_refute", BENCH / "refute.py")
         assert spec is not None and spec.loader is not None
         module = importlib.util.module_from_spec(spec)
-        sys.modules["bench_dl"] = module  # dataclasses look their module up by name
+        sys.modules["bench_refute"] = module  # dataclasses look their module up by name
         spec.loader.exec_module(module)
         return module
     finally:
@@ -44,6 +46,7 @@ def _bench_dl() -> ModuleType:
 
 
 dl = _bench_dl()
+cpsat = sys.modules["cpsat_relaxation"]  # imported by bench/refute.py
 
 
 def _ask(facts: list[Symbol]) -> tuple[bool, dict[str, int]]:
@@ -160,6 +163,13 @@ def _task(model: str, script: str, unit: str) -> tuple[TaskGraph, Bounds, StartS
 def test_every_optimum_is_allowed(model: str, goal: str, optimum: int) -> None:
     graph, bounds, start = _task(model, *goal.split())
     assert _ask(dl.dl_facts(graph, bounds, start, optimum))[0]
+    assert _cpsat(graph, bounds, start, optimum) == "sat"
+
+
+def _cpsat(graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int) -> str:
+    ticks = dl.Ticks(graph.move_ticks, graph.release_ticks, graph.acquire_ticks, graph.rack)
+    built = cpsat.build(graph, bounds, start, horizon, ticks.between, ticks.hand)
+    return str(cpsat.decide(built, 60))
 
 
 def test_a_refutation_by_the_relaxation_is_a_proof() -> None:
@@ -167,3 +177,14 @@ def test_a_refutation_by_the_relaxation_is_a_proof() -> None:
     graph, bounds, start = _task("laser-station", "swap", "radar-rt-cable")
     assert _ask(dl.dl_facts(graph, bounds, start, 34))[0]
     assert not _ask(dl.dl_facts(graph, bounds, start, 33))[0]
+    assert _cpsat(graph, bounds, start, 34) == "sat"
+    assert _cpsat(graph, bounds, start, 33) == "unsat"
+
+
+def test_the_two_models_agree_on_the_seed_task() -> None:
+    """stow radar-rt-cable, the seed's task: optimum 30 (Figure 9's task, both arms)."""
+    graph, bounds, start = _task("laser-station", "stow", "radar-rt-cable")
+    for horizon in range(bounds.lower, 31):
+        by_dl = "sat" if _ask(dl.dl_facts(graph, bounds, start, horizon))[0] else "unsat"
+        assert _cpsat(graph, bounds, start, horizon) == by_dl, horizon
+    assert by_dl == "sat"
