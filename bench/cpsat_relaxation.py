@@ -13,17 +13,12 @@ arm's own release, so a horizon it refutes has no plan.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 from ortools.sat.python import cp_model
+from relaxation import Ticks, shared_tools  # bench/relaxation.py
 
 from rplanes.bounds import Bounds
 from rplanes.model import StartState
 from rplanes.tasks import TaskGraph
-
-# the setup an arm needs between two jobs, and before its first from the start state
-Between = Callable[[str, str | None, str, str], int]
-Hand = Callable[[str, str], int]
 
 
 def build(
@@ -31,14 +26,13 @@ def build(
     bounds: Bounds,
     start: StartState,
     horizon: int,
-    between: Between,
-    hand: Hand,
 ) -> cp_model.CpModel:
     """Return the model whose solutions are the relaxation's schedules within `horizon`."""
     m = cp_model.CpModel()
     jobs = list(graph.jobs)
     job = graph.jobs
-    bare = {tool for tool in start.arm_tool.values() if tool is not None}
+    ticks = Ticks.of(graph)
+    between, hand = ticks.between, ticks.hand
     s = {
         j: m.NewIntVar(
             bounds.earliest.get(j, 0),
@@ -96,11 +90,7 @@ def build(
         for a in job[take].ranks:
             if (a, put) not in on:
                 m.Add(on[a, take] == 0)
-    shared = {
-        j: tools.pop()
-        for j in jobs
-        if len(tools := set(job[j].tools.values())) == 1 and not tools & bare
-    }
+    shared = shared_tools(graph, start)
     for x, i in enumerate(jobs):
         for j in jobs[x + 1 :]:
             near = job[i].place == job[j].place or job[i].part == job[j].part

@@ -31,7 +31,6 @@ import argparse
 import functools
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 import clingo
@@ -39,6 +38,7 @@ import cpsat_relaxation  # bench/cpsat_relaxation.py
 from clingo import Function, Number, String, Symbol
 from clingo.ast import ProgramBuilder, parse_files
 from clingodl import ClingoDLTheory
+from relaxation import Ticks, shared_tools  # bench/relaxation.py
 from run import machine  # bench/run.py, beside this script
 from scale import instance  # bench/scale.py
 
@@ -48,7 +48,7 @@ from rplanes.facts import build_facts
 from rplanes.model import StartState, default_start
 from rplanes.session import bound_facts, ceiling, control, opt_mode, query
 from rplanes.solve import solve_goals
-from rplanes.tasks import Job, TaskGraph, build_task_graph
+from rplanes.tasks import TaskGraph, build_task_graph
 
 ENCODING = Path(__file__).resolve().parent / "dl_relaxation.lp"  # the difference-logic model
 DEFAULT = [
@@ -62,39 +62,15 @@ DEFAULT = [
 ]
 
 
-@dataclass(frozen=True)
-class Ticks:
-    """What moves and tool changes cost (rplanes.tasks.TaskGraph's)."""
-
-    move: int
-    release: int
-    acquire: int
-    rack: str
-
-    def between(self, place: str, tool: str | None, then_place: str, then_tool: str) -> int:
-        """Idle ticks an arm needs from work at `place` with `tool` to work at `then_place`."""
-        if tool == then_tool:
-            return self.move if place != then_place else 0
-        # an arm holding nothing (between a release and an acquire) only acquires
-        return self.hand(place, then_place) - (self.release if tool is None else 0)
-
-    def hand(self, place: str, then_place: str) -> int:
-        """Ticks from work at `place` to work at `then_place` with a tool changed between:
-        a move to the rack, a release, an acquire, a move back (by one arm or two)."""
-        to_rack = self.move if place != self.rack else 0
-        from_rack = self.move if then_place != self.rack else 0
-        return to_rack + self.release + self.acquire + from_rack
-
-
 def _f(name: str, *args: int | str) -> Symbol:
     return Function(name, [Number(a) if isinstance(a, int) else String(a) for a in args])
 
 
 def dl_facts(graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int) -> list[Symbol]:
     """Return the facts bench/dl_relaxation.lp reads, for one task and horizon."""
-    ticks = Ticks(graph.move_ticks, graph.release_ticks, graph.acquire_ticks, graph.rack)
+    ticks = Ticks.of(graph)
     number = {j: i for i, j in enumerate(graph.jobs)}
-    bare = {tool for tool in start.arm_tool.values() if tool is not None}
+    shared = shared_tools(graph, start)
     out = [_f("horizon", horizon)]
     for j, job in graph.jobs.items():
         i = number[j]
@@ -109,19 +85,20 @@ def dl_facts(graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int) 
                 start.arm_place[arm], start.arm_tool[arm], job.place, job.tools[arm]
             )
             out.append(_f("init", arm, i, before))
-        tools = set(job.tools.values())
-        if len(tools) == 1 and not tools & bare:
-            out.append(_f("shared", i, tools.pop()))
+        if j in shared:
+            out.append(_f("shared", i, shared[j]))
     out += [_f("prec", number[a], number[b]) for a, b in graph.prec]
     out += [_f("carry", number[t], number[p]) for t, p in graph.carry.items()]
-    out += list(_pair_facts(graph, number, ticks))
+    out += list(_pair_facts(graph, number, ticks, shared))
     return out
 
 
-def _pair_facts(graph: TaskGraph, number: dict[Symbol, int], ticks: Ticks) -> Iterator[Symbol]:
-    jobs: list[tuple[int, Job]] = sorted((number[j], job) for j, job in graph.jobs.items())
-    for x, (i, a) in enumerate(jobs):
-        for k, b in jobs[x + 1 :]:
+def _pair_facts(
+    graph: TaskGraph, number: dict[Symbol, int], ticks: Ticks, shared: dict[Symbol, str]
+) -> Iterator[Symbol]:
+    jobs = [(number[j], j, job) for j, job in graph.jobs.items()]  # in number order
+    for x, (i, ja, a) in enumerate(jobs):
+        for k, jb, b in jobs[x + 1 :]:
             common = [arm for arm in a.ranks if arm in b.ranks]
             if common:
                 yield _f("pair", i, k)
@@ -131,8 +108,9 @@ def _pair_facts(graph: TaskGraph, number: dict[Symbol, int], ticks: Ticks) -> It
                 yield _f("setup", arm, k, i, ticks.between(b.place, tb, a.place, ta))
             if a.place == b.place or a.part == b.part:
                 yield _f("near", i, k)
-            yield _f("hand", i, k, ticks.hand(a.place, b.place))
-            yield _f("hand", k, i, ticks.hand(b.place, a.place))
+            if ja in shared and shared.get(jb) == shared[ja]:  # one tool for both
+                yield _f("hand", i, k, ticks.hand(a.place, b.place))
+                yield _f("hand", k, i, ticks.hand(b.place, a.place))
 
 
 def _decide(ctl: clingo.Control, limit: float, on_model: object = None) -> tuple[str, float]:
@@ -184,9 +162,8 @@ def cpsat_question(
     graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int, limit: float
 ) -> tuple[float, str, float]:
     """Build the CP-SAT relaxation for `horizon` and ask it; (build s, answer, s)."""
-    ticks = Ticks(graph.move_ticks, graph.release_ticks, graph.acquire_ticks, graph.rack)
     began = time.perf_counter()
-    model = cpsat_relaxation.build(graph, bounds, start, horizon, ticks.between, ticks.hand)
+    model = cpsat_relaxation.build(graph, bounds, start, horizon)
     built = time.perf_counter()
     answer = cpsat_relaxation.decide(model, limit)
     return built - began, answer, time.perf_counter() - built

@@ -78,20 +78,18 @@ def f(name: str, *args: int | str) -> Symbol:
     return Function(name, [Number(a) if isinstance(a, int) else String(a) for a in args])
 
 
+def _one_tick_jobs(horizon: int, *arms: str) -> list[Symbol]:
+    """Jobs 0, 1, ... of one tick each, job n allowed on arm `arms[n]`, within `horizon`."""
+    out = [f("horizon", horizon)]
+    for j, arm in enumerate(arms):
+        out += [f("job", j), f("dur", j, 1), f("allowed", arm, j)]
+    return out
+
+
 def _two_jobs(horizon: int, setup: int) -> list[Symbol]:
     """Two one-tick jobs that only arm a may do, `setup` idle ticks between them."""
-    return [
-        f("horizon", horizon),
-        f("job", 0),
-        f("job", 1),
-        f("dur", 0, 1),
-        f("dur", 1, 1),
-        f("allowed", "a", 0),
-        f("allowed", "a", 1),
-        f("pair", 0, 1),
-        f("setup", "a", 0, 1, setup),
-        f("setup", "a", 1, 0, setup),
-    ]
+    pair = [f("pair", 0, 1), f("setup", "a", 0, 1, setup), f("setup", "a", 1, 0, setup)]
+    return _one_tick_jobs(horizon, "a", "a") + pair
 
 
 def test_one_arm_does_its_jobs_one_by_one_with_the_setup_between() -> None:
@@ -103,31 +101,19 @@ def test_one_arm_does_its_jobs_one_by_one_with_the_setup_between() -> None:
 
 
 def test_two_arms_share_the_work_unless_a_shared_tool_must_pass() -> None:
-    both = [
-        f("horizon", 1),
-        f("job", 0),
-        f("job", 1),
-        f("dur", 0, 1),
-        f("dur", 1, 1),
-        f("allowed", "a", 0),
-        f("allowed", "b", 1),
-    ]
-    assert _ask(both)[0]
+    assert _ask(_one_tick_jobs(1, "a", "b"))[0]
     # one screwdriver: it goes to the rack and to the other arm, 4 ticks between
     tool = [f("shared", 0, "screwdriver"), f("shared", 1, "screwdriver"), f("hand", 0, 1, 4)]
     tool.append(f("hand", 1, 0, 4))
-    assert not _ask(both + tool)[0]
-    assert not _ask([*both[1:], f("horizon", 5), *tool])[0]
-    assert _ask([*both[1:], f("horizon", 6), *tool])[0]
+    assert not _ask(_one_tick_jobs(1, "a", "b") + tool)[0]
+    assert not _ask(_one_tick_jobs(5, "a", "b") + tool)[0]
+    assert _ask(_one_tick_jobs(6, "a", "b") + tool)[0]
 
 
 def test_a_carrying_arm_does_nothing_between_the_take_and_the_put() -> None:
     # jobs 0 (take) and 1 (put) carried, job 2 free; one arm; 0 before 1
     facts = [
-        f("horizon", 3),
-        *(f("job", j) for j in range(3)),
-        *(f("dur", j, 1) for j in range(3)),
-        *(f("allowed", "a", j) for j in range(3)),
+        *_one_tick_jobs(3, "a", "a", "a"),
         *(f("pair", i, j) for i, j in ((0, 1), (0, 2), (1, 2))),
         *(f("setup", "a", i, j, 0) for i in range(3) for j in range(3) if i != j),
         f("prec", 0, 1),
@@ -167,8 +153,7 @@ def test_every_optimum_is_allowed(model: str, goal: str, optimum: int) -> None:
 
 
 def _cpsat(graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int) -> str:
-    ticks = dl.Ticks(graph.move_ticks, graph.release_ticks, graph.acquire_ticks, graph.rack)
-    built = cpsat.build(graph, bounds, start, horizon, ticks.between, ticks.hand)
+    built = cpsat.build(graph, bounds, start, horizon)
     return str(cpsat.decide(built, 60))
 
 
