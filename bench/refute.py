@@ -14,8 +14,9 @@ the optimum itself (satisfy), with the time limit each, one after the other:
   only;
 - *dl*: bench/dl_relaxation.lp on clingo-dl, a start variable per job, the
   arm and the order of clashing pairs chosen. It is a relaxation (what it
-  leaves out is in the file), so a refutation by it is a proof, and it can
-  only be faster to refute than an exact encoding of the same kind would be;
+  leaves out is in the file), so a refutation by it is a proof; an exact
+  model of its kind would have a little more to propagate (the rack's
+  tool changes), so these figures are for the relaxation, not that model;
 - *cp-sat*: the same relaxation as an OR-Tools CP-SAT model
   (bench/cpsat_relaxation.py: optional intervals, a circuit per arm with the
   setups), one worker, as the other two have one thread.
