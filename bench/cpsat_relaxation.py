@@ -112,11 +112,12 @@ def build(
     return m
 
 
-def decide(model: cp_model.CpModel, seconds: float, workers: int = 1) -> str:
-    """Return "sat", "unsat" or "-" (unknown within `seconds`)."""
+def decide(model: cp_model.CpModel, seconds: float) -> str:
+    """Return "sat", "unsat" or "-" (unknown within `seconds`), on one worker like the
+    other two models' one thread."""
     solver = cp_model.CpSolver()
     solver.parameters.max_time_in_seconds = seconds
-    solver.parameters.num_workers = workers
+    solver.parameters.num_workers = 1
     status = solver.Solve(model)
     if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
         return "sat"

@@ -139,21 +139,27 @@ def steps_question(
     return ground, answer, seconds
 
 
-def dl_question(
-    graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int, limit: float
-) -> tuple[float, str, float]:
-    """Ground the difference-logic relaxation for `horizon` and ask it; (ground s, answer, s)."""
-    began = time.perf_counter()
+def dl_control(facts: list[Symbol]) -> tuple[clingo.Control, ClingoDLTheory]:
+    """Return the difference-logic relaxation grounded on `facts`, ready to solve."""
     theory = ClingoDLTheory()
     ctl = clingo.Control(["--warn=none"])
     theory.register(ctl)
     with ProgramBuilder(ctl) as builder:
         parse_files([str(ENCODING)], lambda stm: theory.rewrite_ast(stm, builder.add))
     with ctl.backend() as backend:
-        for symbol in dl_facts(graph, bounds, start, horizon):
+        for symbol in facts:
             backend.add_rule([backend.add_atom(symbol)])
     ctl.ground([("base", [])])
     theory.prepare(ctl)
+    return ctl, theory
+
+
+def dl_question(
+    graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int, limit: float
+) -> tuple[float, str, float]:
+    """Ground the difference-logic relaxation for `horizon` and ask it; (ground s, answer, s)."""
+    began = time.perf_counter()
+    ctl, theory = dl_control(dl_facts(graph, bounds, start, horizon))
     ground = time.perf_counter() - began
     answer, seconds = _decide(ctl, limit, theory.on_model)
     return ground, answer, seconds

@@ -18,9 +18,7 @@ from types import ModuleType
 
 import clingo
 import pytest
-from clingo import Function, Number, String, Symbol
-from clingo.ast import ProgramBuilder, parse_files
-from clingodl import ClingoDLTheory
+from clingo import Symbol
 
 from rplanes import Goal, load_model, resolve_goals
 from rplanes.bounds import Bounds, compute_bounds
@@ -32,7 +30,7 @@ ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "bench"
 
 
-def _bench_dl() -> ModuleType:
+def _bench_refute() -> ModuleType:
     sys.path.insert(0, str(BENCH))  # bench/refute.py imports its neighbours by name
     try:
         spec = importlib.util.spec_from_file_location("bench_refute", BENCH / "refute.py")
@@ -45,22 +43,13 @@ def _bench_dl() -> ModuleType:
         sys.path.remove(str(BENCH))
 
 
-dl = _bench_dl()
+refute = _bench_refute()
 cpsat = sys.modules["cpsat_relaxation"]  # imported by bench/refute.py
 
 
 def _ask(facts: list[Symbol]) -> tuple[bool, dict[str, int]]:
     """Solve the relaxation on `facts`; return (satisfiable, the starts of one answer)."""
-    theory = ClingoDLTheory()
-    ctl = clingo.Control(["--warn=none"])
-    theory.register(ctl)
-    with ProgramBuilder(ctl) as builder:
-        parse_files([str(dl.ENCODING)], lambda stm: theory.rewrite_ast(stm, builder.add))
-    with ctl.backend() as backend:
-        for symbol in facts:
-            backend.add_rule([backend.add_atom(symbol)])
-    ctl.ground([("base", [])])
-    theory.prepare(ctl)
+    ctl, theory = refute.dl_control(facts)
     starts: dict[str, int] = {}
 
     def on_model(model: clingo.Model) -> None:
@@ -74,8 +63,7 @@ def _ask(facts: list[Symbol]) -> tuple[bool, dict[str, int]]:
     return bool(result.satisfiable), starts
 
 
-def f(name: str, *args: int | str) -> Symbol:
-    return Function(name, [Number(a) if isinstance(a, int) else String(a) for a in args])
+f = refute._f  # a fact from a name and numbers or strings
 
 
 def _one_tick_jobs(horizon: int, *arms: str) -> list[Symbol]:
@@ -148,7 +136,7 @@ def _task(model: str, script: str, unit: str) -> tuple[TaskGraph, Bounds, StartS
 )
 def test_every_optimum_is_allowed(model: str, goal: str, optimum: int) -> None:
     graph, bounds, start = _task(model, *goal.split())
-    assert _ask(dl.dl_facts(graph, bounds, start, optimum))[0]
+    assert _ask(refute.dl_facts(graph, bounds, start, optimum))[0]
     assert _cpsat(graph, bounds, start, optimum) == "sat"
 
 
@@ -160,8 +148,8 @@ def _cpsat(graph: TaskGraph, bounds: Bounds, start: StartState, horizon: int) ->
 def test_a_refutation_by_the_relaxation_is_a_proof() -> None:
     """swap radar-rt-cable: its optimum 34 is also the relaxation's least horizon."""
     graph, bounds, start = _task("laser-station", "swap", "radar-rt-cable")
-    assert _ask(dl.dl_facts(graph, bounds, start, 34))[0]
-    assert not _ask(dl.dl_facts(graph, bounds, start, 33))[0]
+    assert _ask(refute.dl_facts(graph, bounds, start, 34))[0]
+    assert not _ask(refute.dl_facts(graph, bounds, start, 33))[0]
     assert _cpsat(graph, bounds, start, 34) == "sat"
     assert _cpsat(graph, bounds, start, 33) == "unsat"
 
@@ -170,6 +158,6 @@ def test_the_two_models_agree_on_the_seed_task() -> None:
     """stow radar-rt-cable, the seed's task: optimum 30 (Figure 9's task, both arms)."""
     graph, bounds, start = _task("laser-station", "stow", "radar-rt-cable")
     for horizon in range(bounds.lower, 31):
-        by_dl = "sat" if _ask(dl.dl_facts(graph, bounds, start, horizon))[0] else "unsat"
+        by_dl = "sat" if _ask(refute.dl_facts(graph, bounds, start, horizon))[0] else "unsat"
         assert _cpsat(graph, bounds, start, horizon) == by_dl, horizon
     assert by_dl == "sat"
