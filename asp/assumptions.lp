@@ -1,7 +1,7 @@
 % Assumptions: the model's statements made conditional, so that clingo's
 % unsatisfiable cores name the statements that conflict (rplanes explain).
 % Each statement I of the model (a goal, a comes-before, a part's tool, ...)
-% holds when the external hold(I) is true. The driver (rplanes.explain) leaves
+% holds when the external hold(I) is true. The driver (rplanes.explain.conflicts) leaves
 % every hold(I) free and assumes the ones it asks about; a statement not
 % assumed may hold or not, so dropping an assumption only relaxes the task.
 % A statement is a restriction: while it holds, its facts hold (stated/2);

@@ -7,11 +7,11 @@ Instances: every goal of the bundled models that bench/run.py plans (with its
 serial and two-goal tasks), then the swap of the deep target of `rplanes
 generate --units N --seed S` for each size and seed. Columns: jobs; the
 bound of revision `--old` (default: the commit before the bound2 work; its
-rplanes/bounds.py and rplanes/bounds_tools.py are read from git and run on
+rplanes/bounds/compute.py and rplanes/bounds/tools.py are read from git and run on
 the same task graph) and this tree's; the *optimum* from docs/benchmarks.md's
 "All goals" table (the makespan the solver reached, proven or reached horizon
 by horizon; `-` where there is none); the makespan of the list-scheduled plan
-(`rplanes.list_schedule.list_plan`, checked by the independent checker);
+(`rplanes.quick.list_schedule.list_plan`, checked by the independent checker);
 *best / new*, the best known makespan over the new bound; and the CPU
 seconds (`time.process_time`, least of `--repeat` runs) of each bound.
 
@@ -32,12 +32,12 @@ from dataclasses import dataclass
 from run import ROOT, Task, machine, tasks  # bench/run.py, beside this script
 
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
-from rplanes.bounds import compute_bounds
-from rplanes.facts import build_facts
-from rplanes.generate import generate_model
-from rplanes.list_schedule import list_plan
+from rplanes.bounds.compute import compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
+from rplanes.load.generate import generate_model
 from rplanes.model import Model, StartState, default_start
-from rplanes.tasks import TaskGraph, build_task_graph
+from rplanes.quick.list_schedule import list_plan
 
 BASE = "48d78e3"  # main when the bound2 work began
 Bound = Callable[[TaskGraph, StartState, bool], int]
@@ -57,8 +57,8 @@ def old_bound(rev: str) -> Bound:
         exec(compile(text, f"{rev}:{name}", "exec"), module.__dict__)
         return module
 
-    load("_old_bounds_tools", source("rplanes/bounds_tools.py"))
-    text = source("rplanes/bounds.py").replace("rplanes.bounds_tools", "_old_bounds_tools")
+    load("_old_bounds_tools", source("rplanes/bounds/tools.py"))
+    text = source("rplanes/bounds/compute.py").replace("rplanes.bounds.tools", "_old_bounds_tools")
     module = load("_old_bounds", text)
 
     def bound(graph: TaskGraph, start: StartState, serial: bool) -> int:

@@ -16,9 +16,9 @@ from __future__ import annotations
 from ortools.sat.python import cp_model
 from relaxation import Ticks, shared_tools  # bench/relaxation.py
 
-from rplanes.bounds import Bounds
+from rplanes.bounds.compute import Bounds
+from rplanes.ground.tasks import TaskGraph
 from rplanes.model import StartState
-from rplanes.tasks import TaskGraph
 
 
 def build(

@@ -11,9 +11,9 @@
 % jobs here, only the setups below), the arm that takes a shared tool having
 % to be at the rack and let go of its own first, and R10's end state.
 %
-% Reads (bench/refute.py builds them from rplanes.tasks.TaskGraph and the bounds):
+% Reads (bench/refute.py builds them from rplanes.ground.tasks.TaskGraph and the bounds):
 %   job(J), dur(J,D), allowed(A,J), prec(I,J), carry(T,P), horizon(H),
-%   earliest(J,E), tail(J,L)      (rplanes.bounds: valid for every plan)
+%   earliest(J,E), tail(J,L)      (rplanes.bounds.compute: valid for every plan)
 %   pair(I,J)                     I < J, some arm may do both
 %   setup(A,I,J,S)                on arm A, J right after I needs S idle ticks between
 %                                 (a move to another place, or a tool change at the rack

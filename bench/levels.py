@@ -27,7 +27,7 @@ import clingo
 from clingo import Symbol
 
 from rplanes import Goal, SolveOptions, check_plan, formulations, load_model, resolve_goals, session
-from rplanes import solve as S
+from rplanes.search import solve as S
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT = [

@@ -16,7 +16,7 @@ machine may be shared):
   search over sequences; with `--passes N` it runs exactly N passes instead,
   which gives the same makespans on any machine.
 
-Columns: jobs, the lower bound (`rplanes.bounds`), then per method its quick
+Columns: jobs, the lower bound (`rplanes.bounds.compute`), then per method its quick
 plan, best makespan, passes and CPU seconds (quick plan included) and best /
 lower bound, and whether every plan shown passes the independent checker.
 `--workers N` runs N instances at once in their own processes (each method
@@ -36,12 +36,12 @@ from run import machine  # bench/run.py, beside this script
 from scale import LASER_GOALS, instance  # bench/scale.py, beside this script
 
 from rplanes import Goal, Plan, check_plan
-from rplanes.bounds import Bounds, compute_bounds
-from rplanes.facts import build_facts
-from rplanes.list_schedule import FIRST_RULES, RULES, improve_list_plan, list_plan
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Model, StartState, default_start
 from rplanes.plan import Step
-from rplanes.tasks import TaskGraph, build_task_graph
+from rplanes.quick.list_schedule import FIRST_RULES, RULES, improve_list_plan, list_plan
 
 
 @dataclass

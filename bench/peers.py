@@ -44,7 +44,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan  # noqa: E402
-from rplanes.loader import resolve_goals  # noqa: E402
+from rplanes.load.loader import resolve_goals  # noqa: E402
 from rplanes.pddl import PddlError, pddl_task, read_timed_plan, write_pddl  # noqa: E402
 from rplanes.pddl.lpg import LPG_PERSIST, lpg_binary  # noqa: E402
 

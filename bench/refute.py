@@ -6,7 +6,7 @@ Usage: python bench/refute.py [--instances laser:swap radar-antenna gen:10/1 ...
 
 What costs rplanes its time on the deep goals is refuting the horizon one
 below the optimum. For each instance this script proves the optimum with
-`rplanes.solve`, then asks three models the horizon below it (refute) and
+`rplanes.search.solve`, then asks three models the horizon below it (refute) and
 the optimum itself (satisfy), with the time limit each, one after the other:
 
 - *steps*: rplanes' own schedule encoding (asp/), every tick up to the
@@ -44,12 +44,12 @@ from run import machine  # bench/run.py, beside this script
 from scale import instance  # bench/scale.py
 
 from rplanes import SolveOptions
-from rplanes.bounds import Bounds, compute_bounds
-from rplanes.facts import build_facts
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import StartState, default_start
-from rplanes.session import bound_facts, ceiling, control, opt_mode, query
-from rplanes.solve import solve_goals
-from rplanes.tasks import TaskGraph, build_task_graph
+from rplanes.search.session import bound_facts, ceiling, control, opt_mode, query
+from rplanes.search.solve import solve_goals
 
 ENCODING = Path(__file__).resolve().parent / "dl_relaxation.lp"  # the difference-logic model
 DEFAULT = [

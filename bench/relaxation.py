@@ -11,13 +11,13 @@ from dataclasses import dataclass
 
 from clingo import Symbol
 
+from rplanes.ground.tasks import TaskGraph
 from rplanes.model import StartState
-from rplanes.tasks import TaskGraph
 
 
 @dataclass(frozen=True)
 class Ticks:
-    """What moves and tool changes cost (rplanes.tasks.TaskGraph's)."""
+    """What moves and tool changes cost (rplanes.ground.tasks.TaskGraph's)."""
 
     move: int
     release: int

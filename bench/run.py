@@ -5,9 +5,9 @@ Usage: python bench/run.py [--time-limit S] [--formulations incremental,fixed,..
        [--markdown FILE]
 
 For each goal it prints ground time, solve time, makespan, the lower bound
-rplanes.bounds computes before solving, the quick serial plan's makespan, and
+rplanes.bounds.compute computes before solving, the quick serial plan's makespan, and
 whether the optimum was proven, for each formulation in the same run. Every
-plan is checked with rplanes.check; a plan that fails is reported as INVALID.
+plan is checked with rplanes.check.checker; a plan that fails is reported as INVALID.
 
 A formulation may carry variants of the encodings: `incremental+leftshift`
 adds the semi-active dominance (asp/leftshift.lp), `incremental+nogap` adds
@@ -28,11 +28,11 @@ from pathlib import Path
 import clingo
 
 from rplanes import Goal, ModelError, SolveOptions, check_plan, load_model, resolve_goals
-from rplanes.bounds import compute_bounds
-from rplanes.facts import build_facts
+from rplanes.bounds.compute import compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import build_task_graph
 from rplanes.model import default_start
-from rplanes.solve import FORMULATION_NAMES, solve_goals
-from rplanes.tasks import build_task_graph
+from rplanes.search.solve import FORMULATION_NAMES, solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPTS = ("stow", "swap", "adjust-in", "adjust-out")

@@ -9,9 +9,9 @@ Each instance is the swap of the deep target of `rplanes generate --units N
 the bundled laser-station. Each (instance, variant) runs in its own process
 with the time limit and an address-space cap of `--memory-gib`, so its peak
 memory is its own and a run that would need more fails as "out of memory"
-instead of taking the machine down. Every plan is checked with rplanes.check.
+instead of taking the machine down. Every plan is checked with rplanes.check.checker.
 
-Columns: jobs (acts, unplugs and plugs), *bound* (rplanes.bounds, before
+Columns: jobs (acts, unplugs and plugs), *bound* (rplanes.bounds.compute, before
 solving), *lower bound* (what is proven at the end: the optimum when proven,
 else the highest horizon refuted or the bound), the quick plan's
 makespan and when it came (the first plan shown), the best makespan and when
@@ -19,7 +19,7 @@ it came, best / lower bound, whether all three objective levels were proven,
 clingo's ground size (atoms, rules), grounding and solving seconds, and the
 peak resident memory of the process.
 
-Variants: `incremental` and `bisect` are rplanes.solve's formulations (with
+Variants: `incremental` and `bisect` are rplanes.search.solve's formulations (with
 their defaults); `+level` makes the bisecting search decide the quick plan's
 starts first; `+nohint` turns the quick-plan hint off; `+nolimit` lifts the
 ground limit, `+limit5000` sets it; `+lns0` turns the large-neighbourhood
@@ -41,13 +41,13 @@ from pathlib import Path
 from run import machine  # bench/run.py, beside this script
 
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
-from rplanes.bounds import compute_bounds
-from rplanes.facts import build_facts
-from rplanes.generate import generate_model
-from rplanes.loader import dismantle_set
+from rplanes.bounds.compute import compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import build_task_graph
+from rplanes.load.generate import generate_model
+from rplanes.load.loader import dismantle_set
 from rplanes.model import Model, default_start
-from rplanes.solve import solve_goals
-from rplanes.tasks import build_task_graph
+from rplanes.search.solve import solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER_GOALS = ("swap radar-antenna", "swap comm-receiver-transmitter", "swap radar-power-cable")
@@ -61,7 +61,7 @@ class Row:
     variant: str
     dismantled: int = 0
     jobs: int = 0
-    bound: int = 0  # rplanes.bounds before solving
+    bound: int = 0  # rplanes.bounds.compute before solving
     lower: int = 0  # what is proven at the end (the optimum when proven)
     quick: int = 0
     quick_s: float = 0.0

@@ -15,12 +15,12 @@ from __future__ import annotations
 import threading
 from collections.abc import Sequence
 
-from rplanes.check import Violation, check_plan
+from rplanes.check.checker import Violation, check_plan
 from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem, RplanesError
-from rplanes.loader import load_model, model_from_text, resolve_goals
+from rplanes.load.loader import load_model, model_from_text, resolve_goals
 from rplanes.model import Goal, Model, StartState, default_start
 from rplanes.plan import Plan, Step, load_plan
-from rplanes.solve import Progress, SolveOptions, SolveResult, Status, solve_goals
+from rplanes.search.solve import Progress, SolveOptions, SolveResult, Status, solve_goals
 
 __all__ = [
     "Goal",

@@ -1,5 +1,5 @@
 """Run the `rplanes` command as `python -m rplanes`."""
 
-from rplanes.cli import main
+from rplanes.cli.main import main
 
 raise SystemExit(main())

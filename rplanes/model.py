@@ -2,7 +2,7 @@
 
 A `Model` is what a YAML file under `facts/` says once family fields are merged
 with unit and spare overrides and every comes-after is folded into comes-before.
-Loading and validation live in `rplanes.loader`; nothing here reads files.
+Loading and validation live in `rplanes.load.loader`; nothing here reads files.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 As in clingo's own `libpyclingo/clingo/tests/util.py`, a model is read as a
 sorted list of strings, so that a test compares it with a literal. Facts are
 either ASP text (hand-written, with constants such as `a` or `rack`) or clingo
-symbols (from `rplanes.facts.build_facts`, with string names such as `"screw1"`).
+symbols (from `rplanes.ground.facts.build_facts`, with string names such as `"screw1"`).
 
 The schedule helpers turn a hand-made `Plan` into fixed `start(A,J,T)` atoms
 and ask the encodings whether exactly that schedule is one of their answers.
@@ -17,10 +17,10 @@ from dataclasses import dataclass
 import clingo
 from clingo import Function, Number, Symbol
 
-from rplanes.encodings import HORIZON_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
-from rplanes.facts import build_facts
+from rplanes.ground.encodings import HORIZON_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
-from rplanes.tasks import TaskGraph, build_task_graph
 
 Facts = str | Sequence[Symbol]
 
@@ -59,7 +59,7 @@ def solve_all(
     """Ground the named encoding files with `facts` and return every answer set.
 
     `step_program` is extra text for a `step(t)` part. With a `horizon` h the
-    program is grounded as `rplanes.solve` does it: base, then step(0..h) (and
+    program is grounded as `rplanes.search.solve` does it: base, then step(0..h) (and
     horizon(h) if a horizon file is loaded), with the external `query(h)` true.
     Every answer set is listed, whatever its cost, and carries its cost vector.
     """
@@ -168,7 +168,7 @@ def check_starts(
     """Return the answer set in which exactly `starts` happen, or None if the encodings reject it.
 
     Grounds TASK_FILES + SCHEDULE_FILES (less the `drop` ones; plus
-    HORIZON_FILES if `horizon_files`) as `rplanes.solve` does, up to `horizon`.
+    HORIZON_FILES if `horizon_files`) as `rplanes.search.solve` does, up to `horizon`.
     """
     late = [s for s in starts if s.arguments[2].number > horizon]
     assert not late, f"starts after the horizon {horizon}: {late}"

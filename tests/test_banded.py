@@ -7,14 +7,14 @@ import time
 from clingo import Function, Number
 
 from rplanes import SolveOptions, Status, check_plan, plan, resolve_goals
-from rplanes.banded import band, banded_search, job_starts, radius_for
-from rplanes.bounds import Bounds, compute_bounds
-from rplanes.facts import build_facts
-from rplanes.generate import generate_model
-from rplanes.list_schedule import FIRST_RULES, list_plan
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import build_task_graph
+from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 from rplanes.plan import Plan
-from rplanes.tasks import build_task_graph
+from rplanes.quick.list_schedule import FIRST_RULES, list_plan
+from rplanes.search.banded import band, banded_search, job_starts, radius_for
 
 
 def test_a_band_cuts_each_window_around_the_start_and_never_widens_it() -> None:

@@ -22,9 +22,9 @@ from typing import Any
 import pytest
 
 from rplanes import check_plan, load_model
-from rplanes.batch import BatchError, Record, open_results, read_results, run_batch
-from rplanes.batch_tasks import TasksFileError, load_tasks
-from rplanes.cli import main
+from rplanes.batch.run import BatchError, Record, open_results, read_results, run_batch
+from rplanes.batch.tasks import TasksFileError, load_tasks
+from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -1,4 +1,4 @@
-"""The lower bound of rplanes.bounds: never above an optimum, much above the old one.
+"""The lower bound of rplanes.bounds.compute: never above an optimum, much above the old one.
 
 The optima are makespans of plans rplanes proved optimal (docs/benchmarks.md,
 first table, `python bench/run.py --time-limit 30`: rows with "proven" yes
@@ -22,20 +22,20 @@ from pathlib import Path
 
 import pytest
 
-import rplanes.bounds
+import rplanes.bounds.compute
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
-from rplanes.bounds import Bounds, compute_bounds
-from rplanes.bounds_edges import edges_total
-from rplanes.bounds_graph import number_jobs
-from rplanes.bounds_tools import tool_precedences
-from rplanes.check import format_violations
-from rplanes.decode import plan_starts
-from rplanes.facts import build_facts
-from rplanes.generate import generate_model
-from rplanes.greedy import greedy_plan
-from rplanes.list_schedule import list_plan
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.bounds.edges import edges_total
+from rplanes.bounds.graph import number_jobs
+from rplanes.bounds.tools import tool_precedences
+from rplanes.check.checker import format_violations
+from rplanes.decode.replay import plan_starts
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
+from rplanes.load.generate import generate_model
 from rplanes.model import Model, default_start
-from rplanes.tasks import TaskGraph, build_task_graph
+from rplanes.quick.greedy import greedy_plan
+from rplanes.quick.list_schedule import list_plan
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
 MODELS = {
@@ -384,7 +384,7 @@ def test_the_idle_at_the_start_and_end_raises_the_bound(
 ) -> None:
     model, goals = case_goals(case)
     _, bounds = task(model, goals)
-    monkeypatch.setattr(rplanes.bounds, "_edge_idle", lambda *_: ({}, {}))
+    monkeypatch.setattr(rplanes.bounds.compute, "_edge_idle", lambda *_: ({}, {}))
     _, without = task(model, goals)
     before, now = EDGES[case]
     assert without.lower == before

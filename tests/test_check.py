@@ -29,8 +29,8 @@ from schedules import (
     swap_cable,
 )
 
-from rplanes.check import Violation, check_plan, format_violations
-from rplanes.check_jobs import derive_jobs
+from rplanes.check.checker import Violation, check_plan, format_violations
+from rplanes.check.jobs import derive_jobs
 from rplanes.model import Goal, Model, StartState, default_start
 from rplanes.plan import Plan, Step
 

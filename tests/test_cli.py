@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pytest
 
-from rplanes.cli import main
+from rplanes.cli.main import main
 from rplanes.model import Goal
 from rplanes.plan import Plan, Step
-from rplanes.render import makespan_line, plan_table
+from rplanes.render.text import makespan_line, plan_table
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = str(ROOT / "facts" / "laser-station.yaml")

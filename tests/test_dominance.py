@@ -17,9 +17,9 @@ from schedules import (
     stow_screw,
 )
 
-from rplanes.check import check_plan
-from rplanes.decode import plan_starts
-from rplanes.encodings import DOMINANCE_FILES, SCHEDULE_FILES, TASK_FILES
+from rplanes.check.checker import check_plan
+from rplanes.decode.replay import plan_starts
+from rplanes.ground.encodings import DOMINANCE_FILES, SCHEDULE_FILES, TASK_FILES
 from rplanes.plan import Plan
 
 

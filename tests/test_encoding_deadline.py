@@ -10,7 +10,7 @@ from __future__ import annotations
 import clingo
 from clingo import Function, Number
 
-from rplanes.encodings import DEADLINE_FILES, encoding_paths
+from rplanes.ground.encodings import DEADLINE_FILES, encoding_paths
 
 # What the other encodings would supply: the horizon external (endstate.lp) and
 # an arm that may run job j at any tick (schedule.lp).

@@ -11,7 +11,7 @@ from __future__ import annotations
 from asp_util import solve_all
 from test_encoding_schedule import STEPS_PQ, WORLD, X1, Y1_P, Z2_Q, run
 
-from rplanes.encodings import SCHEDULE_FILES
+from rplanes.ground.encodings import SCHEDULE_FILES
 
 FILES = ("resources.lp", *SCHEDULE_FILES)
 

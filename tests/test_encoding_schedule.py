@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from asp_util import FIX_STARTS, Answer, solve_one
 
-from rplanes.encodings import HORIZON_FILES, SCHEDULE_FILES
+from rplanes.ground.encodings import HORIZON_FILES, SCHEDULE_FILES
 
 FILES = ("resources.lp", *SCHEDULE_FILES)
 

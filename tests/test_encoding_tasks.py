@@ -3,16 +3,16 @@
 Each test grounds one file, or the shortest stack of files it reads from, on
 hand-written facts and compares the atoms it defines with a literal sorted
 list. Hand-written names are constants (`a`, `rack`); verbs and script names
-are strings, as `rplanes.facts` writes them.
+are strings, as `rplanes.ground.facts` writes them.
 """
 
 from __future__ import annotations
 
 from asp_util import solve_one, task_atoms
 
-from rplanes.encodings import TASK_FILES
-from rplanes.facts import build_facts
-from rplanes.loader import load_model
+from rplanes.ground.encodings import TASK_FILES
+from rplanes.ground.facts import build_facts
+from rplanes.load.loader import load_model
 from rplanes.model import Goal
 
 DISMANTLE = ("dismantle.lp",)

@@ -2,7 +2,7 @@
 
 Each plan is turned into the `start(A,J,T)` atoms that would decode to it
 (moves are implicit in the encoding, so they are dropped), and TASK_FILES +
-SCHEDULE_FILES are grounded as `rplanes.solve` grounds them, up to the plan's
+SCHEDULE_FILES are grounded as `rplanes.search.solve` grounds them, up to the plan's
 makespan, with a test-only part that allows exactly those starts. A good plan
 must be an answer; a bad one must not, and where a single encoding file is
 the reason, dropping that file (or the mode) must make it an answer again, so
@@ -41,14 +41,14 @@ from schedules import (
     stow_screw,
 )
 
-from rplanes.bounds import compute_bounds
-from rplanes.check import check_plan
-from rplanes.decode import DecodeError, UnmatchedStep, decode_starts, plan_starts
-from rplanes.encodings import TASK_FILES
-from rplanes.greedy import greedy_plan
-from rplanes.loader import load_model
+from rplanes.bounds.compute import compute_bounds
+from rplanes.check.checker import check_plan
+from rplanes.decode.replay import DecodeError, UnmatchedStep, decode_starts, plan_starts
+from rplanes.ground.encodings import TASK_FILES
+from rplanes.load.loader import load_model
 from rplanes.model import Goal, Model, ScriptStep, StartState, default_start
 from rplanes.plan import Plan
+from rplanes.quick.greedy import greedy_plan
 
 
 def _schedule(case: RuleCase) -> Schedule:

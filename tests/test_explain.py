@@ -12,12 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from rplanes import explain
-from rplanes.cli import main
+from rplanes.cli.main import main
 from rplanes.errors import ModelError
-from rplanes.explain import Conflict, UndecidedError, conflicts, why
-from rplanes.explain_model import load_relaxed, relaxed_from_text
-from rplanes.loader import load_model
+from rplanes.explain import conflicts as explain
+from rplanes.explain.conflicts import Conflict, UndecidedError, conflicts, why
+from rplanes.explain.relaxed import load_relaxed, relaxed_from_text
+from rplanes.load.loader import load_model
 from rplanes.model import Goal
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -17,8 +17,10 @@ from matplotlib.image import imread
 from svg_util import by_id, fill, path_box, texts
 
 from rplanes import Goal, SolveOptions, check_plan, load_model, plan
-from rplanes.cli import main
-from rplanes.gantt import (
+from rplanes.cli.main import main
+from rplanes.model import Goal as ModelGoal
+from rplanes.plan import Plan, Step
+from rplanes.render.gantt import (
     CARRY_COLOUR,
     KIND_COLOUR,
     LANE_COLOURS,
@@ -28,9 +30,7 @@ from rplanes.gantt import (
     lane_arms,
     write_gantt,
 )
-from rplanes.model import Goal as ModelGoal
-from rplanes.pictures import PNG_DPI, PictureError
-from rplanes.plan import Plan, Step
+from rplanes.render.pictures import PNG_DPI, PictureError
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = str(ROOT / "facts" / "laser-station.yaml")

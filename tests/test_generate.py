@@ -1,4 +1,4 @@
-"""Tests of the model generator (`rplanes.generate`, `rplanes generate`)."""
+"""Tests of the model generator (`rplanes.load.generate`, `rplanes generate`)."""
 
 from __future__ import annotations
 
@@ -10,10 +10,11 @@ from pathlib import Path
 import pytest
 
 from rplanes import Goal, SolveOptions, Status, check_plan, plan
-from rplanes.bounds import compute_bounds
-from rplanes.cli import main
-from rplanes.facts import build_facts
-from rplanes.generate import (
+from rplanes.bounds.compute import compute_bounds
+from rplanes.cli.main import main
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import build_task_graph
+from rplanes.load.generate import (
     MAX_DEPTH,
     MIN_DEPTH,
     GenerateError,
@@ -21,11 +22,10 @@ from rplanes.generate import (
     generate_model,
     generate_yaml,
 )
-from rplanes.greedy import greedy_plan
-from rplanes.loader import dismantle_set, load_model, model_from_text, resolve_goals
+from rplanes.load.loader import dismantle_set, load_model, model_from_text, resolve_goals
 from rplanes.model import BARE, Model, default_start
 from rplanes.plan import Plan
-from rplanes.tasks import build_task_graph
+from rplanes.quick.greedy import greedy_plan
 
 SIZES = (10, 25, 50, 100, 200)
 

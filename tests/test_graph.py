@@ -18,11 +18,11 @@ from svg_util import SVG, by_id, fill, texts
 from svg_util import path_box as bounds
 from svg_util import path_numbers as numbers
 
-from rplanes.cli import main
-from rplanes.graph import ROLE_STYLES, layer_order, layers, structure_svg, write_graph
-from rplanes.loader import dismantle_set, load_model, model_from_text
+from rplanes.cli.main import main
+from rplanes.load.loader import dismantle_set, load_model, model_from_text
 from rplanes.model import Model
-from rplanes.pictures import PNG_DPI, PictureError
+from rplanes.render.graph import ROLE_STYLES, layer_order, layers, structure_svg, write_graph
+from rplanes.render.pictures import PNG_DPI, PictureError
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = str(ROOT / "facts" / "laser-station.yaml")

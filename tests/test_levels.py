@@ -15,8 +15,8 @@ from pathlib import Path
 import pytest
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, resolve_goals
-from rplanes.check import format_violations
-from rplanes.solve import solve_goals
+from rplanes.check.checker import format_violations
+from rplanes.search.solve import solve_goals
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
 

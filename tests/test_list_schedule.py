@@ -7,12 +7,14 @@ from pathlib import Path
 import pytest
 
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
-from rplanes.bounds import Bounds, compute_bounds
-from rplanes.check import format_violations
-from rplanes.facts import build_facts
-from rplanes.generate import generate_model
-from rplanes.greedy import greedy_plan
-from rplanes.list_schedule import (
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.check.checker import format_violations
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
+from rplanes.load.generate import generate_model
+from rplanes.model import Model, StartState, default_start
+from rplanes.quick.greedy import greedy_plan
+from rplanes.quick.list_schedule import (
     FIRST_RULES,
     RULES,
     ListScheduler,
@@ -21,9 +23,7 @@ from rplanes.list_schedule import (
     improve_list_plan,
     list_plan,
 )
-from rplanes.list_search import _balanced, _summed
-from rplanes.model import Model, StartState, default_start
-from rplanes.tasks import TaskGraph, build_task_graph
+from rplanes.quick.list_search import _balanced, _summed
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
 MODELS = {

@@ -9,7 +9,7 @@ import pytest
 from clingo import Function, Number, Symbol
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan
-from rplanes.lns import fixed_around, shorten, starts_of
+from rplanes.search.lns import fixed_around, shorten, starts_of
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
 

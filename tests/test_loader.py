@@ -1,4 +1,4 @@
-"""Tests of rplanes.loader: the bundled models, merging, names, every conflict, goals."""
+"""Tests of rplanes.load.loader: the bundled models, merging, names, every conflict, goals."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from rplanes.errors import ModelError, Problem
-from rplanes.loader import dismantle_set, load_model, model_from_text, resolve_goals
+from rplanes.load.loader import dismantle_set, load_model, model_from_text, resolve_goals
+from rplanes.load.validate import render_key
 from rplanes.model import SEED_SCRIPTS, ActionEntry, Goal, Model, ScriptStep
-from rplanes.validate import render_key
 
 ROOT = Path(__file__).resolve().parent.parent
 BAD = Path(__file__).resolve().parent / "data" / "bad"

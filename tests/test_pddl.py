@@ -22,7 +22,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from rplanes import Goal, check_plan, load_model, model_from_text
-from rplanes.cli import main
+from rplanes.cli.main import main
 from rplanes.model import Model
 from rplanes.pddl import (
     PddlError,

@@ -32,7 +32,7 @@ from rplanes import (
     model_from_text,
     plan,
 )
-from rplanes.check import format_violations
+from rplanes.check.checker import format_violations
 
 ARM_LISTS = (("right-arm",), ("left-arm",), ("right-arm", "left-arm"), ("left-arm", "right-arm"))
 SCRIPTS = ("stow", "swap", "adjust-in", "adjust-out")

@@ -21,10 +21,10 @@ import pytest
 from clingo import Symbol
 
 from rplanes import Goal, load_model, resolve_goals
-from rplanes.bounds import Bounds, compute_bounds
-from rplanes.facts import build_facts
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import StartState, default_start
-from rplanes.tasks import TaskGraph, build_task_graph
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "bench"

@@ -20,13 +20,13 @@ from rplanes import (
     plan,
     resolve_goals,
 )
-from rplanes.bounds import compute_bounds
-from rplanes.facts import build_facts
-from rplanes.generate import generate_model
-from rplanes.list_schedule import improve_list_plan
+from rplanes.bounds.compute import compute_bounds
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import build_task_graph
+from rplanes.load.generate import generate_model
 from rplanes.model import default_start
-from rplanes.solve import TOP_DOWN_GAP, chosen, ground_estimate, quick_steps
-from rplanes.tasks import build_task_graph
+from rplanes.quick.list_schedule import improve_list_plan
+from rplanes.search.solve import TOP_DOWN_GAP, chosen, ground_estimate, quick_steps
 
 LASER = load_model(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")
 
@@ -140,14 +140,14 @@ def test_a_small_task_far_from_its_bound_is_proven_from_the_top_down(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     # stow blanket: bound 18, quick plan 25, optimum 21; the gap made to count
-    monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 5)
+    monkeypatch.setattr("rplanes.search.solve.TOP_DOWN_GAP", 5)
     said: list[str] = []
     result = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
     assert any(m.startswith("formulation fixed, hint none, neighbourhoods 1") for m in said)
     assert result.status is Status.OPTIMAL and result.lower_bound == 21
     assert result.plan is not None and result.plan.makespan == 21
     assert check_plan(LASER, result.plan) == []
-    monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 8)
+    monkeypatch.setattr("rplanes.search.solve.TOP_DOWN_GAP", 8)
     said.clear()
     again = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
     assert again.plan is not None and again.plan.makespan == 21
@@ -161,7 +161,7 @@ def test_the_top_down_search_proves_the_serial_seed_task_alike(
     serial = SolveOptions(serial=True)
     goals = [Goal("stow", "radar-rt-cable")]
     incremental = plan(LASER, goals, serial)
-    monkeypatch.setattr("rplanes.solve.TOP_DOWN_GAP", 1)
+    monkeypatch.setattr("rplanes.search.solve.TOP_DOWN_GAP", 1)
     said: list[str] = []
     top_down = plan(LASER, goals, serial, progress=said.append)
     assert any(m.startswith("formulation fixed, hint none, neighbourhoods") for m in said)

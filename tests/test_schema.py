@@ -16,11 +16,11 @@ import jsonschema
 import pytest
 import yaml
 
-from rplanes import loader
-from rplanes.cli import main
+from rplanes.cli.main import main
 from rplanes.errors import ModelError
+from rplanes.load import loader
+from rplanes.load.schema import model_schema
 from rplanes.model import ABSTRACT_ACTIONS, ROLES
-from rplanes.schema import model_schema
 
 ROOT = Path(__file__).resolve().parent.parent
 MODELS = sorted((ROOT / "facts").glob("*.yaml"))

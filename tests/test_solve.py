@@ -34,8 +34,8 @@ from rplanes import (
     plan,
     resolve_goals,
 )
-from rplanes.check import format_violations
-from rplanes.loader import dismantle_set
+from rplanes.check.checker import format_violations
+from rplanes.load.loader import dismantle_set
 from rplanes.model import HOME, PRIMITIVE_KINDS
 from rplanes.plan import Plan, Step
 

@@ -26,7 +26,7 @@ import pytest
 from ui_util import serving
 
 from rplanes import NoPlanError, check_plan, load_model
-from rplanes.cli import main
+from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
 from rplanes.ui import UiServer, make_server
 from rplanes.ui import jobs as ui_jobs
@@ -34,7 +34,7 @@ from rplanes.ui.server import MAX_RUNNING
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = ROOT / "facts" / "laser-station.yaml"
-# valid, but with no plan in first-choice mode (rplanes.explain's test data)
+# valid, but with no plan in first-choice mode (rplanes.explain.conflicts's test data)
 FIRST_CHOICE = ROOT / "tests" / "data" / "explain" / "first-choice.yaml"
 
 

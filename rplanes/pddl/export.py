@@ -1,7 +1,7 @@
 """A task as a PDDL 2.1 temporal domain and problem (durative actions).
 
 The PDDL world is the primitives' world of docs/semantics.md, with the jobs of
-`rplanes.tasks` (the task encodings' own reading of the goals) compiled in:
+`rplanes.ground.tasks` (the task encodings' own reading of the goals) compiled in:
 
 - one durative action per job (an act, unplug or plug), with the arm and its
   tool as parameters; `(may-do ARM JOB TOOL)` in the problem lists the arms
@@ -40,11 +40,11 @@ from pathlib import Path
 
 from clingo import Symbol
 
-from rplanes.facts import build_facts
-from rplanes.loader import resolve_goals
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import Job, TaskGraph, build_task_graph
+from rplanes.load.loader import resolve_goals
 from rplanes.model import Goal, Model, default_start
 from rplanes.pddl.names import body, encode
-from rplanes.tasks import Job, TaskGraph, build_task_graph
 
 ROBOT = "rb"  # the one object of type robot (serial mode); no encoded name lacks a hyphen
 # PDDL time units per tick: a planner's epsilon separations (Aries: 0.1, Tamer: 0.01)

@@ -28,11 +28,11 @@ import re
 
 from clingo import Symbol
 
+from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
 from rplanes.model import Model
 from rplanes.pddl.export import PddlTask
 from rplanes.pddl.names import PddlError, decode
 from rplanes.plan import Plan, Step
-from rplanes.primitives import acquire_text, act_text, move_text, release_text, wire_text
 
 _LINE = re.compile(
     r"^\s*(?P<time>\d+(?:\.\d*)?|\.\d+)\s*:\s*\(\s*(?P<body>[^()]*?)\s*\)\s*"

@@ -18,20 +18,20 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rplanes import plan as solve_plan
-from rplanes.check import check_plan
+from rplanes.check.checker import check_plan
 from rplanes.errors import ModelError, NoPlanError, RplanesError
-from rplanes.explain import UndecidedError, conflicts, why
-from rplanes.gantt import gantt_svg
-from rplanes.graph import structure_svg
+from rplanes.explain.conflicts import UndecidedError, conflicts, why
+from rplanes.load.validate import dismantle_set, resolve_goals
 from rplanes.model import Goal, Model
 from rplanes.plan import Plan
-from rplanes.render import makespan_line, plan_arms
-from rplanes.solve import SolveOptions, SolveResult
+from rplanes.render.gantt import gantt_svg
+from rplanes.render.graph import structure_svg
+from rplanes.render.text import makespan_line, plan_arms
+from rplanes.search.solve import SolveOptions, SolveResult
 from rplanes.ui.menus import problem_json
-from rplanes.validate import dismantle_set, resolve_goals
 
 RUNNING, DONE, CONFLICT, FAILED = "running", "done", "conflict", "failed"
-# matplotlib's rc_context (rplanes.pictures) sets global parameters: draw one picture at a time
+# matplotlib's rc_context (render.pictures) sets global parameters: draw one picture at a time
 PICTURES = threading.Lock()
 EXPLAIN_SECONDS = 60.0  # how long explain may look for the conflict when the solve had no limit
 
@@ -142,7 +142,7 @@ class Job:
             self.done(result)
 
     def no_plan(self, error: NoPlanError) -> dict[str, Any]:
-        """Return why there is no plan, with the conflicting statements rplanes.explain finds."""
+        """Return why there is no plan, with the conflicting statements `explain` finds."""
         outcome: dict[str, Any] = {
             "kind": "no-plan",
             "reason": error.reason,

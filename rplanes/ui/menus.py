@@ -11,9 +11,9 @@ from __future__ import annotations
 from typing import Any
 
 from rplanes.errors import ModelError, Problem
+from rplanes.load.validate import dismantle_set, resolve_goals
 from rplanes.model import Goal, Model
-from rplanes.render import model_listing, script_text
-from rplanes.validate import dismantle_set, resolve_goals
+from rplanes.render.text import model_listing, script_text
 
 
 def problem_json(problem: Problem) -> dict[str, Any]:

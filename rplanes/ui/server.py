@@ -45,9 +45,9 @@ from pathlib import Path
 from typing import Any
 
 from rplanes.errors import ModelError, Problem
-from rplanes.loader import load_model, model_from_text
+from rplanes.load.loader import load_model, model_from_text
 from rplanes.model import Goal, Model
-from rplanes.solve import SolveOptions
+from rplanes.search.solve import SolveOptions
 from rplanes.ui.jobs import RUNNING, Job, start, structure_picture
 from rplanes.ui.menus import model_menus, problem_json
 

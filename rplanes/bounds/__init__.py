@@ -1,0 +1,5 @@
+"""Stage 3, bounds: a lower bound on the makespan and each job's earliest start and tail.
+
+`compute` combines the parts: `graph` (jobs as bit sets), `edges` and `changes`
+(idle time between jobs), `moves` (moves no plan saves), `tools` (tool changes).
+"""

@@ -1,0 +1,150 @@
+"""Turn an answer set's `start/3` atoms into plan steps, replaying each arm, and back.
+
+Moves are implicit in the encoding; the replay puts one in front of every job
+whose place differs from the arm's last one, and checks on the way that each
+arm holds the tool a job needs, so a wrong answer set cannot slip through.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable
+
+from clingo import Function, Number, String, Symbol, SymbolType
+
+from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
+from rplanes.errors import RplanesError
+from rplanes.ground.tasks import TaskGraph
+from rplanes.model import StartState
+from rplanes.plan import Plan, Step
+
+
+class DecodeError(RplanesError):
+    """An answer set that does not replay: a bug in the encodings, never the user's."""
+
+
+def _text(symbol: Symbol) -> str:
+    return symbol.string if symbol.type == SymbolType.String else str(symbol)
+
+
+def decode_starts(atoms: Iterable[Symbol], graph: TaskGraph, start: StartState) -> list[Step]:
+    """Return the steps of the plan whose `start(A,J,T)` atoms are `atoms`."""
+    per_arm: dict[str, list[tuple[int, Symbol]]] = defaultdict(list)
+    for atom in atoms:
+        if atom.name == "start" and len(atom.arguments) == 3:
+            who, job, when = atom.arguments
+            per_arm[_text(who)].append((when.number, job))
+    steps: list[Step] = []
+    for arm, jobs in per_arm.items():
+        place, tool = start.arm_place[arm], start.arm_tool[arm]
+        for tick, job in sorted(jobs, key=lambda x: x[0]):
+            if job.name in ("rel", "acq"):
+                job_place, kind = graph.rack, "release" if job.name == "rel" else "acquire"
+            else:
+                job_place, kind = graph.jobs[job].place, graph.jobs[job].kind
+            if job_place != place:
+                steps.append(
+                    Step(
+                        tick - graph.move_ticks,
+                        tick,
+                        arm,
+                        "move",
+                        job_place,
+                        move_text(arm, job_place),
+                    )
+                )
+                place = job_place
+            if job.name in ("rel", "acq"):
+                name = _text(job.arguments[0])
+                if job.name == "rel":
+                    if tool != name:
+                        raise DecodeError(f"{arm} releases {name} at {tick} holding {tool}")
+                    ticks, text, tool = graph.release_ticks, release_text(name), None
+                else:
+                    if tool is not None:
+                        raise DecodeError(f"{arm} acquires {name} at {tick} holding {tool}")
+                    ticks, text, tool = graph.acquire_ticks, acquire_text(name), name
+                steps.append(Step(tick, tick + ticks, arm, kind, place, text, tool=name))
+                continue
+            info = graph.jobs[job]
+            if info.tools.get(arm) != tool:
+                raise DecodeError(f"{arm} does {job} at {tick} holding {tool}")
+            if info.kind == "act":
+                assert info.action is not None and info.where is not None
+                steps.append(
+                    Step(
+                        tick,
+                        tick + info.duration,
+                        arm,
+                        "act",
+                        place,
+                        act_text(info.verb, info.part, info.action, info.where),
+                        unit=info.part,
+                        action=info.action,
+                        verb=info.verb,
+                    )
+                )
+            else:
+                steps.append(
+                    Step(
+                        tick,
+                        tick + info.duration,
+                        arm,
+                        info.kind,
+                        place,
+                        wire_text(info.verb, info.part),
+                        unit=info.part,
+                        verb=info.verb,
+                    )
+                )
+    return steps
+
+
+class UnmatchedStep(ValueError):
+    """A plan step that is no job of the task graph, so no start atom can state it."""
+
+    def __init__(self, step: Step) -> None:
+        super().__init__(f"no job for {step.text} at {step.start} ({step.arm})")
+        self.step = step
+
+
+def plan_starts(plan: Plan, graph: TaskGraph) -> list[Symbol]:
+    """Return the `start(A,J,T)` atoms of `plan`'s steps, moves dropped (they are implicit).
+
+    A release of K is job `rel(K)`, an acquire `acq(K)`. An act is matched to
+    the jobs `act(X,N)` of its part and abstract action: the k-th such step in
+    time order is the k-th such job by N (a part may do one action twice). An
+    unplug or plug is matched by part and place. A step that matches no job
+    raises `UnmatchedStep`.
+    """
+    acts: dict[tuple[str, str], list[Symbol]] = defaultdict(list)
+    wires: dict[tuple[str, str, str], Symbol] = {}
+    for term, info in graph.jobs.items():
+        if info.kind == "act":
+            assert info.action is not None
+            acts[(info.part, info.action)].append(term)
+        else:
+            wires[(info.kind, info.part, info.place)] = term
+    for terms in acts.values():
+        terms.sort(key=lambda s: s.arguments[1].number)
+    used: dict[tuple[str, str], int] = defaultdict(int)
+    out: list[Symbol] = []
+    for step in sorted(plan.steps, key=lambda s: (s.start, s.arm)):
+        if step.kind == "move":
+            continue
+        if step.kind in ("release", "acquire"):
+            assert step.tool is not None
+            job = Function("rel" if step.kind == "release" else "acq", [String(step.tool)])
+        elif step.kind == "act":
+            key = (step.unit or "", step.action or "")
+            if used[key] >= len(acts[key]):
+                raise UnmatchedStep(step)
+            job = acts[key][used[key]]
+            used[key] += 1
+        else:
+            found = wires.get((step.kind, step.unit or "", step.place))
+            if found is None:
+                raise UnmatchedStep(step)
+            job = found
+        out.append(Function("start", [String(step.arm), job, Number(step.start)]))
+    return out

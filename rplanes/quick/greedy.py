@@ -1,0 +1,108 @@
+"""A quick serial plan: one primitive at a time, each job as soon as it may go.
+
+It is valid in every mode (serial plans are valid parallel plans), so its
+makespan is the horizon of the fixed-horizon formulation and the plan shown
+when the solver finds nothing better in time.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from clingo import Symbol
+
+from rplanes.bounds.compute import Bounds
+from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
+from rplanes.errors import NoPlanError
+from rplanes.ground.tasks import Job, TaskGraph
+from rplanes.model import Model, StartState
+from rplanes.plan import Step
+
+
+@dataclass
+class _World:
+    model: Model
+    graph: TaskGraph
+    place: dict[str, str]
+    tool: dict[str, str | None]
+    clock: int = 0
+    steps: list[Step] = field(default_factory=list)
+
+    def _emit(self, arm: str, kind: str, place: str, text: str, ticks: int, **extra: str) -> None:
+        self.steps.append(Step(self.clock, self.clock + ticks, arm, kind, place, text, **extra))
+        self.clock += ticks
+
+    def go(self, arm: str, place: str) -> None:
+        if self.place[arm] != place:
+            self._emit(arm, "move", place, move_text(arm, place), self.graph.move_ticks)
+            self.place[arm] = place
+
+    def change(self, arm: str, tool: str) -> None:
+        rack = self.graph.rack
+        self.go(arm, rack)
+        held = self.tool[arm]
+        if held is not None:
+            self._emit(
+                arm, "release", rack, release_text(held), self.graph.release_ticks, tool=held
+            )
+        self._emit(arm, "acquire", rack, acquire_text(tool), self.graph.acquire_ticks, tool=tool)
+        self.tool[arm] = tool
+
+    def do(self, arm: str, job: Job) -> None:
+        need = job.tools[arm]
+        if self.tool[arm] != need:
+            for other, held in self.tool.items():
+                if other != arm and held == need:  # the other arm must give it back first
+                    self.change(other, self.model.robot.bare_of(other))
+            self.change(arm, need)
+        self.go(arm, job.place)
+        if job.kind == "act":
+            assert job.action is not None and job.where is not None
+            text = act_text(job.verb, job.part, job.action, job.where)
+            extra = {"unit": job.part, "action": job.action, "verb": job.verb}
+        else:
+            text = wire_text(job.verb, job.part)
+            extra = {"unit": job.part, "verb": job.verb}
+        self._emit(arm, job.kind, job.place, text, job.duration, **extra)
+
+
+def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:
+    """Return a valid serial plan for the jobs of `graph`."""
+    world = _World(model, graph, dict(start.arm_place), dict(start.arm_tool))
+    preds = graph.preds()
+    puts = set(graph.carry.values())
+    done: set[Symbol] = set()
+    rank = {j: i for i, j in enumerate(bounds.order)}
+
+    def ready(j: Symbol) -> bool:
+        if j in done or j in puts:
+            return False
+        if not all(p in done for p in preds.get(j, [])):
+            return False
+        put = graph.carry.get(j)
+        return put is None or all(p in done or p == j for p in preds.get(put, []))
+
+    def cost(j: Symbol) -> tuple[int, int, int, int]:
+        job = graph.jobs[j]
+        arm = min(job.ranks, key=lambda a: job.ranks[a])
+        return (
+            int(world.tool[arm] != job.tools[arm]),
+            int(world.place[arm] != job.place),
+            bounds.earliest[j],
+            rank[j],
+        )
+
+    while len(done) < len(graph.jobs):
+        candidates = [j for j in graph.jobs if ready(j)]
+        if not candidates:
+            raise NoPlanError("the quick plan found no job it could start next", proven=False)
+        j = min(candidates, key=cost)
+        job = graph.jobs[j]
+        arm = min(job.ranks, key=lambda a: job.ranks[a])
+        world.do(arm, job)
+        done.add(j)
+        put = graph.carry.get(j)
+        if put is not None:
+            world.do(arm, graph.jobs[put])
+            done.add(put)
+    return world.steps

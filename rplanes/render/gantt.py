@@ -1,0 +1,308 @@
+"""Draw a plan as a Gantt chart: one lane per arm, one box per primitive on the tick axis.
+
+Boxes are coloured by kind (move, tool change, act, unplug/plug) and labelled
+with the verb and the unit (a move: its place; a tool change: the tool) where
+the label fits inside; a thin bar under the boxes shows each part carried in
+hand (R7); a red line marks the makespan. Like `rplanes.render.text`, this only
+draws: it decides nothing about the plan.
+
+SVG ids (for tests and the web UI): `lane-ARM`, `box-I` (I: the step's index
+in `plan.steps`, with class `box KIND` and `data-start`, `data-end`,
+`data-arm`, `data-text`), `label-I`, `carry-K` (class `carry`, `data-part`,
+`data-arm`, `data-start`, `data-end`), `makespan` and `legend`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Rectangle
+from matplotlib.text import Text
+
+from rplanes.model import PUTS, TAKES
+from rplanes.plan import Plan, Step
+from rplanes.render.pictures import (
+    Ids,
+    Tags,
+    figure_bytes,
+    new_figure,
+    picture_format,
+    picture_style,
+    write_picture,
+)
+
+# (legend name, kinds, fill colour); also the order of the legend.
+KIND_STYLES: tuple[tuple[str, tuple[str, ...], str], ...] = (
+    ("move", ("move",), "#c5cfdd"),
+    ("tool change", ("release", "acquire"), "#f0a33a"),
+    ("act", ("act",), "#3b76c4"),
+    ("unplug/plug", ("unplug", "plug"), "#3aa356"),
+)
+KIND_COLOUR = {kind: colour for _, kinds, colour in KIND_STYLES for kind in kinds}
+DARK_KINDS = frozenset({"act", "unplug", "plug"})  # labelled in white
+CARRY_COLOUR = "#d7bde2"
+CARRY_EDGE = "#7d3c98"
+MAKESPAN_COLOUR = "#c0392b"
+LANE_COLOURS = ("#f4f6f9", "#e9edf3")
+
+TICK_INCHES = 0.42  # width of one tick, shrunk for long plans so the chart stays readable
+MAX_WIDTH_INCHES = 40.0
+LANE_INCHES = 1.5
+LEFT, RIGHT, TOP, BOTTOM = 1.1, 0.4, 0.55, 0.95  # margins, inches
+BOX_TOP, BOX_BOTTOM = -0.42, 0.22  # box edges relative to the lane's centre (y grows down)
+CARRY_TOP, CARRY_BOTTOM = 0.29, 0.42
+LABEL_SIZE = 6.5
+
+
+@dataclass(frozen=True)
+class Carry:
+    """A part in an arm's hand from the start of its take to the end of its put (R7)."""
+
+    arm: str
+    part: str
+    take: int  # index of the take in plan.steps
+    put: int  # index of the put
+    start: int
+    end: int
+
+
+def carries(plan: Plan) -> list[Carry]:
+    """Return every carry of `plan`, derived from its steps alone, in order of start.
+
+    A take (detach, remove, unstow) is carried when the next step on the same
+    part is a put (stow, attach, replace) by the same arm and that arm runs
+    nothing but moves in between: a part in hand. A door that swings open and
+    is closed later by an arm that works in between is not carried.
+    """
+    steps = plan.steps
+    on_part: dict[str, list[int]] = {}
+    for index, step in enumerate(steps):
+        if step.unit is not None:
+            on_part.setdefault(step.unit, []).append(index)
+    found = []
+    for part, indices in on_part.items():
+        ordered = sorted(indices, key=lambda i: (steps[i].start, steps[i].end))
+        for take, put in itertools.pairwise(ordered):
+            a, b = steps[take], steps[put]
+            if a.action in TAKES and b.action in PUTS and a.arm == b.arm:
+                between = [s for s in steps if s.arm == a.arm and a.end <= s.start < b.start]
+                if all(s.kind == "move" for s in between):
+                    found.append(Carry(a.arm, part, take, put, a.start, b.end))
+    return sorted(found, key=lambda c: (c.start, c.arm))
+
+
+def lane_arms(plan: Plan, arms: Sequence[str] = ()) -> list[str]:
+    """Return the arms to give lanes: `arms` in order, then the plan's others in order of use."""
+    names = list(dict.fromkeys(arms))
+    for step in plan.steps:
+        if step.arm not in names:
+            names.append(step.arm)
+    return names
+
+
+def label_lines(step: Step) -> tuple[str, str]:
+    """Return the verb and the object of a step's label: its unit, tool or place."""
+    if step.kind == "move":
+        return "move", step.place
+    if step.kind in ("release", "acquire"):
+        return step.kind, step.tool or ""
+    return step.verb or step.action or step.kind, step.unit or ""
+
+
+def gantt_svg(plan: Plan, arms: Sequence[str] = ()) -> str:
+    """Return the Gantt chart of `plan` as SVG text (lanes: `arms` first, then any other)."""
+    with picture_style():
+        figure, tags = draw_gantt(plan, arms)
+        return figure_bytes(figure, "svg", tags).decode("utf-8")
+
+
+def write_gantt(plan: Plan, path: str | Path, arms: Sequence[str] = ()) -> None:
+    """Write the Gantt chart of `plan` to `path`, SVG or PNG by its suffix.
+
+    Raises PictureError for another suffix or a file that cannot be written.
+    """
+    fmt = picture_format(path)
+    with picture_style():
+        figure, tags = draw_gantt(plan, arms)
+        write_picture(figure, path, fmt, tags)
+
+
+def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
+    """Return the chart's figure and the SVG attributes of its tagged elements."""
+    names = lane_arms(plan, arms)
+    span = max(plan.makespan, max((s.end for s in plan.steps), default=0), 1)
+    tick = min(TICK_INCHES, MAX_WIDTH_INCHES / span)
+    width, height = (span + 0.6) * tick, max(len(names), 1) * LANE_INCHES
+    figure = new_figure(LEFT + width + RIGHT, TOP + height + BOTTOM)
+    total_w, total_h = LEFT + width + RIGHT, TOP + height + BOTTOM
+    axes = figure.add_axes((LEFT / total_w, BOTTOM / total_h, width / total_w, height / total_h))
+    axes.set_xlim(0, span + 0.6)  # room for the makespan line at the right end
+    axes.set_ylim(max(len(names), 1) - 0.5, -0.5)  # first arm on top
+    tags: Tags = {}
+    ids = Ids()
+    lane_of = {arm: i for i, arm in enumerate(names)}
+    for arm, i in lane_of.items():
+        gid = ids.new("lane", arm)
+        colour = LANE_COLOURS[i % 2]
+        axes.add_patch(Rectangle((0, i - 0.5), span, 1, facecolor=colour, lw=0, gid=gid))
+        tags[gid] = {"class": "lane", "data-arm": arm}
+    labels: list[tuple[Text, Rectangle, list[tuple[str, float]]]] = []
+    for index, step in enumerate(plan.steps):
+        gid = f"box-{index}"
+        y = lane_of[step.arm]
+        box = Rectangle(
+            (step.start, y + BOX_TOP),
+            step.end - step.start,
+            BOX_BOTTOM - BOX_TOP,
+            facecolor=KIND_COLOUR.get(step.kind, "#999999"),
+            edgecolor="white",
+            lw=0.8,
+            gid=gid,
+        )
+        axes.add_patch(box)
+        tags[gid] = {
+            "class": f"box {step.kind}",
+            "data-start": str(step.start),
+            "data-end": str(step.end),
+            "data-arm": step.arm,
+            "data-text": step.text,
+        }
+        verb, what = label_lines(step)
+        text = axes.text(
+            (step.start + step.end) / 2,
+            y + (BOX_TOP + BOX_BOTTOM) / 2,
+            "",
+            ha="center",
+            va="center",
+            fontsize=LABEL_SIZE,
+            color="white" if step.kind in DARK_KINDS else "#1c2833",
+            gid=f"label-{index}",
+            linespacing=1.1,
+        )
+        choices = [(f"{verb}\n{what}", 0.0), (f"{verb}\n{what}", 90.0), (verb, 90.0)]
+        labels.append((text, box, choices if what else choices[2:]))
+    for k, carry in enumerate(carries(plan)):
+        gid = f"carry-{k}"
+        y = lane_of[carry.arm]
+        bar = Rectangle(
+            (carry.start, y + CARRY_TOP),
+            carry.end - carry.start,
+            CARRY_BOTTOM - CARRY_TOP,
+            facecolor=CARRY_COLOUR,
+            edgecolor=CARRY_EDGE,
+            lw=0.6,
+            gid=gid,
+        )
+        axes.add_patch(bar)
+        tags[gid] = {
+            "class": "carry",
+            "data-part": carry.part,
+            "data-arm": carry.arm,
+            "data-start": str(carry.start),
+            "data-end": str(carry.end),
+        }
+        text = axes.text(
+            carry.start + 0.15,
+            y + (CARRY_TOP + CARRY_BOTTOM) / 2,
+            "",
+            ha="left",
+            va="center",
+            fontsize=LABEL_SIZE - 0.5,
+            color="#4a235a",
+            gid=f"carry-label-{k}",
+        )
+        labels.append((text, bar, [(carry.part, 0.0)]))
+    makespan = axes.axvline(plan.makespan, color=MAKESPAN_COLOUR, lw=1.6, gid="makespan")
+    tags["makespan"] = {"class": "makespan", "data-tick": str(plan.makespan)}
+    axes.text(
+        plan.makespan,
+        -0.5,
+        f"makespan {plan.makespan} ",
+        color=MAKESPAN_COLOUR,
+        ha="right",
+        va="bottom",
+        fontsize=8,
+        gid="makespan-label",
+    )
+    _axes_dressing(axes, names, span)
+    _title(figure, plan)
+    _legend(axes, makespan, -0.62 / height)
+    _fit_labels(figure, labels)
+    return figure, tags
+
+
+def _axes_dressing(axes: Axes, names: Sequence[str], span: int) -> None:
+    """Put the arm names on the lanes and the ticks on the x axis."""
+    axes.set_yticks(range(len(names)), list(names))
+    axes.tick_params(axis="y", length=0)
+    step = 1 if span <= 40 else 5
+    axes.set_xticks(range(0, span + 1, step))
+    axes.tick_params(axis="x", labelsize=7)
+    axes.set_xlabel("tick")
+    axes.grid(axis="x", color="white", lw=0.6)
+    axes.set_axisbelow(True)
+    for side in ("top", "right", "left"):
+        axes.spines[side].set_visible(False)
+
+
+def _title(figure: Figure, plan: Plan) -> None:
+    """Write the object, the goals and the makespan above the chart."""
+    goals = ", ".join(
+        " ".join(w for w in (g.script, g.target, g.replacement) if w) for g in plan.goals
+    )
+    proven = "proven optimal" if plan.optimal else "not proven optimal"
+    figure.text(
+        LEFT / figure.get_figwidth(),
+        1 - 0.18 / figure.get_figheight(),
+        f"{plan.object}: {goals or 'no goal'}  ·  makespan {plan.makespan}, {proven}",
+        ha="left",
+        va="top",
+        fontsize=10,
+        gid="title",
+    )
+
+
+def _legend(axes: Axes, makespan: Line2D, below: float) -> None:
+    """Put the legend of kinds, carrying and the makespan under the tick axis."""
+    handles: list[Patch | Line2D] = [
+        Patch(facecolor=colour, label=name) for name, _, colour in KIND_STYLES
+    ]
+    handles.append(
+        Patch(facecolor=CARRY_COLOUR, edgecolor=CARRY_EDGE, label="carrying (part in hand)")
+    )
+    handles.append(Line2D([], [], color=makespan.get_color(), lw=1.6, label="makespan"))
+    legend = axes.legend(
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(0, below),
+        ncol=len(handles),
+        frameon=False,
+        fontsize=7.5,
+        handlelength=1.6,
+        columnspacing=1.4,
+        borderaxespad=0,
+    )
+    legend.set_gid("legend")
+
+
+def _fit_labels(
+    figure: Figure, labels: Sequence[tuple[Text, Rectangle, Sequence[tuple[str, float]]]]
+) -> None:
+    """Give each label the first text and rotation that fits inside its box, or none."""
+    renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]
+    for text, box, choices in labels:
+        room = box.get_window_extent(renderer)
+        for content, rotation in choices:
+            text.set_text(content)
+            text.set_rotation(rotation)
+            ink = text.get_window_extent(renderer)
+            if ink.width <= room.width * 0.9 and ink.height <= room.height * 0.92:
+                break
+        else:
+            text.set_text("")

@@ -1,0 +1,6 @@
+"""Stage 5, the search: the time-stepped encodings solved for the least makespan.
+
+`solve` runs a task end to end, `session` owns the clingo control, `formulations`
+the ways to search the horizon, `lns` and `banded` the large-neighbourhood searches,
+`options` the knobs a caller sets.
+"""

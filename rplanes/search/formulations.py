@@ -1,0 +1,128 @@
+"""The three ways to search the makespan on the schedule encoding (rplanes.search.solve).
+
+Each takes a session whose `base` part is grounded, the lower bound and the
+quick plan's makespan, and returns (makespan found, every level proven, the
+highest horizon proven out of reach or the optimum).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+
+from clingo import Number, Symbol
+
+from rplanes.errors import NoPlanError
+from rplanes.search import lns
+from rplanes.search.session import Run, add_hints, ask, ask_fixed, grounded, opt_mode, query
+
+
+def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
+    """Branch and bound on one grounding of every tick up to `upper`.
+
+    With the large-neighbourhood search on, it first shortens the quick plan,
+    and the branch and bound starts at the shorter plan's makespan: one call
+    then refutes the horizon below it and optimises the lower levels, sharing
+    what it learns between the two.
+    """
+    run.ground([("step", [Number(t)]) for t in range(upper + 1)])
+    run.horizon = upper
+    hi = _shorten(run, lower, upper)
+    # At the lower bound nothing is left to refute: the lower levels only.
+    minimised = hi > lower
+    if minimised:
+        run.ground([("horizon", [Number(hi)])])
+    # optimising, with the one horizon hi assumed (the neighbourhoods asked others)
+    sat, exhausted = ask(run, hi, "opt")
+    best = run.best_makespan or upper  # the neighbourhoods' plan if this call found none
+    if sat and minimised:  # report the levels below the makespan, as the others do
+        run.best_cost = run.best_cost[1:]
+    if sat and exhausted:
+        return best, True, best
+    return best, False, lower
+
+
+def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
+    """Ground one more tick per shot from `lower` until every job fits."""
+    run.ground([("step", [Number(t)]) for t in range(lower + 1)])
+    h = lower
+    while True:
+        run.horizon = h
+        run.ctl.assign_external(query(h), True)
+        # Is there a plan within h ticks? Satisfiability only: optimising the
+        # lower levels matters only at the first horizon that has a plan.
+        opt_mode(run.ctl, "ignore")
+        sat, exhausted = run.solve()
+        if sat:
+            opt_mode(run.ctl, "opt")
+            sat, exhausted = run.solve()
+            return h, bool(exhausted and sat), h
+        if sat is None or run.stopped():  # out of time (or stopped) at this horizon
+            return upper, False, h
+        if h >= upper:
+            raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
+        run.ctl.release_external(query(h))
+        h += 1
+        run.ground([("step", [Number(h)])])
+
+
+def neighbourhoods(
+    run: Run, starts: list[Symbol], makespan: int, lower: int, seconds: float
+) -> lns.Found:
+    """Run the large-neighbourhood search (`lns`) from `starts` on `run`'s grounding."""
+    end = run.deadline if run.deadline is not None else float("inf")
+    return lns.shorten(
+        starts,
+        makespan,
+        lower,
+        functools.partial(ask_fixed, run),
+        run.measure,
+        end,
+        seconds,
+        functools.partial(grounded, run),
+        run.lns_rounds,
+    )
+
+
+def _shorten(run: Run, lower: int, upper: int) -> int:
+    """Shorten the quick plan by large-neighbourhood search; return its makespan."""
+    if run.lns_call <= 0 or not run.quick_starts:
+        return upper
+    return neighbourhoods(run, run.quick_starts, upper, lower, run.lns_call).makespan
+
+
+def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
+    """Ground every tick up to the quick plan's makespan once, then search the horizon.
+
+    The quick plan is valid, so `upper` has a plan. Each horizon asked below
+    it either has a plan (whose makespan is the new upper end) or is refuted
+    (the lower end moves past it). The horizons asked step down from the upper
+    end by 1, 2, 4, ... ticks while plans come (each a better plan at once,
+    useful when the time runs out), and once one is refuted, bisect what is
+    left. The lower objective levels are optimised once, at the makespan found.
+    """
+    run.ground([("step", [Number(t)]) for t in range(upper + 1)])
+    run.horizon = upper
+    add_hints(run)
+    upper = _shorten(run, lower, upper)
+    lo, hi, stride, refuted = lower, upper, 1, False
+    while lo < hi:
+        mid = (lo + hi) // 2 if refuted else max(lo, hi - stride)
+        sat, _ = ask(run, mid, "ignore")
+        if sat is None or run.stopped():
+            return hi, False, lo
+        if sat:
+            assert run.best_atoms is not None
+            hi = run.measure(run.best_atoms)
+            stride *= 2
+        else:
+            lo, refuted = mid + 1, True
+    sat, exhausted = ask(run, hi, "opt")
+    return hi, bool(sat and exhausted), hi
+
+
+FORMULATIONS: dict[str, Callable[[Run, int, int], tuple[int, bool, int]]] = {
+    "incremental": _incremental,
+    "fixed": _fixed,
+    "bisect": _bisect,
+}

@@ -1,0 +1,228 @@
+"""One clingo session of the schedule encoding: the control, its clock, its questions.
+
+`Run` holds the control, the deadline and the best answer so far; the
+functions below ask it one horizon at a time (`ask`), or one horizon with
+some starts fixed (`ask_fixed`, for the large-neighbourhood search).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import clingo
+from clingo import Function, Number, Symbol
+
+from rplanes.bounds.compute import Bounds
+from rplanes.ground.encodings import (
+    DEADLINE_FILES,
+    DOMINANCE_FILES,
+    HORIZON_FILES,
+    LEFTSHIFT_FILES,
+    SCHEDULE_FILES,
+    TASK_FILES,
+    encoding_paths,
+)
+from rplanes.ground.tasks import TaskGraph
+from rplanes.search.options import Progress, SolveOptions
+
+
+@dataclass
+class Run:
+    """The state of one solve: control, clock, best answer so far."""
+
+    ctl: clingo.Control
+    deadline: float | None
+    began: float
+    progress: Progress
+    measure: Callable[[list[Symbol]], int]  # the makespan of an answer's starts
+    stop: threading.Event | None = None  # set by the caller: end now, keep the best plan
+    best_atoms: list[Symbol] | None = None
+    best_cost: list[int] = field(default_factory=list)
+    ground_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    horizon: int = 0
+    best_makespan: int | None = None
+    hints: list[Symbol] = field(default_factory=list)  # start atoms to try first
+    hint_level: bool = False  # decide the hinted atoms before any other
+    quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
+    lns_call: float = 0.0  # seconds per neighbourhood of the large-neighbourhood search; 0: off
+    lns_rounds: int | None = None  # at most this many rounds of windows (rplanes.search.lns)
+
+    def remaining(self) -> float | None:
+        return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())
+
+    def ground(self, parts: Sequence[tuple[str, Sequence[Symbol]]]) -> None:
+        began = time.perf_counter()
+        self.ctl.ground(parts)
+        self.ground_seconds += time.perf_counter() - began
+
+    def on_model(self, model: clingo.Model) -> None:
+        self.best_atoms = list(model.symbols(shown=True))
+        self.best_cost = list(model.cost)
+        makespan = self.measure(self.best_atoms)
+        if self.best_makespan is None or makespan < self.best_makespan:
+            self.best_makespan = makespan
+            elapsed = time.perf_counter() - self.began
+            self.progress(f"makespan {makespan} at {elapsed:.2f} s")
+
+    def stopped(self) -> bool:
+        return self.stop is not None and self.stop.is_set()
+
+    def _wait(self, handle: clingo.SolveHandle) -> bool:
+        """Wait for the search to end, the deadline or the caller's stop; True if it ended."""
+        while True:
+            limit = self.remaining()
+            if self.stop is None:
+                return handle.wait(limit) if limit is not None else handle.wait()
+            # Poll so that a stop from another thread ends the wait within a tenth.
+            if handle.wait(0.1 if limit is None else min(0.1, limit)):
+                return True
+            if self.stopped() or (limit is not None and limit <= 0.1):
+                return bool(handle.wait(0))
+
+    def solve(self, assumptions: Sequence[Symbol] = ()) -> tuple[bool | None, bool]:
+        """Solve once with `assumptions` true; return (satisfiable or None if unknown,
+        search exhausted)."""
+        began = time.perf_counter()
+        fixed = [(atom, True) for atom in assumptions]
+        with self.ctl.solve(on_model=self.on_model, async_=True, assumptions=fixed) as handle:
+            finished = self._wait(handle)
+            if not finished:
+                handle.cancel()
+            result = handle.get()
+        self.solve_seconds += time.perf_counter() - began
+        if result.satisfiable:
+            return True, bool(result.exhausted)
+        if result.unsatisfiable:
+            return False, True
+        return None, False
+
+
+def makespan_of_starts(graph: TaskGraph, atoms: list[Symbol]) -> int:
+    """Return the tick the last primitive of an answer's `start/3` atoms ends."""
+    ticks = {"rel": graph.release_ticks, "acq": graph.acquire_ticks}
+    end = 0
+    for atom in atoms:
+        if atom.name != "start" or len(atom.arguments) != 3:
+            continue
+        job, t = atom.arguments[1], atom.arguments[2].number
+        d = graph.jobs[job].duration if job in graph.jobs else ticks[job.name]
+        end = max(end, t + d)
+    return end
+
+
+def bound_facts(bounds: Bounds) -> list[Symbol]:
+    out = [Function("earliest", [j, Number(e)]) for j, e in bounds.earliest.items()]
+    out += [Function("tail", [j, Number(t)]) for j, t in bounds.tail.items()]
+    return out
+
+
+def hinted(options: SolveOptions) -> bool:
+    """Return whether the search starts from the quick plan's starts (bisect only)."""
+    return options.hint != "none" and options.formulation == "bisect"
+
+
+def control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
+    args = [
+        "--warn=none",
+        "--opt-mode=opt",
+        f"-c serial={int(options.serial)}",
+        f"-c first_choice={int(options.first_choice)}",
+        f"-c horizon_is_makespan={int(options.formulation == 'incremental')}",
+    ]
+    if hinted(options):
+        args.append("--heuristic=Domain")
+    if options.threads > 1:
+        args.append(f"--parallel-mode={options.threads}")
+    args.extend(options.clingo_args)
+    ctl = clingo.Control(args)
+    files: tuple[str, ...] = TASK_FILES + SCHEDULE_FILES + HORIZON_FILES
+    # Many horizons asked of one grounding: the bisecting search's, the neighbourhoods'.
+    asked = options.formulation == "bisect" or (options.formulation == "fixed" and options.lns)
+    files += DEADLINE_FILES if asked else ()
+    nogap = options.serial if options.nogap is None else options.nogap
+    files += DOMINANCE_FILES if nogap else ()
+    files += LEFTSHIFT_FILES if options.leftshift else ()
+    for path in encoding_paths(files):
+        ctl.load(path)
+    with ctl.backend() as backend:
+        for symbol in facts:
+            backend.add_rule([backend.add_atom(symbol)])
+    return ctl
+
+
+def grounded(run: Run, atom: Symbol) -> bool:
+    """Say whether `atom` is in the grounding (a start its job's window allows)."""
+    return run.ctl.symbolic_atoms[atom] is not None
+
+
+def ceiling(h: int) -> Symbol:
+    """Return the fact that every tick up to `h` is grounded at once (asp/schedule.lp)."""
+    return Function("ceiling", [Number(h)])
+
+
+def query(t: int) -> Symbol:
+    return Function("query", [Number(t)])
+
+
+def opt_mode(ctl: clingo.Control, mode: str) -> None:
+    """Switch clingo between optimising ("opt") and plain satisfiability ("ignore")."""
+    solve = ctl.configuration.solve
+    assert isinstance(solve, clingo.Configuration)
+    solve.opt_mode = mode
+
+
+def add_hints(run: Run) -> None:
+    """Tell the solver's domain heuristic to try the quick plan's starts first.
+
+    The search then starts next to a valid plan and repairs it, rather than
+    building a schedule from nothing (only with `--heuristic=Domain`): the
+    hinted starts are tried true (sign) and, with `hint_level`, decided first.
+    """
+    if not run.hints:
+        return
+    atoms = run.ctl.symbolic_atoms
+    with run.ctl.backend() as backend:
+        for symbol in run.hints:
+            found = atoms[symbol]
+            if found is not None:
+                if run.hint_level:
+                    backend.add_heuristic(found.literal, clingo.HeuristicType.Level, 1, 0, [])
+                backend.add_heuristic(found.literal, clingo.HeuristicType.Sign, 1, 0, [])
+
+
+def ask(run: Run, h: int, mode: str) -> tuple[bool | None, bool]:
+    """Solve with `query(h)` the one horizon assumed (plain satisfiability or optimising)."""
+    if run.horizon != h:
+        run.ctl.assign_external(query(run.horizon), False)
+    run.ctl.assign_external(query(h), True)
+    run.horizon = h
+    opt_mode(run.ctl, mode)
+    return run.solve()
+
+
+def ask_fixed(
+    run: Run, h: int, fixed: Sequence[Symbol], seconds: float
+) -> list[Symbol] | bool | None:
+    """Return a plan within `h` ticks keeping the `fixed` starts; False when there is
+    none, None when `seconds` ran out first (rplanes.search.lns.Ask)."""
+    atoms = run.ctl.symbolic_atoms
+    if any(atoms[atom] is None for atom in fixed):  # a start the windows rule out
+        return False
+    whole = run.deadline
+    run.deadline = time.perf_counter() + seconds
+    if whole is not None:
+        run.deadline = min(run.deadline, whole)
+    if run.horizon != h:
+        run.ctl.assign_external(query(run.horizon), False)
+    run.ctl.assign_external(query(h), True)
+    run.horizon = h
+    opt_mode(run.ctl, "ignore")
+    try:
+        sat, _ = run.solve(fixed)
+    finally:
+        run.deadline = whole
+    return run.best_atoms if sat else sat
