@@ -1,73 +1,54 @@
-"""Measure the lower bound: an older revision's against this one's, with the best plans known.
+"""Measure the lower bound: today's (`rplanes.bounds.compute`) and the destructive one on top.
 
-Usage: python bench/bounds.py [--old REV] [--sizes 10,25,50,100,200] [--seeds 1,2,3]
-       [--models laser-station,simple-satellite] [--repeat 3]
+Usage: python bench/bounds.py [--sizes 10,25,50,100,200] [--seeds 1,2,3]
+       [--models laser-station,simple-satellite] [--repeat 3] [--seconds 2]
 
 Instances: every goal of the bundled models that bench/run.py plans (with its
 serial and two-goal tasks), then the swap of the deep target of `rplanes
-generate --units N --seed S` for each size and seed. Columns: jobs; the
-bound of revision `--old` (default: the commit before the bound2 work; its
-rplanes/bounds/compute.py and rplanes/bounds/tools.py are read from git and run on
-the same task graph) and this tree's; the *optimum* from docs/benchmarks.md's
-"All goals" table (the makespan the solver reached, proven or reached horizon
-by horizon; `-` where there is none); the makespan of the list-scheduled plan
-(`rplanes.quick.list_schedule.list_plan`, checked by the independent checker);
-*best / new*, the best known makespan over the new bound; and the CPU
-seconds (`time.process_time`, least of `--repeat` runs) of each bound.
+generate --units N --seed S` for each size and seed. Columns: jobs; *today*,
+the bound of `rplanes.bounds.compute.compute_bounds`; *new*, the destructive
+bound on top of it (`rplanes.bounds.destructive`: the largest makespan that
+propagation alone refutes, plus one, bisected from today's bound for at most
+`--seconds`), with how many makespans it proposed; the *optimum* from
+docs/benchmarks.md's "All goals" table (the makespan the solver reached,
+proven or reached horizon by horizon; `-` where there is none); the makespan
+of the list-scheduled plan (`rplanes.quick.list_schedule.list_plan`, checked
+by the independent checker); *best / new*, the best known makespan over the
+new bound; the CPU seconds (`time.process_time`, least of `--repeat` runs) of
+today's bound and of the destructive one on top of it; and *atoms*, the start
+atoms the schedule encoding grounds up to the list plan's makespan with
+today's windows and with the windows narrowed under that makespan
+(`rplanes.bounds.destructive.narrowed`, what `rplanes solve` grounds).
 
-A new bound above the optimum or above a checked plan's makespan would be
-wrong: the script marks such a row with `BAD` and exits 1.
+A new bound above the optimum or above a checked plan's makespan, or a
+narrowed window that the list plan leaves, would be wrong: the script marks
+such a row with `BAD` and exits 1.
 """
 
 from __future__ import annotations
 
 import argparse
-import subprocess
-import sys
 import time
-import types
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from run import ROOT, Task, machine, tasks  # bench/run.py, beside this script
 
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
-from rplanes.bounds.compute import compute_bounds
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.bounds.destructive import destructive_bound, narrowed
+from rplanes.decode.replay import plan_starts
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import Model, StartState, default_start
 from rplanes.quick.list_schedule import list_plan
+from rplanes.search.solve import ground_estimate
 
-BASE = "48d78e3"  # main when the bound2 work began
 Bound = Callable[[TaskGraph, StartState, bool], int]
 
 
-def old_bound(rev: str) -> Bound:
-    """Return the lower bound of revision `rev`, loaded from git beside this tree's."""
-
-    def source(path: str) -> str:
-        return subprocess.run(
-            ["git", "show", f"{rev}:{path}"], cwd=ROOT, check=True, capture_output=True, text=True
-        ).stdout
-
-    def load(name: str, text: str) -> types.ModuleType:
-        module = types.ModuleType(name)
-        sys.modules[name] = module  # dataclasses look their module up
-        exec(compile(text, f"{rev}:{name}", "exec"), module.__dict__)
-        return module
-
-    load("_old_bounds_tools", source("rplanes/bounds/tools.py"))
-    text = source("rplanes/bounds/compute.py").replace("rplanes.bounds.tools", "_old_bounds_tools")
-    module = load("_old_bounds", text)
-
-    def bound(graph: TaskGraph, start: StartState, serial: bool) -> int:
-        return int(module.compute_bounds(graph, start, serial).lower)
-
-    return bound
-
-
-def new_bound(graph: TaskGraph, start: StartState, serial: bool) -> int:
+def today_bound(graph: TaskGraph, start: StartState, serial: bool) -> int:
     return compute_bounds(graph, start, serial).lower
 
 
@@ -92,8 +73,10 @@ def optima() -> dict[tuple[str, str], int]:
         if line.startswith("## "):
             section = line == "## All goals"
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if section and len(cells) == 8 and cells[6].isdigit():
-            out[(cells[0], cells[1])] = int(cells[6])
+        # the makespans reached by each formulation (columns 7, 11, ...): the least
+        reached = [int(c) for c in cells[6::4] if c.isdigit()] if len(cells) >= 8 else []
+        if section and reached:
+            out[(cells[0], cells[1])] = min(reached)
     return out
 
 
@@ -126,55 +109,79 @@ def instances(models: list[str], sizes: list[int], seeds: list[int]) -> list[Ins
     return out
 
 
-def row(instance: Instance, old: Bound, repeat: int) -> tuple[list[str], bool]:
+def row(instance: Instance, repeat: int, seconds: float) -> tuple[list[str], bool]:
     """Return one table row and whether the new bound is valid against the plans known."""
     model = instance.model
     goals = resolve_goals(model, instance.goals)
     start = default_start(model)
     graph = build_task_graph(build_facts(model, goals, start))
-    old_value, old_s = timed(old, graph, start, instance.serial, repeat)
-    new_value, new_s = timed(new_bound, graph, start, instance.serial, repeat)
-    cells = [instance.name, str(len(graph.jobs)), str(old_value), str(new_value)]
+    today, today_s = timed(today_bound, graph, start, instance.serial, repeat)
+    bounds = compute_bounds(graph, start, instance.serial)
+    new_s = float("inf")
+    for _ in range(repeat):
+        began = time.process_time()
+        found = destructive_bound(graph, bounds, instance.serial, seconds)
+        new_s = min(new_s, time.process_time() - began)
+    new_value = max(today, found.lower)
+    cells = [instance.name, str(len(graph.jobs)), str(today), f"{new_value} ({found.tried})"]
     cells.append("-" if instance.optimum is None else str(instance.optimum))
     best = instance.optimum
+    ok = True
     if instance.serial:
         cells.append("-")  # the list schedule plans two arms
+        atoms = "-"
     else:
-        steps = list_plan(model, graph, compute_bounds(graph, start), start)
+        steps = list_plan(model, graph, bounds, start)
         listed = Plan(model.name, goals, steps)
         assert not check_plan(model, listed), instance.name
         cells.append(str(listed.makespan))
         best = listed.makespan if best is None else min(best, listed.makespan)
-    ok = best is None or new_value <= best
+        shaved = narrowed(graph, bounds, listed.makespan)
+        ok = _inside(graph, shaved, listed)
+        before = ground_estimate(graph, bounds, listed.makespan)
+        atoms = f"{before} -> {ground_estimate(graph, shaved, listed.makespan)}"
+    ok = ok and (best is None or new_value <= best)
     cells.append("-" if best is None else f"{best / max(1, new_value):.2f}")
-    cells += [f"{old_s:.3f}", f"{new_s:.3f}", "" if ok else "BAD"]
+    cells += [f"{today_s:.3f}", f"{new_s:.3f}", atoms, "" if ok else "BAD"]
     return cells, ok
 
 
-HEADER = ["instance", "jobs", "old bound", "new bound", "optimum", "list plan", "best / new"]
-HEADER += ["old CPU s", "new CPU s", ""]
+def _inside(graph: TaskGraph, bounds: Bounds, plan: Plan) -> bool:
+    """Say whether every job of `plan` starts inside its window under `plan.makespan`."""
+    for atom in plan_starts(plan, graph):
+        job, t = atom.arguments[1], atom.arguments[2].number
+        if job in graph.jobs and not (
+            bounds.earliest[job] <= t <= plan.makespan - bounds.tail[job]
+        ):
+            return False
+    return True
+
+
+HEADER = ["instance", "jobs", "today", "new (tried)", "optimum", "list plan", "best / new"]
+HEADER += ["today CPU s", "new CPU s", "atoms today -> narrowed", ""]
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--old", default=BASE, help="the git revision to compare against")
     parser.add_argument("--models", default="laser-station,simple-satellite")
     parser.add_argument("--sizes", default="10,25,50,100,200")
     parser.add_argument("--seeds", default="1,2,3")
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument(
+        "--seconds", type=float, default=2.0, help="the destructive bound's time per task"
+    )
     args = parser.parse_args()
 
     def numbers(text: str) -> list[int]:
         return [int(x) for x in text.split(",") if x]
 
     models = [m for m in args.models.split(",") if m]
-    old = old_bound(args.old)
-    print(f"Machine: {machine()}. Old bound: {args.old}.\n")
+    print(f"Machine: {machine()}.\n")
     print("| " + " | ".join(HEADER) + " |")
     print("| --- |" + " ---: |" * (len(HEADER) - 2) + " --- |")
     valid = True
     for instance in instances(models, numbers(args.sizes), numbers(args.seeds)):
-        cells, ok = row(instance, old, args.repeat)
+        cells, ok = row(instance, args.repeat, args.seconds)
         valid = valid and ok
         print("| " + " | ".join(cells) + " |", flush=True)
     return 0 if valid else 1

@@ -1,0 +1,109 @@
+"""A destructive lower bound: propose a makespan, refute it by propagation, bisect.
+
+`rplanes.bounds.shaving` refutes a proposed makespan `T` when narrowing the
+windows under `T` empties one (no search). Every refuted `T` is a proof that
+no plan ends by `T`, so the largest refuted `T` plus one is a lower bound,
+whatever the order the makespans are tried in. The makespans are tried from
+`rplanes.bounds.compute`'s bound upward by doubling steps, then bisected.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+from clingo import Symbol
+
+from rplanes.bounds.compute import Bounds
+from rplanes.bounds.graph import number_jobs
+from rplanes.bounds.shaving import Problem, Refuted, Windows, initial, problem, propagate
+from rplanes.bounds.tools import tool_precedences
+from rplanes.ground.tasks import TaskGraph
+
+SECONDS = 2.0  # the most seconds the bisection spends; less only leaves the bound lower
+
+
+@dataclass(frozen=True)
+class Destructive:
+    """The bound found and what it took."""
+
+    lower: int
+    tried: int  # makespans proposed
+    seconds: float
+
+
+def setup(graph: TaskGraph, bounds: Bounds, serial: bool) -> tuple[Problem, list[Symbol]]:
+    """Return the propagation problem of `graph` under `bounds`, and the job of each number."""
+    numbered, names = number_jobs(graph)
+    numbered = tool_precedences(numbered)
+    index = {s: n for n, s in enumerate(names)}
+    order = [index[s] for s in bounds.order]
+    earliest = {index[s]: e for s, e in bounds.earliest.items()}
+    tail = {index[s]: t for s, t in bounds.tail.items()}
+    unsaved = {index[s]: bounds.work[s] - graph.jobs[s].duration for s in graph.jobs}
+    return problem(numbered, order, earliest, tail, unsaved, serial), names
+
+
+def _refuted(prob: Problem, makespan: int, stop: Callable[[], bool]) -> bool:
+    try:
+        propagate(prob, initial(prob, makespan), stop=stop)
+    except Refuted:
+        return True
+    return False
+
+
+def destructive_bound(
+    graph: TaskGraph,
+    bounds: Bounds,
+    serial: bool = False,
+    seconds: float = SECONDS,
+    stop: Callable[[], bool] | None = None,
+) -> Destructive:
+    """Return the largest makespan propagation refutes, plus one (at least `bounds.lower`)."""
+    began = time.perf_counter()
+    if not graph.jobs:
+        return Destructive(bounds.lower, 0, 0.0)
+    prob, _ = setup(graph, bounds, serial)
+    deadline = began + seconds
+
+    def late() -> bool:
+        return time.perf_counter() > deadline or (stop is not None and stop())
+
+    # Every makespan below `lower` is refuted; `upper`, when set, is not.
+    lower, upper, tried, step = bounds.lower, None, 0, 1
+    while not late():
+        if upper is None:
+            t = lower + step - 1
+        elif lower < upper:
+            t = (lower + upper) // 2
+        else:
+            break
+        tried += 1
+        if _refuted(prob, t, late):
+            lower, step = t + 1, step * 2
+        else:
+            upper = t
+    return Destructive(lower, tried, time.perf_counter() - began)
+
+
+def narrowed(graph: TaskGraph, bounds: Bounds, makespan: int, serial: bool = False) -> Bounds:
+    """Return `bounds` with every window narrowed under `makespan`.
+
+    The windows hold every plan that ends by `makespan` (not longer ones):
+    they are for a search that only looks for such plans. Tails are given
+    against `makespan`: a job's latest end is `makespan - tail + duration`.
+    When `makespan` is refuted the bounds are returned as they were (the
+    caller has a plan of that makespan, so this does not happen unless the
+    plan is wrong).
+    """
+    if not graph.jobs:
+        return bounds
+    prob, names = setup(graph, bounds, serial)
+    try:
+        windows: Windows = propagate(prob, initial(prob, makespan), energy=False)
+    except Refuted:
+        return bounds
+    earliest = {names[j]: e for j, e in windows.est.items()}
+    tail = {names[j]: makespan - windows.lct[j] + prob.duration[j] for j in windows.est}
+    return replace(bounds, earliest=earliest, tail=tail)
