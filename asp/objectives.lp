@@ -1,4 +1,4 @@
-% Objectives below the makespan (domain.md section 6): (2) fewest steps done by
+% Objectives below the makespan (docs/reference.md, Objectives): (2) fewest steps done by
 % an arm that is not the part's first choice; (3) fewest primitives, moves and
 % tool changes included. The makespan (level 1) is makespan.lp's or the
 % horizon's.

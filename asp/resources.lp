@@ -14,7 +14,7 @@
 %   allowed(A,S)       arm A may do step S
 %   rank(A,S,R)        arm A is the R-th choice for step S
 
-% Switch: only each part's first-choice arm acts (domain.md section 6)
+% Switch: only each part's first-choice arm acts (docs/reference.md, Rules R1-R10)
 % - value '0': any permitted arm
 % - value '1': only the first arm of the part's arms list
 #const first_choice = 0.

@@ -1,5 +1,5 @@
 % Serial mode: one primitive at a time in the whole robot, moves included
-% (the seed's output, domain.md section 6).
+% (the seed's output; docs/reference.md, Rules R1-R10).
 %
 % Reads:
 %   run(A,J,t), move_before(A,t), move_ticks(M)

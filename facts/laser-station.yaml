@@ -1,5 +1,5 @@
 # The laser battlestation of the seed paper (RPLANES, NASA JSC, 1988), Figures 2-6,
-# read as domain.md section 10 says. Where the paper is silent, a field is invented;
+# read as docs/reference.md, The seed model, says. Where the paper is silent, a field is invented;
 # every invented family, field or spare is marked "INVENTED" with the reason.
 #
 # Figure 2's schemata, by part number:
@@ -45,11 +45,11 @@ families:
       unstow: [unstow, freespace]
       replace: [attach, laser-station]
       remove: [detach, rack]
-    dismantle: [detach] # domain.md section 2: a door swings open
+    dismantle: [detach] # docs/reference.md, Family fields: a door swings open
     reassemble: [attach]
 
   # The blanket: Figure 9's verbs (REMOVE, SLIDE-IN ... IN TOOL-BOX, SLIDE-OUT,
-  # REPLACE ... TO SATELLITE) fix remove, stow, unstow and replace (domain.md 10).
+  # REPLACE ... TO SATELLITE) fix remove, stow, unstow and replace (docs/reference.md, The seed model).
   blanket:
     tool: bare # Figure 9: the right arm handles it holding NULL-TOOL-1
     arms: [right-arm, left-arm] # Figure 9: the right arm; left second, as for all
@@ -65,15 +65,15 @@ families:
     dismantle: [remove, stow] # Figure 9: REMOVE then SLIDE-IN
     reassemble: [unstow, replace] # Figure 9: SLIDE-OUT then REPLACE
 
-  # The cable: Figure 9 (UNPLUG, DETACH, FOLD ... IN TOOL-BOX), domain.md 7 and
+  # The cable: Figure 9 (UNPLUG, DETACH, FOLD ... IN TOOL-BOX), docs/reference.md, The model file, and
   # Figure 5's new-cable (arms, slide-out, plug-in).
   cable:
     tool: bare # Figure 5: null-tool-1 null-tool-2
     arms: [left-arm, right-arm] # Figure 5: first left-arm, second right-arm
     unplug: unplug # Figure 9: (UNPLUG RADAR-ST-CABLE)
-    plug: plug-in # domain.md section 7
+    plug: plug-in # docs/reference.md, The model file
     actions:
-      detach: [detach, freespace] # domain.md section 7
+      detach: [detach, freespace] # docs/reference.md, The model file
       remove: [detach, freespace] # Figure 9: the stow script's remove prints DETACH
       stow: [fold, tool-box] # Figure 9: (FOLD RADAR-ST-CABLE), to tool-box as in Figure 5
       unstow: [slide-out, freespace] # Figure 5, new-cable

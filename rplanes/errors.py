@@ -39,7 +39,7 @@ class ModelError(RplanesError):
 
 
 class PlanFileError(RplanesError):
-    """A plan file that cannot be read as the plan format of domain.md section 8."""
+    """A plan file that cannot be read as the plan file of docs/reference.md."""
 
 
 class NoPlanError(RplanesError):

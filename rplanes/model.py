@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-# The abstract actions of domain.md section 2, in the spelling of model files.
+# The abstract actions of docs/reference.md, in the spelling of model files.
 ABSTRACT_ACTIONS = (
     "detach",
     "remove",
@@ -142,7 +142,7 @@ class Goal:
 
 @dataclass(frozen=True)
 class StartState:
-    """Where everything is when the plan begins (domain.md section 1 by default)."""
+    """Where everything is when the plan begins (docs/reference.md, The start state)."""
 
     arm_place: Mapping[str, str]  # arm -> place
     arm_tool: Mapping[str, str | None]  # arm -> tool held (None: between release and acquire)
@@ -165,7 +165,7 @@ SEED_SCRIPTS: Mapping[str, tuple[ScriptStep, ...]] = {
 
 
 def default_start(model: Model) -> StartState:
-    """Return the start state of domain.md section 1 for `model`."""
+    """Return the default start state (docs/reference.md) for `model`."""
     status: dict[str, str] = {name: "attached" for name in model.units}
     status.update({name: "stowed" for name in model.spares})
     return StartState(

@@ -1,4 +1,4 @@
-"""The plan: steps on a tick axis, and the plan file of domain.md section 8."""
+"""The plan: steps on a tick axis, and the plan file of docs/reference.md."""
 
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ class Plan:
             self.makespan = max((s.end for s in self.steps), default=0)
 
     def to_json(self) -> dict[str, Any]:
-        """Return the plan file object of domain.md section 8."""
+        """Return the plan file object (docs/reference.md, The plan file)."""
         return {
             "object": self.object,
             "goals": [

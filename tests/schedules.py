@@ -2,7 +2,7 @@
 
 The models are built directly from the dataclasses of `rplanes.model`, not
 from YAML, so that any engineer can test against them. Each `RuleCase` pairs
-a plan valid under docs/semantics.md with a minimal variant that breaks its
+a plan valid under docs/reference.md with a minimal variant that breaks its
 `rule` and, as far as we could make it, no other; the checker and the ASP
 encodings must both accept every `good` plan and reject every `bad` one.
 

@@ -1,4 +1,4 @@
-"""The plan file reader refuses what is not the plan format of domain.md section 8."""
+"""The plan file reader refuses what is not the plan file of docs/reference.md."""
 
 from __future__ import annotations
 

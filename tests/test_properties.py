@@ -145,7 +145,7 @@ def _solve(
 
 
 def objective(model: Model, result: SolveResult) -> tuple[int, int, int]:
-    """Return the objective of docs/semantics.md, counted on the plan itself.
+    """Return the objective of docs/reference.md, counted on the plan itself.
 
     (makespan, acts, unplugs and plugs by an arm other than the part's first
     choice, primitives).

@@ -1,6 +1,6 @@
 """End-to-end solves on the models of facts/, every plan through the independent checker.
 
-- the seed's Figure 9 (domain.md section 9), in serial first-choice mode;
+- the seed's Figure 9 (docs/reference.md, The seed's example), in serial first-choice mode;
 - every unit of both models as the target of every seed script its table
   allows, two-arm and serial, proven optimal, against the optima found so far;
 - several goals in one plan, model durations, and names that look like ASP;
@@ -111,7 +111,8 @@ def take_outs(steps: Sequence[Step]) -> Counter[str]:
 
 # -- 1. The seed's Figure 9 ------------------------------------------------------------
 
-# domain.md section 9, transcribed line by line: right arm unless the line says left.
+# docs/reference.md, The seed's example, transcribed line by line: right arm unless the
+# line says left.
 FIGURE_9 = """\
 REPLACE NULL-TOOL-1, ACQUIRE SCREWDRIVER, UNSCREW SCREW1, SLIDE-IN SCREW1,
 UNSCREW SCREW2, SLIDE-IN SCREW2, REPLACE SCREWDRIVER, ACQUIRE NULL-TOOL-1,

@@ -1,4 +1,4 @@
-"""Check a plan against the rules of docs/semantics.md, independently of the solver.
+"""Check a plan against the rules of docs/reference.md, independently of the solver.
 
 The checker is a plain simulation of the world: it derives the jobs from the
 model and the plan's goals itself (`rplanes.check.jobs`), replays the steps
@@ -45,7 +45,7 @@ def check_plan(
     """Return every rule `plan` breaks on `model`, sorted by tick; empty when it is valid.
 
     `start` is where the world stands when the plan begins (the start of
-    domain.md section 1 by default); jobs it shows as done are not asked for.
+    docs/reference.md, The start state, by default); jobs it shows as done are not asked for.
     """
     begin = default_start(model) if start is None else start
     jobs = derive_jobs(model, plan.goals, begin)
@@ -148,7 +148,7 @@ def _table_verb(model: Model, step: Step) -> str | None:
 
 
 def _places(model: Model) -> set[str]:
-    """Return every place of domain.md section 1 (home, units, tool rack, storage)."""
+    """Return every place of docs/reference.md, Places (home, units, tool rack, storage)."""
     places = {HOME, model.robot.tool_rack, *model.units}
     places |= {spare.location for spare in model.spares.values()}
     for name in [*model.units, *model.spares]:

@@ -1,6 +1,6 @@
 """Derive the work a plan must do from the model, its goals and the start state.
 
-This is the "Work to do (the jobs)" section of docs/semantics.md, computed
+This is the "The jobs" section of docs/reference.md, computed
 without the solver: the checker compares a plan's steps against these jobs.
 """
 
@@ -143,7 +143,7 @@ def _default_status(part: Part) -> str:
 
 
 def _trim(jobs: Sequence[Job], status: str, default: str) -> tuple[Job, ...]:
-    """Drop the jobs a mid-plan start state shows as done (docs/semantics.md, "Work to do")."""
+    """Drop the jobs a mid-plan start state shows as done (docs/reference.md, The jobs)."""
     if status == default:
         return tuple(jobs)
     for i, job in enumerate(jobs):

@@ -1,7 +1,7 @@
 """Replay a plan tick by tick against the world, for the rules that depend on its state.
 
 Conditions are checked when a step starts and effects happen when it ends;
-at one tick every end comes before every start (docs/semantics.md, "Time").
+at one tick every end comes before every start (docs/reference.md, Primitives).
 This covers R2 (tools held and in the rack), R3 (where each arm is), the
 status half of R6 and the attached half of R8; unplugs and plugs change no
 status, so which connections are plugged is left to the job count (R10).

@@ -118,7 +118,7 @@ def conflicts(
 
     The statements returned form a minimal conflict: without any one of them,
     the rest could hold in some plan. `first_choice` and `serial` are the modes
-    of domain.md section 6. Raises UndecidedError when `time_limit` seconds run
+    of docs/reference.md, Objectives. Raises UndecidedError when `time_limit` seconds run
     out first, ModelError for goals that do not name a script, a unit and a
     spare of `model`.
     """

@@ -33,7 +33,9 @@ def relaxed_from_text(text: str, path: str = "<string>") -> Model:
     written = _written(report, text)
     if written is None:
         report.raise_if_any()
-        raise ModelError([Problem(path, "", "the file is empty", "write a model: see domain.md")])
+        raise ModelError(
+            [Problem(path, "", "the file is empty", "write a model: see docs/reference.md")]
+        )
     _check_form(report, written)
     report.problems.sort(key=loader._reading_order)
     report.raise_if_any()

@@ -1,4 +1,6 @@
-"""Read a model file (domain.md section 7) into a `Model`, reporting every problem at once.
+"""Read a model file into a `Model`, reporting every problem at once.
+
+The format is docs/reference.md, The model file.
 
 The YAML is composed into a node tree and walked by hand, so every scalar stays the
 string written (`no`, `on`, `1` are names) and every key keeps its line and column.
@@ -88,7 +90,9 @@ def model_from_text(text: str, path: str = "<string>") -> Model:
     root = _compose(report, text)
     if root is None:
         report.raise_if_any()
-        raise ModelError([Problem(path, "", "the file is empty", "write a model: see domain.md")])
+        raise ModelError(
+            [Problem(path, "", "the file is empty", "write a model: see docs/reference.md")]
+        )
     written = _Reader(report).model(root)
     _check(report, written)
     report.problems.sort(key=_reading_order)
@@ -120,7 +124,7 @@ def _compose(report: Report, text: str) -> yaml.Node | None:
 
 @dataclass
 class _Fields:
-    """The family fields (domain.md section 2) as written in one place; None: not written."""
+    """The family fields (docs/reference.md) as written in one place; None: not written."""
 
     tool: str | None = None
     arms: tuple[str, ...] | None = None
@@ -443,7 +447,8 @@ def _merged(family: _Written, part: _Written) -> tuple[_Fields, set[str]]:
     """Return a part's family fields merged under its own, and those that are unreadable.
 
     The part's own value of a field wins; its action table is merged with the
-    family's action by action. dismantle and reassemble default as domain.md says.
+    family's action by action. dismantle and reassemble default as docs/reference.md,
+    Family fields, says.
     """
     own = part.own.written()
     out = replace(family.own, **{name: getattr(part.own, name) for name in own})

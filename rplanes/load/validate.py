@@ -25,7 +25,8 @@ from rplanes.model import (
 
 Key = tuple[str | int, ...]  # a key path: ("units", "door1", "comes-before", 0)
 
-# The status each abstract action needs, and the status it leaves (domain.md section 2).
+# The status each abstract action needs, and the status it leaves
+# (docs/reference.md, Abstract actions and status).
 NEEDS: Mapping[str, str] = {
     "detach": "attached",
     "remove": "attached",

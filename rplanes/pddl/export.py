@@ -1,6 +1,6 @@
 """A task as a PDDL 2.1 temporal domain and problem (durative actions).
 
-The PDDL world is the primitives' world of docs/semantics.md, with the jobs of
+The PDDL world is the primitives' world of docs/reference.md, with the jobs of
 `rplanes.ground.tasks` (the task encodings' own reading of the goals) compiled in:
 
 - one durative action per job (an act, unplug or plug), with the arm and its
@@ -24,7 +24,7 @@ The PDDL world is the primitives' world of docs/semantics.md, with the jobs of
   at no place (R3).
 - in serial mode every primitive, moves included, takes the one `robot-free`.
 
-The goal: every job done (R10: the end state of domain.md follows from the
+The goal: every job done (R10: the end state of docs/reference.md follows from the
 jobs) and every arm holding a tool; the metric: the least `total-time`, the
 makespan (rplanes' lower objective levels are not stated). Durations are the model's (`durations`).
 Every model name goes through `rplanes.pddl.names`, so it cannot break the
@@ -89,7 +89,7 @@ def pddl_task(
     first_choice: bool = False,
     time_scale: int = TIME_SCALE,
 ) -> PddlTask:
-    """Resolve `goals` on `model` and derive their jobs (from domain.md's start state).
+    """Resolve `goals` on `model` and derive their jobs (from the default start state).
 
     A primitive of `d` ticks lasts `d * time_scale` in the PDDL.
     """
@@ -281,7 +281,7 @@ def domain_text(task: PddlTask) -> str:
 
 
 def problem_text(task: PddlTask) -> str:
-    """Return the PDDL problem of `task`: domain.md's start state and the end state."""
+    """Return the PDDL problem of `task`: the default start state and the end state."""
     model, g = task.model, task.graph
     start = default_start(model)
     arms = [encode("arm", a) for a in model.robot.arms]

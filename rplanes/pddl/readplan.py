@@ -1,4 +1,4 @@
-"""A temporal planner's plan read back into the plan file of domain.md section 8.
+"""A temporal planner's plan read back into the plan file of docs/reference.md.
 
 The plan is the usual timed listing, one action a line:
 

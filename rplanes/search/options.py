@@ -21,14 +21,14 @@ class Status(Enum):
 
 @dataclass(frozen=True)
 class SolveOptions:
-    """How to solve: modes of domain.md section 6, formulation and limits."""
+    """How to solve: modes of docs/reference.md, formulation and limits."""
 
     serial: bool = False
     first_choice: bool = False
     time_limit: float | None = None  # seconds for the whole solve
     formulation: str = "auto"  # or one of FORMULATIONS
     threads: int = 1
-    start: StartState | None = None  # default: domain.md section 1
+    start: StartState | None = None  # default: docs/reference.md, The start state
     # asp/nogap.lp (no tick with every arm idle): None = in serial mode only, where
     # it decides (docs/benchmarks.md); in parallel mode it measured slower
     nogap: bool | None = None
@@ -61,4 +61,4 @@ class SolveResult:
     atoms: int = 0
     rules: int = 0
     reason: str = ""
-    costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (domain.md 6)
+    costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (docs/reference.md)

@@ -1,4 +1,4 @@
-"""Solve goals on a model: the proven-optimal two-arm plan of domain.md section 6.
+"""Solve goals on a model: the proven-optimal two-arm plan of docs/reference.md, Objectives.
 
 The pipeline: facts -> task graph (ground once) -> bounds and a quick plan ->
 the time-stepped schedule in a clingo session (rplanes.search.session), searched in

@@ -21,7 +21,7 @@ error is `{"error": MESSAGE}` with a 4xx status, or 500 for a bug):
 - ``GET /api/jobs/ID``: the job: state, progress lines, and when it ends the
   plan (makespan, optimality, primitives per arm, pictures) or the conflicts.
 - ``POST /api/jobs/ID/stop``: end the solve early, keeping the best plan so far.
-- ``GET /api/jobs/ID/plan.json``: the plan file (domain.md section 8), to save.
+- ``GET /api/jobs/ID/plan.json``: the plan file (docs/reference.md), to save.
 
 POST bodies must be JSON (`Content-Type: application/json`), so that another
 site's page cannot post a plain form here; a request whose Host is not this
