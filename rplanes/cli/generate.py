@@ -1,0 +1,67 @@
+"""`rplanes generate`: an invented satellite of a given size, for benchmarks."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rplanes.cli.args import (
+    whole_arg,
+)
+from rplanes.cli.common import (
+    EXIT_OK,
+    add_command,
+    say,
+    usage_error,
+)
+from rplanes.load.generate import GenerateError, generate_model
+
+
+def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `rplanes generate`."""
+    sub = add_command(
+        commands,
+        "generate",
+        "Write a generated satellite model whose deep target's dismantle set has N units.",
+        "examples:\n"
+        "  rplanes generate --units 25 --seed 1 --out sat25.yaml\n"
+        "  rplanes generate --units 100 --seed 7 --depth 6 > sat100.yaml\n\n"
+        "The model (domain.md section 7) goes to FILE, or to stdout without --out; the\n"
+        "deep target and its dismantle set's size go to stderr. The same arguments give\n"
+        "the same file, byte for byte. See docs/generator.md.\n"
+        "exit codes: 0 written, 2 bad arguments.",
+        _generate,
+    )
+    sub.add_argument(
+        "--units",
+        metavar="N",
+        type=whole_arg,
+        required=True,
+        help="units in the deep target's dismantle set (10 or more)",
+    )
+    sub.add_argument("--seed", metavar="S", type=whole_arg, required=True, help="0 or more")
+    sub.add_argument(
+        "--depth",
+        metavar="D",
+        type=whole_arg,
+        help="layers in front of the deep target, 4 to 8 (default: from N)",
+    )
+    sub.add_argument("--out", metavar="FILE", help="write the model here instead of stdout")
+
+
+def _generate(args: argparse.Namespace) -> int:
+    """Write a generated model, and say which unit is its deep target."""
+    try:
+        made = generate_model(args.units, args.seed, args.depth)
+    except GenerateError as error:
+        return usage_error(args, str(error))
+    if args.out is None:
+        sys.stdout.write(made.text)
+    else:
+        with open(args.out, "w", encoding="utf-8") as out:
+            out.write(made.text)
+    say(
+        f"deep target: {made.target} (dismantle set {made.dismantle_size} units, "
+        f"depth {made.depth}, {len(made.model.units)} units in all)"
+    )
+    return EXIT_OK

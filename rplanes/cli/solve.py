@@ -1,0 +1,136 @@
+"""`rplanes solve`: the plan of least makespan for one or more goals."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rplanes.cli.args import (
+    count_arg,
+    picture_arg,
+    seconds_arg,
+    seconds_or_off_arg,
+)
+from rplanes.cli.common import (
+    EXIT_OK,
+    add_command,
+    add_goals,
+    command_goals,
+    draw_gantt,
+    resolve,
+    say,
+    usage_error,
+)
+from rplanes.errors import NoPlanError
+from rplanes.load.loader import load_model
+from rplanes.render.pictures import path_problem
+from rplanes.render.text import (
+    makespan_line,
+    render_plan,
+)
+from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, solve_goals
+
+
+def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add `rplanes solve`."""
+    sub = add_command(
+        commands,
+        "solve",
+        "Find the plan of least makespan for one or more goals.",
+        "examples:\n"
+        "  rplanes solve facts/laser-station.yaml stow radar-rt-cable\n"
+        "  rplanes solve facts/laser-station.yaml swap door1 --replacement new-door --json\n"
+        "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --gantt plan.svg\n"
+        '  rplanes solve facts/laser-station.yaml --goal "adjust-in screw1" '
+        '--goal "adjust-out screw2"\n\n'
+        "Progress (each better makespan found) goes to stderr, the plan alone to stdout.\n"
+        "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
+        "1 no plan, 2 bad input.",
+        _solve,
+    )
+    add_goals(sub)
+    sub.add_argument(
+        "--time-limit",
+        metavar="S",
+        type=seconds_arg,
+        help="stop after S seconds with the best plan so far (then not proven optimal)",
+    )
+    sub.add_argument(
+        "--formulation",
+        choices=sorted(FORMULATION_NAMES),
+        default=SolveOptions.formulation,
+        help="how the makespan is searched (default: %(default)s; see docs/benchmarks.md)",
+    )
+    sub.add_argument(
+        "--threads", metavar="N", type=count_arg, default=1, help="solver threads (default: 1)"
+    )
+    sub.add_argument(
+        "--ground-limit",
+        metavar="N",
+        type=count_arg,
+        default=SolveOptions.ground_limit,
+        help="the most start atoms the schedule encoding may ground; a bigger task gets "
+        "list-scheduled plans (or, with --lns, bands around them; default: %(default)s, "
+        "about 400 MB; see docs/lns.md)",
+    )
+    sub.add_argument(
+        "--hint",
+        choices=("sign", "level", "none"),
+        default=SolveOptions.hint,
+        help="how the bisecting search starts from the quick plan (default: %(default)s)",
+    )
+    sub.add_argument(
+        "--lns",
+        metavar="S",
+        type=seconds_or_off_arg,
+        help="seconds per neighbourhood of the large-neighbourhood search that shortens "
+        "the quick plan before the bisecting search, and over the ground limit searches "
+        "bands around it; 0: off (default: 1 on big groundings, off on small ones and "
+        "over the limit; see docs/lns.md)",
+    )
+    sub.add_argument(
+        "--json", action="store_true", help="print the plan file (JSON) instead of the table"
+    )
+    sub.add_argument("--quiet", action="store_true", help="print no progress on stderr")
+    sub.add_argument(
+        "--gantt",
+        metavar="OUT",
+        type=picture_arg,
+        help="also draw the plan as a Gantt chart into OUT (.svg or .png)",
+    )
+
+
+def _solve(args: argparse.Namespace) -> int:
+    """Solve the goals and print the plan on stdout, progress on stderr."""
+    goals = command_goals(args)
+    if isinstance(goals, str):
+        return usage_error(args, goals)
+    if args.gantt is not None and (problem := path_problem(args.gantt)) is not None:
+        return usage_error(args, f"--gantt {problem}")  # before a solve that may be long
+    model = load_model(args.model)
+    resolved = resolve(model, goals)
+    options = SolveOptions(
+        serial=args.serial,
+        first_choice=args.first_choice,
+        time_limit=args.time_limit,
+        formulation=args.formulation,
+        threads=args.threads,
+        ground_limit=args.ground_limit,
+        hint=args.hint,
+        lns=args.lns,
+    )
+    progress = None if args.quiet else say
+    result = solve_goals(model, resolved, options, progress)
+    if result.plan is None:
+        raise NoPlanError(result.reason or result.status.value, proven=False)
+    if not args.quiet and result.reason:
+        say(result.reason)
+    if args.json:
+        say(result.plan.dumps(), sys.stdout)
+        if not args.quiet:
+            say(makespan_line(result.plan, result.lower_bound))
+    else:
+        say(render_plan(result.plan, model.robot.arms, result.lower_bound), sys.stdout)
+    if args.gantt is not None:
+        draw_gantt(result.plan, args.gantt, model.robot.arms, args.quiet)
+    return EXIT_OK
