@@ -132,7 +132,7 @@ def add_goals(sub: argparse.ArgumentParser) -> None:
 
 
 def add_modes(sub: argparse.ArgumentParser) -> None:
-    """Add the --serial and --first-choice modes of domain.md section 6."""
+    """Add the --serial and --first-choice modes of docs/reference.md, Rules R1-R10."""
     sub.add_argument(
         "--serial",
         action="store_true",

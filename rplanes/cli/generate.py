@@ -26,7 +26,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "examples:\n"
         "  rplanes generate --units 25 --seed 1 --out sat25.yaml\n"
         "  rplanes generate --units 100 --seed 7 --depth 6 > sat100.yaml\n\n"
-        "The model (domain.md section 7) goes to FILE, or to stdout without --out; the\n"
+        "The model (docs/reference.md) goes to FILE, or to stdout without --out; the\n"
         "deep target and its dismantle set's size go to stderr. The same arguments give\n"
         "the same file, byte for byte. See docs/generator.md.\n"
         "exit codes: 0 written, 2 bad arguments.",

@@ -100,7 +100,7 @@ def _pddl(args: argparse.Namespace) -> int:
 
 
 def _pddl_plan(args: argparse.Namespace) -> int:
-    """Read a planner's timed plan back into the plan file of domain.md section 8."""
+    """Read a planner's timed plan back into the plan file of docs/reference.md."""
     task = pddl_task_of(args)
     if args.planfile == "-":
         text, source = sys.stdin.read(), "<stdin>"
