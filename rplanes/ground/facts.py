@@ -163,7 +163,10 @@ def _start_facts(start: StartState) -> Iterable[Fact]:
 def build_facts(
     model: Model, goals: Sequence[Goal], start: StartState | None = None
 ) -> list[Symbol]:
-    """Return the facts of `model`, `goals` and `start` (default: section 1), sorted."""
+    """Return the facts of `model`, `goals` and `start`, sorted.
+
+    `start` defaults to the start state of docs/reference.md.
+    """
     start = start if start is not None else default_start(model)
     facts = [*_model_facts(model, goals), *_goal_facts(goals), *_start_facts(start)]
     order = {sig: i for i, sig in enumerate(SIGNATURES)}
