@@ -87,21 +87,35 @@ def destructive_bound(
     return Destructive(lower, tried, time.perf_counter() - began)
 
 
-def narrowed(graph: TaskGraph, bounds: Bounds, makespan: int, serial: bool = False) -> Bounds:
+def narrowed(
+    graph: TaskGraph,
+    bounds: Bounds,
+    makespan: int,
+    serial: bool = False,
+    seconds: float = SECONDS,
+    stop: Callable[[], bool] | None = None,
+) -> Bounds:
     """Return `bounds` with every window narrowed under `makespan`.
 
     The windows hold every plan that ends by `makespan` (not longer ones):
     they are for a search that only looks for such plans. Tails are given
-    against `makespan`: a job's latest end is `makespan - tail + duration`.
-    When `makespan` is refuted the bounds are returned as they were (the
-    caller has a plan of that makespan, so this does not happen unless the
-    plan is wrong).
+    against `makespan`: a job's latest start is `makespan - tail`. Rounds of
+    propagation stop after `seconds` or once `stop` says so (each round's
+    windows already hold every such plan). Were `makespan` refuted, the
+    bounds are returned as they were (the caller has a plan of that makespan,
+    so only a wrong plan does that).
     """
     if not graph.jobs:
         return bounds
     prob, names = setup(graph, bounds, serial)
+    deadline = time.perf_counter() + seconds
     try:
-        windows: Windows = propagate(prob, initial(prob, makespan), energy=False)
+        windows: Windows = propagate(
+            prob,
+            initial(prob, makespan),
+            energy=False,
+            stop=lambda: time.perf_counter() > deadline or (stop is not None and stop()),
+        )
     except Refuted:
         return bounds
     earliest = {names[j]: e for j, e in windows.est.items()}

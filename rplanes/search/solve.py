@@ -41,6 +41,7 @@ from dataclasses import replace
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.bounds.destructive import narrowed
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
@@ -164,6 +165,10 @@ def _improve(
 
 
 AUTO = "auto"
+# The most seconds of propagation that narrow the windows under the quick plan's
+# makespan, and the most of the time limit they take.
+NARROW_SECONDS = 1.0
+NARROW_SHARE = 0.02
 # Seconds per neighbourhood of the large-neighbourhood search on big groundings.
 LNS_SECONDS = 1.0
 # Ticks between the quick plan and the lower bound from which a small task is
@@ -257,6 +262,13 @@ def solve_goals(
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
     deadline = None if options.time_limit is None else began + options.time_limit
+    if options.formulation != "incremental":
+        # Grounded up to the quick plan's end, the search seeks only plans that end
+        # by it: the windows narrowed under it hold them all (rplanes.bounds.destructive).
+        limit = options.time_limit
+        seconds = NARROW_SECONDS if limit is None else min(NARROW_SECONDS, NARROW_SHARE * limit)
+        halt = None if stop is None else stop.is_set
+        bounds = narrowed(graph, bounds, quick.makespan, options.serial, seconds, halt)
     known = facts + bound_facts(bounds)
     if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
         known.append(ceiling(quick.makespan))

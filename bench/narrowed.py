@@ -1,0 +1,86 @@
+"""Solve with the windows narrowed under the quick plan's makespan and without, side by side.
+
+Usage: python bench/narrowed.py [--time-limit 30] [--sizes 10,25,50] [--seeds 1]
+       [--goals "swap radar-antenna,swap comm-receiver-transmitter"]
+
+`rplanes solve` (formulation auto) grounds the schedule with each job's window
+narrowed by `rplanes.bounds.destructive.narrowed` when it grounds every tick up
+to the quick plan's makespan (the fixed and bisecting formulations); *plain*
+is the same solve with today's windows of `rplanes.bounds.compute` (the
+narrowing replaced by the identity). For each laser-station goal given and
+the swap of the deep target of each generated satellite: the grounded atoms
+and rules (clingo's statistics), seconds, makespan, lower bound and status,
+the two runs one after the other. Every plan goes through the checker.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections.abc import Callable
+from unittest import mock
+
+from run import ROOT, machine  # bench/run.py, beside this script
+
+from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
+from rplanes.bounds.compute import Bounds
+from rplanes.ground.tasks import TaskGraph
+from rplanes.load.generate import generate_model
+from rplanes.model import Model
+from rplanes.search import solve as solving
+
+
+def _plain(graph: TaskGraph, bounds: Bounds, *_: object) -> Bounds:
+    return bounds
+
+
+def run(model: Model, goals: list[Goal], limit: float, narrow: bool) -> list[str]:
+    """Return the row cells of one solve."""
+    patch: Callable[..., Bounds] = solving.narrowed if narrow else _plain
+    options = SolveOptions(time_limit=limit)
+    with mock.patch.object(solving, "narrowed", patch):
+        began = time.perf_counter()
+        result = solving.solve_goals(model, resolve_goals(model, goals), options)
+        seconds = time.perf_counter() - began
+    assert result.plan is not None
+    assert not check_plan(model, result.plan)
+    return [
+        str(result.atoms),
+        str(result.rules),
+        f"{seconds:.1f}",
+        str(result.plan.makespan),
+        str(result.lower_bound),
+        result.status.name.lower(),
+    ]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--time-limit", type=float, default=30.0)
+    parser.add_argument("--sizes", default="10,25,50")
+    parser.add_argument("--seeds", default="1")
+    parser.add_argument("--goals", default="swap radar-antenna,swap comm-receiver-transmitter")
+    args = parser.parse_args()
+    cases: list[tuple[str, Model, list[Goal]]] = []
+    laser = load_model(ROOT / "facts" / "laser-station.yaml")
+    for text in [g for g in args.goals.split(",") if g]:
+        script, target = text.split()
+        cases.append((f"laser-station: {text}", laser, [Goal(script, target)]))
+    for units in [int(x) for x in args.sizes.split(",") if x]:
+        for seed in [int(x) for x in args.seeds.split(",") if x]:
+            made = generate_model(units, seed)
+            cases.append((f"gen {units}/{seed} swap", made.model, made.goals()[:1]))
+    print(f"Machine: {machine()}. Time limit {args.time_limit:g} s.\n")
+    head = ["atoms", "rules", "s", "makespan", "lower", "status"]
+    cells = ["task", *[f"plain {h}" for h in head], *[f"narrowed {h}" for h in head]]
+    print("| " + " | ".join(cells) + " |")
+    print("| --- |" + " ---: |" * (len(cells) - 1))
+    for name, model, goals in cases:
+        plain = run(model, goals, args.time_limit, False)
+        narrow = run(model, goals, args.time_limit, True)
+        print("| " + " | ".join([name, *plain, *narrow]) + " |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
