@@ -1,7 +1,7 @@
 """Solve with the windows narrowed under the quick plan's makespan and without, side by side.
 
 Usage: python bench/narrowed.py [--time-limit 30] [--sizes 10,25,50] [--seeds 1]
-       [--goals "swap radar-antenna,swap comm-receiver-transmitter"]
+       [--goals "swap radar-antenna,swap comm-receiver-transmitter"] [--ground-only]
 
 `rplanes solve` (formulation auto) grounds the schedule with each job's window
 narrowed by `rplanes.bounds.destructive.narrowed` when it grounds every tick up
@@ -11,6 +11,10 @@ narrowing replaced by the identity). For each laser-station goal given and
 the swap of the deep target of each generated satellite: the grounded atoms
 and rules (clingo's statistics), seconds, makespan, lower bound and status,
 the two runs one after the other. Every plan goes through the checker.
+clingo's atoms and rules after the solve include what the neighbourhood
+search adds; `--ground-only` instead grounds the schedule up to the quick
+plan's makespan once per kind of window, without solving, and prints its
+symbolic atoms, its `start/3` atoms and the seconds of grounding.
 """
 
 from __future__ import annotations
@@ -20,14 +24,18 @@ import time
 from collections.abc import Callable
 from unittest import mock
 
+from clingo import Number
 from run import ROOT, machine  # bench/run.py, beside this script
 
-from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
-from rplanes.bounds.compute import Bounds
-from rplanes.ground.tasks import TaskGraph
+from rplanes import Goal, Plan, SolveOptions, check_plan, load_model, resolve_goals
+from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.bounds.destructive import narrowed
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.load.generate import generate_model
-from rplanes.model import Model
+from rplanes.model import Model, default_start
 from rplanes.search import solve as solving
+from rplanes.search.session import bound_facts, ceiling, control
 
 
 def _plain(graph: TaskGraph, bounds: Bounds, *_: object) -> Bounds:
@@ -54,12 +62,33 @@ def run(model: Model, goals: list[Goal], limit: float, narrow: bool) -> list[str
     ]
 
 
+def ground(model: Model, goals: list[Goal], narrow: bool) -> list[str]:
+    """Return the grounding's symbolic atoms, start atoms and seconds, up to the quick plan."""
+    resolved = resolve_goals(model, goals)
+    start = default_start(model)
+    facts = build_facts(model, resolved, start)
+    graph = build_task_graph(facts)
+    bounds = compute_bounds(graph, start)
+    quick = Plan(model.name, resolved, solving.quick_steps(model, graph, bounds, start, False))
+    if narrow:
+        bounds = narrowed(graph, bounds, quick.makespan)
+    known = [*facts, *bound_facts(bounds), ceiling(quick.makespan)]
+    ctl = control(SolveOptions(formulation="fixed"), known)
+    began = time.perf_counter()
+    ctl.ground([("base", [])])
+    ctl.ground([("step", [Number(t)]) for t in range(quick.makespan + 1)])
+    seconds = time.perf_counter() - began
+    starts = sum(1 for _ in ctl.symbolic_atoms.by_signature("start", 3))
+    return [str(len(ctl.symbolic_atoms)), str(starts), f"{seconds:.1f}"]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--time-limit", type=float, default=30.0)
     parser.add_argument("--sizes", default="10,25,50")
     parser.add_argument("--seeds", default="1")
     parser.add_argument("--goals", default="swap radar-antenna,swap comm-receiver-transmitter")
+    parser.add_argument("--ground-only", action="store_true", help="ground, do not solve")
     args = parser.parse_args()
     cases: list[tuple[str, Model, list[Goal]]] = []
     laser = load_model(ROOT / "facts" / "laser-station.yaml")
@@ -72,12 +101,17 @@ def main() -> int:
             cases.append((f"gen {units}/{seed} swap", made.model, made.goals()[:1]))
     print(f"Machine: {machine()}. Time limit {args.time_limit:g} s.\n")
     head = ["atoms", "rules", "s", "makespan", "lower", "status"]
+    if args.ground_only:
+        head = ["atoms", "start atoms", "ground s"]
     cells = ["task", *[f"plain {h}" for h in head], *[f"narrowed {h}" for h in head]]
     print("| " + " | ".join(cells) + " |")
     print("| --- |" + " ---: |" * (len(cells) - 1))
     for name, model, goals in cases:
-        plain = run(model, goals, args.time_limit, False)
-        narrow = run(model, goals, args.time_limit, True)
+        if args.ground_only:
+            plain, narrow = ground(model, goals, False), ground(model, goals, True)
+        else:
+            plain = run(model, goals, args.time_limit, False)
+            narrow = run(model, goals, args.time_limit, True)
         print("| " + " | ".join([name, *plain, *narrow]) + " |", flush=True)
     return 0
 
