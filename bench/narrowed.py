@@ -2,15 +2,17 @@
 
 Usage: python bench/narrowed.py [--time-limit 30] [--sizes 10,25,50] [--seeds 1]
        [--goals "swap radar-antenna,swap comm-receiver-transmitter"] [--ground-only]
+       [--repeat 1]
 
-`rplanes solve` (formulation auto) grounds the schedule with each job's window
-narrowed by `rplanes.bounds.destructive.narrowed` when it grounds every tick up
-to the quick plan's makespan (the fixed and bisecting formulations); *plain*
-is the same solve with today's windows of `rplanes.bounds.compute` (the
-narrowing replaced by the identity). For each laser-station goal given and
+With `SolveOptions(narrow=True)`, `rplanes.solve_goals` (formulation auto)
+grounds the schedule with each job's window narrowed by
+`rplanes.bounds.destructive.narrowed` when it grounds every tick up to the
+quick plan's makespan (the fixed and bisecting formulations); *plain* is the
+default, today's windows of `rplanes.bounds.compute`. For each laser-station goal given and
 the swap of the deep target of each generated satellite: the grounded atoms
 and rules (clingo's statistics), seconds, makespan, lower bound and status,
-the two runs one after the other. Every plan goes through the checker.
+the two runs one after the other (`--repeat N`: N pairs, the narrowed run
+first in every second pair). Every plan goes through the checker.
 clingo's atoms and rules after the solve include what the neighbourhood
 search adds; `--ground-only` instead grounds the schedule up to the quick
 plan's makespan once per kind of window, without solving, and prints its
@@ -21,35 +23,27 @@ from __future__ import annotations
 
 import argparse
 import time
-from collections.abc import Callable
-from unittest import mock
 
 from clingo import Number
 from run import ROOT, machine  # bench/run.py, beside this script
 
 from rplanes import Goal, Plan, SolveOptions, check_plan, load_model, resolve_goals
-from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.destructive import narrowed
 from rplanes.ground.facts import build_facts
-from rplanes.ground.tasks import TaskGraph, build_task_graph
+from rplanes.ground.tasks import build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import Model, default_start
 from rplanes.search import solve as solving
 from rplanes.search.session import bound_facts, ceiling, control
 
 
-def _plain(graph: TaskGraph, bounds: Bounds, *_: object) -> Bounds:
-    return bounds
-
-
 def run(model: Model, goals: list[Goal], limit: float, narrow: bool) -> list[str]:
     """Return the row cells of one solve."""
-    patch: Callable[..., Bounds] = solving.narrowed if narrow else _plain
-    options = SolveOptions(time_limit=limit)
-    with mock.patch.object(solving, "narrowed", patch):
-        began = time.perf_counter()
-        result = solving.solve_goals(model, resolve_goals(model, goals), options)
-        seconds = time.perf_counter() - began
+    options = SolveOptions(time_limit=limit, narrow=narrow)
+    began = time.perf_counter()
+    result = solving.solve_goals(model, resolve_goals(model, goals), options)
+    seconds = time.perf_counter() - began
     assert result.plan is not None
     assert not check_plan(model, result.plan)
     return [
@@ -89,6 +83,7 @@ def main() -> int:
     parser.add_argument("--seeds", default="1")
     parser.add_argument("--goals", default="swap radar-antenna,swap comm-receiver-transmitter")
     parser.add_argument("--ground-only", action="store_true", help="ground, do not solve")
+    parser.add_argument("--repeat", type=int, default=1, help="pairs of runs per task")
     args = parser.parse_args()
     cases: list[tuple[str, Model, list[Goal]]] = []
     laser = load_model(ROOT / "facts" / "laser-station.yaml")
@@ -107,12 +102,18 @@ def main() -> int:
     print("| " + " | ".join(cells) + " |")
     print("| --- |" + " ---: |" * (len(cells) - 1))
     for name, model, goals in cases:
-        if args.ground_only:
-            plain, narrow = ground(model, goals, False), ground(model, goals, True)
-        else:
-            plain = run(model, goals, args.time_limit, False)
-            narrow = run(model, goals, args.time_limit, True)
-        print("| " + " | ".join([name, *plain, *narrow]) + " |", flush=True)
+        for n in range(args.repeat):
+            first = n % 2 == 1  # the narrowed run first in every second pair
+            if args.ground_only:
+                plain, narrow = ground(model, goals, False), ground(model, goals, True)
+            elif first:
+                narrow = run(model, goals, args.time_limit, True)
+                plain = run(model, goals, args.time_limit, False)
+            else:
+                plain = run(model, goals, args.time_limit, False)
+                narrow = run(model, goals, args.time_limit, True)
+            label = f"{name} (narrowed first)" if first and not args.ground_only else name
+            print("| " + " | ".join([label, *plain, *narrow]) + " |", flush=True)
     return 0
 
 

@@ -39,6 +39,8 @@ def toy(
     prec: Sequence[tuple[int, int]] = (),
     unsaved: list[int] | None = None,
     arms: int = 2,
+    heads: list[int] | None = None,
+    after: list[int] | None = None,
 ) -> Problem:
     """Return a problem of jobs 0.. with these durations and places (one letter each)."""
     jobs = list(range(len(durations)))
@@ -49,8 +51,8 @@ def toy(
         jobs,  # the tests number jobs in a precedence order
         dict(enumerate(durations)),
         dict(enumerate(places)),
-        dict.fromkeys(jobs, 0),
-        dict.fromkeys(jobs, 0),
+        dict(enumerate(heads or [0] * len(jobs))),
+        dict(enumerate(after or [0] * len(jobs))),
         dict(enumerate(unsaved or [0] * len(jobs))),
         preds,
         [Resource(f"r{n}", r, setup) for n, r in enumerate(resources)],
@@ -87,6 +89,16 @@ def test_edge_finding_puts_a_job_after_a_set_that_must_end_first() -> None:
     found = windows(prob, 6, energy=False)
     assert found.est[2] == 4
     assert found.lct[0] == found.lct[1] == 4
+
+
+def test_edge_finding_puts_a_job_after_the_subset_that_cannot_fit_with_it() -> None:
+    # Job 1 runs in [5, 10]; job 2 (4 ticks, from 4) cannot come before it, so it
+    # starts at 8, when job 1 ends at the soonest; job 0, in [0, 10], may come
+    # first, so it pushes job 2 no further.
+    prob = toy([1, 3, 4], "abc", [(0, 1, 2)], heads=[0, 5, 4], after=[10, 10, 0])
+    found = windows(prob, 20, energy=False)
+    assert found.est[2] == 8
+    assert found.est[0] == 0
 
 
 def test_edge_finding_narrows_latest_ends_on_the_mirror_side() -> None:
@@ -195,6 +207,26 @@ def test_narrowed_windows_keep_the_optimal_plan_of_a_deep_goal() -> None:
     assert result.status is Status.OPTIMAL and result.plan is not None
     graph, bounds = task(model, [Goal("swap", "blanket")])
     _inside(model, graph, bounds, result.plan, False)
+
+
+@pytest.mark.parametrize(
+    ("name", "script", "target"),
+    [("laser-station", "swap", "blanket"), ("simple-satellite", "stow", "power-distribution-unit")],
+    ids=str,
+)
+def test_solving_inside_narrowed_windows_keeps_the_optimum(
+    name: str, script: str, target: str
+) -> None:
+    model = MODELS[name]
+    goals = resolve_goals(model, [Goal(script, target)])
+    results = []
+    for narrow in (False, True):
+        options = SolveOptions(formulation="fixed", narrow=narrow, time_limit=60)
+        result = solve_goals(model, goals, options)
+        assert result.status is Status.OPTIMAL and result.plan is not None
+        assert not check_plan(model, result.plan)
+        results.append((result.plan.makespan, result.costs))
+    assert results[0] == results[1]
 
 
 @settings(

@@ -87,34 +87,33 @@ def destructive_bound(
     return Destructive(lower, tried, time.perf_counter() - began)
 
 
+NARROW_ROUNDS = 8  # rounds of propagation in narrowed(): a count, so the same windows
+
+
 def narrowed(
     graph: TaskGraph,
     bounds: Bounds,
     makespan: int,
     serial: bool = False,
-    seconds: float = SECONDS,
     stop: Callable[[], bool] | None = None,
 ) -> Bounds:
     """Return `bounds` with every window narrowed under `makespan`.
 
     The windows hold every plan that ends by `makespan` (not longer ones):
     they are for a search that only looks for such plans. Tails are given
-    against `makespan`: a job's latest start is `makespan - tail`. Rounds of
-    propagation stop after `seconds` or once `stop` says so (each round's
-    windows already hold every such plan). Were `makespan` refuted, the
-    bounds are returned as they were (the caller has a plan of that makespan,
-    so only a wrong plan does that).
+    against `makespan`: a job's latest start is `makespan - tail`. At most
+    NARROW_ROUNDS rounds of propagation run, fewer once `stop` says so (each
+    round's windows already hold every such plan); a count of rounds, not a
+    clock, so that a loaded machine grounds the same windows. Were
+    `makespan` refuted, the bounds are returned as they were (the caller has
+    a plan of that makespan, so only a wrong plan does that).
     """
     if not graph.jobs:
         return bounds
     prob, names = setup(graph, bounds, serial)
-    deadline = time.perf_counter() + seconds
     try:
         windows: Windows = propagate(
-            prob,
-            initial(prob, makespan),
-            energy=False,
-            stop=lambda: time.perf_counter() > deadline or (stop is not None and stop()),
+            prob, initial(prob, makespan), energy=False, stop=stop, rounds=NARROW_ROUNDS
         )
     except Refuted:
         return bounds

@@ -200,9 +200,10 @@ def propagate(
     windows: Windows,
     energy: bool = True,
     stop: Callable[[], bool] | None = None,
+    rounds: int = ROUNDS,
 ) -> Windows:
-    """Narrow `windows` to a fixpoint (or ROUNDS rounds); raise Refuted if one empties."""
-    for _ in range(ROUNDS):
+    """Narrow `windows` to a fixpoint (or `rounds` rounds); raise Refuted if one empties."""
+    for _ in range(rounds):
         changed = _precedences(prob, windows)
         changed |= _precedence_energy(prob, windows)
         for resource in prob.resources:
@@ -315,9 +316,11 @@ def _after_sets(
     """Return the earliest starts that edge finding implies on one side (see _edge_find).
 
     Omega is the jobs that end by `b`, Omega_a those of them that start at `a`
-    or later. A job `i` outside Omega that is not last of Omega and `i` makes
+    or later. A job `i` outside Omega that is not last of Omega_a and `i` makes
     them all run in `[min(est_i, a), b]`; when they do not fit, `i` comes after
-    all of Omega, so after Omega's least end (the largest `a + span(Omega_a)`).
+    all of Omega_a, so after the least end of each of its subsets Omega_a'
+    (`a' >= a`): `a' + span(Omega_a')`. The largest Omega_a that fails gives
+    the most.
     """
     d, place, setup = prob.duration, prob.place, res.setup
     jobs = sorted(res.jobs, key=lambda j: est[j])
@@ -340,19 +343,20 @@ def _after_sets(
             spans.append(span)
         starts.reverse()
         spans.reverse()
-        ends = [a + s for a, s in zip(starts, spans, strict=True)]
-        least_end = max(ends)
-        prefix = list(itertools.accumulate(ends, max))  # best a + span over a <= x
-        suffix = list(itertools.accumulate(reversed(spans), max))[::-1]  # best span, a >= x
+        ends = [a + s for a, s in zip(starts, spans, strict=True)]  # Omega_a's least end
+        prefix = list(itertools.accumulate(ends, max))
+        # after all of Omega_a, a job is after its subsets Omega_a' (a' >= a) too
+        finish = list(itertools.accumulate(reversed(ends), max))[::-1]
         for i in jobs:
-            if lct[i] <= b or est[i] >= least_end:
+            if lct[i] <= b or est[i] >= finish[0]:
                 continue
-            k = bisect.bisect_right(starts, est[i])
-            most = prefix[k - 1] if k else -(10**9)
-            if k < len(starts):
-                most = max(most, est[i] + suffix[k])
-            if most + d[i] > b:
-                out[i] = max(out.get(i, least_end), least_end)
+            need = b - d[i]  # Omega_a and i do not fit when min(est_i, a) + span exceeds it
+            k = bisect.bisect_right(starts, est[i])  # the sets with a <= est_i come first
+            first = bisect.bisect_right(prefix, need, hi=k)  # the largest such set that fails
+            if first == k and not (k < len(starts) and est[i] + spans[k] > need):
+                continue  # spans shrink as a grows: past est_i only the first may fail
+            if finish[first] > est[i]:
+                out[i] = max(out.get(i, finish[first]), finish[first])
     return out
 
 

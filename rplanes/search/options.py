@@ -33,6 +33,9 @@ class SolveOptions:
     # it decides (docs/benchmarks.md); in parallel mode it measured slower
     nogap: bool | None = None
     leftshift: bool = False  # add the semi-active dominance of asp/leftshift.lp
+    # ground the fixed and bisecting formulations inside the windows narrowed under the
+    # quick plan's makespan (rplanes.bounds.destructive); measured no gain (docs/bounds.md)
+    narrow: bool = False
     # the most start atoms the schedule may ground (memory); None: no limit
     ground_limit: int | None = 30_000
     # start the search from the quick plan (domain heuristic; the bisecting formulation)

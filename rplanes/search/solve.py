@@ -165,10 +165,6 @@ def _improve(
 
 
 AUTO = "auto"
-# The most seconds of propagation that narrow the windows under the quick plan's
-# makespan, and the most of the time limit they take.
-NARROW_SECONDS = 1.0
-NARROW_SHARE = 0.02
 # Seconds per neighbourhood of the large-neighbourhood search on big groundings.
 LNS_SECONDS = 1.0
 # Ticks between the quick plan and the lower bound from which a small task is
@@ -262,13 +258,11 @@ def solve_goals(
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
     deadline = None if options.time_limit is None else began + options.time_limit
-    if options.formulation != "incremental":
+    if options.narrow and options.formulation != "incremental":
         # Grounded up to the quick plan's end, the search seeks only plans that end
         # by it: the windows narrowed under it hold them all (rplanes.bounds.destructive).
-        limit = options.time_limit
-        seconds = NARROW_SECONDS if limit is None else min(NARROW_SECONDS, NARROW_SHARE * limit)
         halt = None if stop is None else stop.is_set
-        bounds = narrowed(graph, bounds, quick.makespan, options.serial, seconds, halt)
+        bounds = narrowed(graph, bounds, quick.makespan, options.serial, halt)
     known = facts + bound_facts(bounds)
     if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
         known.append(ceiling(quick.makespan))
