@@ -18,7 +18,7 @@ import yaml
 
 from rplanes.cli.main import main
 from rplanes.errors import ModelError
-from rplanes.load import loader
+from rplanes.load import loader, reader
 from rplanes.load.schema import model_schema
 from rplanes.model import ABSTRACT_ACTIONS, ROLES
 
@@ -124,11 +124,11 @@ def test_names_stay_names_in_the_schema_as_in_the_loader() -> None:
 def test_the_schema_lists_the_loaders_keys_and_the_abstract_actions() -> None:
     schema = model_schema()
     defs = schema["$defs"]
-    assert tuple(schema["properties"]) == loader.TOP_KEYS
-    assert tuple(schema["properties"]["robot"]["properties"]) == loader.ROBOT_KEYS
-    assert tuple(defs["family"]["properties"]) == loader.FAMILY_KEYS
-    assert set(defs["unit"]["properties"]) == set(loader.UNIT_KEYS)
-    assert set(defs["spare"]["properties"]) == set(loader.SPARE_KEYS)
+    assert tuple(schema["properties"]) == reader.TOP_KEYS
+    assert tuple(schema["properties"]["robot"]["properties"]) == reader.ROBOT_KEYS
+    assert tuple(defs["family"]["properties"]) == reader.FAMILY_KEYS
+    assert set(defs["unit"]["properties"]) == set(reader.UNIT_KEYS)
+    assert set(defs["spare"]["properties"]) == set(reader.SPARE_KEYS)
     assert tuple(defs["abstract-action"]["enum"]) == ABSTRACT_ACTIONS
     for action in ABSTRACT_ACTIONS:
         for role in ROLES:

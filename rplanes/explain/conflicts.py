@@ -31,8 +31,7 @@ from rplanes.explain.relaxed import Origins, resolve_relaxed
 from rplanes.explain.words import Conflict, Statement, statements
 from rplanes.ground.encodings import EXPLAIN_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
 from rplanes.ground.facts import build_facts
-from rplanes.ground.tasks import _read_graph as read_task_graph
-from rplanes.ground.tasks import build_task_graph
+from rplanes.ground.tasks import build_task_graph, read_task_graph
 from rplanes.load.validate import dismantle_set
 from rplanes.model import DEFAULT_DISMANTLE, DEFAULT_REASSEMBLE, Goal, Model, default_start
 from rplanes.plan import Plan

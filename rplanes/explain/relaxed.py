@@ -16,55 +16,25 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
-from rplanes.errors import ModelError, Problem
-from rplanes.load import loader, validate
-from rplanes.load.validate import Key, Report, render_key
+from rplanes.load.checks import check_draft
+from rplanes.load.loader import build_model, read_model_file
+from rplanes.load.reader import Draft, comes_before, read_draft
+from rplanes.load.validate import Key, Report, render_key, resolve_goals
 from rplanes.model import Goal, Model
 
 
 def load_relaxed(path: str | os.PathLike[str]) -> Model:
     """Read the model file at `path`, checking its form only; raise ModelError if it is bad."""
-    return relaxed_from_text(*loader.read_model_file(path))
+    return relaxed_from_text(*read_model_file(path))
 
 
 def relaxed_from_text(text: str, path: str = "<string>") -> Model:
     """Read a model from YAML `text`, checking its form only (see the module's docstring)."""
     report = Report(path)
-    written = _written(report, text)
-    if written is None:
-        report.raise_if_any()
-        raise ModelError([Problem(path, "", "the file is empty", "write a model: see domain.md")])
-    _check_form(report, written)
-    report.problems.sort(key=loader._reading_order)
-    report.raise_if_any()
-    return loader._build(written, path)
-
-
-def _written(report: Report, text: str) -> loader._WrittenModel | None:
-    root = loader._compose(report, text)
-    return None if root is None else loader._Reader(report).model(root)
-
-
-def _check_form(report: Report, written: loader._WrittenModel) -> None:
-    """Report what `loader._check` reports, less the problems of meaning."""
-    loader._check_robot(report, written)
-    for kin in written.families.values():
-        loader._check_refs(report, written, kin)
-    for part in [*written.units.values(), *written.spares.values()]:
-        loader._check_refs(report, written, part)
-        family = loader._family_of(report, written, part)
-        if family is None:
-            continue
-        values, bad = loader._merged(family, part)
-        label = loader._label(part)
-        for name in ("tool", "arms"):
-            if getattr(values, name) is None and name not in bad:
-                report.add(
-                    part.key,
-                    f"{label} has no {name}: neither it nor its family sets one",
-                    f"add {name} to {label} or to its family",
-                )
-    loader._check_durations(report, written)
+    draft = read_draft(report, text)
+    if draft is not None:
+        check_draft(report, draft, meaning=False)
+    return build_model(report, draft)
 
 
 def resolve_relaxed(
@@ -76,11 +46,7 @@ def resolve_relaxed(
     (an action table that lacks a script's action, actions out of order):
     those are for the solver's cores to find. Raises ModelError.
     """
-    report = Report(source)
-    chosen = validate._check_named(report, model, goals)
-    validate._choose_spares(report, model, goals, chosen)
-    report.raise_if_any()
-    return [Goal(g.script, g.target, chosen.get(i)) for i, g in enumerate(goals)]
+    return resolve_goals(model, goals, source, meaning=False)
 
 
 class Origins:
@@ -92,12 +58,12 @@ class Origins:
 
     def __init__(self, model: Model) -> None:
         self.model = model
-        self.written: loader._WrittenModel | None = None
+        self.written: Draft | None = None
         try:
             text = Path(model.path).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError, ValueError):
             return
-        written = _written(Report(model.path), text)
+        written = read_draft(Report(model.path), text)
         if written is not None and written.name == model.name:
             self.written = written
 
@@ -128,7 +94,7 @@ class Origins:
     def edge(self, first: str, then: str) -> str:
         """Return where `first` is said to come before `then` (a comes-before or comes-after)."""
         if self.written is not None:
-            _, where = loader._comes_before(self.written)
+            _, where = comes_before(self.written)
             if (first, then) in where:
                 return render_key(where[(first, then)])
         return render_key(("units", first, "comes-before"))

@@ -85,10 +85,11 @@ def build_task_graph(facts: Sequence[Symbol], first_choice: bool = False) -> Tas
             "a guard that stays attached, or no arm able to do a step)",
             proven=True,
         )
-    return _read_graph(atoms)
+    return read_task_graph(atoms)
 
 
-def _read_graph(atoms: list[Symbol]) -> TaskGraph:
+def read_task_graph(atoms: list[Symbol]) -> TaskGraph:
+    """Return the task graph the atoms of the task encodings' model describe."""
     by: dict[str, list[Sequence[Symbol]]] = defaultdict(list)
     for atom in atoms:
         by[atom.name].append(atom.arguments)

@@ -1,62 +1,34 @@
 """Read a model file (domain.md section 7) into a `Model`, reporting every problem at once.
 
-The YAML is composed into a node tree and walked by hand, so every scalar stays the
-string written (`no`, `on`, `1` are names) and every key keeps its line and column.
-Reading goes in three stages: `_Reader` turns nodes into what was written (a
-`_Written` per family, unit and spare) and reports problems of form; `_check` reports
-problems of meaning, on the family fields merged under each unit's and spare's own;
-`_build` assembles the `Model` once no problem is left.
+Reading goes in three stages, each public so that `rplanes explain` can run them
+with fewer checks: `read_draft` (rplanes.load.reader) turns the YAML into a
+`Draft` of what was written, reporting problems of form; `check_draft`
+(rplanes.load.checks) reports problems of reference and meaning, on the family
+fields merged under each unit's and spare's own; `build_model` sorts every
+problem into file order, raises them as one ModelError, or assembles the `Model`.
 """
 
 from __future__ import annotations
 
 import math
 import os
-import re
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
-import yaml
-
 from rplanes.errors import ModelError, Problem
-from rplanes.load.validate import (
-    Key,
-    Report,
-    brief,
-    check_lists,
-    check_reach,
-    dismantle_set,
-    find_cycles,
-    known_tools,
-    resolve_goals,
-    script_problems,
-    suggest,
-)
-from rplanes.model import (
-    ABSTRACT_ACTIONS,
-    BARE,
-    DEFAULT_DISMANTLE,
-    DEFAULT_REASSEMBLE,
-    PRIMITIVE_KINDS,
-    ROLES,
-    SEED_SCRIPTS,
-    ActionEntry,
-    Model,
-    Robot,
-    ScriptStep,
-    Spare,
-    Unit,
-)
+from rplanes.load.checks import check_draft
+from rplanes.load.reader import Draft, WrittenPart, comes_before, merged, read_draft
+from rplanes.load.validate import Report, dismantle_set, resolve_goals
+from rplanes.model import SEED_SCRIPTS, Model, Spare, Unit
 
-__all__ = ["dismantle_set", "load_model", "model_from_text", "resolve_goals"]
-
-TOP_KEYS = ("object", "robot", "families", "units", "spares", "scripts", "durations")
-ROBOT_KEYS = ("arms", "bare", "tools", "tool-rack")
-FAMILY_KEYS = ("tool", "arms", "actions", "dismantle", "reassemble", "unplug", "plug")
-UNIT_KEYS = ("family", "comes-before", "comes-after", "connects", *FAMILY_KEYS)
-SPARE_KEYS = ("family", "location", *FAMILY_KEYS)
+__all__ = [
+    "build_model",
+    "dismantle_set",
+    "load_model",
+    "model_from_text",
+    "read_model_file",
+    "resolve_goals",
+]
 
 T = TypeVar("T")
 P = TypeVar("P", Unit, Spare)
@@ -85,624 +57,30 @@ def model_from_text(text: str, path: str = "<string>") -> Model:
     key path, line and column.
     """
     report = Report(path)
-    root = _compose(report, text)
-    if root is None:
+    draft = read_draft(report, text)
+    if draft is not None:
+        check_draft(report, draft)
+    return build_model(report, draft)
+
+
+def build_model(report: Report, draft: Draft | None) -> Model:
+    """Return the Model of `draft`, or raise every problem in `report` as one ModelError.
+
+    `draft` None (no YAML node) with no problem reported is an empty file.
+    """
+    if draft is None:
         report.raise_if_any()
-        raise ModelError([Problem(path, "", "the file is empty", "write a model: see domain.md")])
-    written = _Reader(report).model(root)
-    _check(report, written)
+        raise ModelError(
+            [Problem(report.file, "", "the file is empty", "write a model: see domain.md")]
+        )
     report.problems.sort(key=_reading_order)
     report.raise_if_any()
-    return _build(written, path)
+    return _build(draft, report.file)
 
 
 def _reading_order(problem: Problem) -> tuple[float, int]:
     """Return a sort key that puts problems in file order, those with no line last."""
     return (math.inf if problem.line is None else problem.line, problem.column or 0)
-
-
-def _compose(report: Report, text: str) -> yaml.Node | None:
-    """Return the YAML node tree of `text`, or None after reporting a syntax error."""
-    try:
-        return yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        message = f"YAML syntax error: {error.problem or error.context}"
-        if error.context and error.problem:
-            message += f" ({error.context})"
-        fix = "fix the YAML syntax at this line and column"
-        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
-        report.problems.append(Problem(report.file, "", message, fix, line, column))
-    except yaml.YAMLError as error:
-        report.problems.append(Problem(report.file, "", f"YAML error: {error}", "fix the file"))
-    return None
-
-
-@dataclass
-class _Fields:
-    """The family fields (domain.md section 2) as written in one place; None: not written."""
-
-    tool: str | None = None
-    arms: tuple[str, ...] | None = None
-    actions: dict[str, ActionEntry] | None = None
-    dismantle: tuple[str, ...] | None = None
-    reassemble: tuple[str, ...] | None = None
-    unplug: str | None = None
-    plug: str | None = None
-
-    def written(self) -> frozenset[str]:
-        """Return the names of the fields that have a value."""
-        return frozenset(f.name for f in fields(self) if getattr(self, f.name) is not None)
-
-
-@dataclass
-class _Written:
-    """A family, unit or spare as written: its key path, its family fields, and the rest."""
-
-    key: Key
-    own: _Fields = field(default_factory=_Fields)
-    bad: set[str] = field(default_factory=set)  # fields written but unreadable
-    family: str | None = None
-    comes_before: list[str] = field(default_factory=list)
-    comes_after: list[str] = field(default_factory=list)
-    connects: list[str] = field(default_factory=list)
-    location: str | None = None
-
-    @property
-    def name(self) -> str:
-        """Return the family, unit or spare name (the last part of its key path)."""
-        return str(self.key[-1])
-
-
-@dataclass
-class _WrittenModel:
-    """Everything a model file says, before merging and checking its meaning."""
-
-    name: str | None = None
-    robot: Robot = field(default_factory=lambda: Robot((), {}, (), ""))
-    robot_bad: set[str] = field(default_factory=set)  # robot fields missing or unreadable
-    families: dict[str, _Written] = field(default_factory=dict)
-    units: dict[str, _Written] = field(default_factory=dict)
-    spares: dict[str, _Written] = field(default_factory=dict)
-    scripts: dict[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
-    durations: dict[str, int] = field(default_factory=dict)
-
-
-def _describe(node: yaml.Node) -> str:
-    """Return what a node is, for messages: a list, a mapping, nothing, or `the text`."""
-    if isinstance(node, yaml.SequenceNode):
-        return f"a list of {len(node.value)}"
-    if isinstance(node, yaml.MappingNode):
-        return "a mapping"
-    return f"`{node.value}`" if str(node.value).strip() else "nothing"
-
-
-class _Reader:
-    """Turn a YAML node tree into a `_WrittenModel`, reporting problems of form."""
-
-    def __init__(self, report: Report) -> None:
-        self.report = report
-
-    def mark(self, key: Key, node: yaml.Node) -> None:
-        """Remember where `key` is written (1-based line and column)."""
-        self.report.marks[key] = (node.start_mark.line + 1, node.start_mark.column + 1)
-
-    def mapping(
-        self,
-        node: yaml.Node,
-        key: Key,
-        allowed: Sequence[str] | None = None,
-        required: Sequence[str] = (),
-        noun: str = "key",
-    ) -> dict[str, yaml.Node] | None:
-        """Return a mapping node's entries by key, reporting unknown, duplicate and missing keys.
-
-        `allowed` None allows any key. An unknown or duplicate key is left out.
-        """
-        if not isinstance(node, yaml.MappingNode):
-            self.report.add(key, f"expected a mapping, found {_describe(node)}", "write key: value")
-            return None
-        out: dict[str, yaml.Node] = {}
-        for key_node, value in node.value:
-            name = self.name(key_node, key)
-            if name is None:
-                continue
-            self.mark((*key, name), key_node)
-            if allowed is not None and name not in allowed:
-                self.report.add(
-                    (*key, name),
-                    f"unknown {noun} {name}{suggest(name, allowed)}",
-                    f"use one of: {', '.join(allowed)}",
-                )
-            elif name in out:
-                self.report.add((*key, name), f"duplicate key {name}", "write each key once")
-            else:
-                out[name] = value
-        for name in required:
-            if name not in out:
-                self.report.add((*key, name), f"missing required key {name}", f"add {name}")
-        return out
-
-    def name(self, node: yaml.Node, key: Key) -> str | None:
-        """Return a scalar's text as written, or None after reporting a non-name."""
-        if isinstance(node, yaml.ScalarNode) and str(node.value).strip():
-            return str(node.value)
-        self.report.add(key, f"expected a name, found {_describe(node)}", "write a name")
-        return None
-
-    def names(self, node: yaml.Node, key: Key, unique: bool = False) -> list[str] | None:
-        """Return a list of names, or None after reporting what is wrong with it."""
-        if not isinstance(node, yaml.SequenceNode):
-            value = f"[{node.value}]" if isinstance(node, yaml.ScalarNode) else "[a, b]"
-            self.report.add(key, f"expected a list, found {_describe(node)}", f"write {value}")
-            return None
-        out: list[str] = []
-        for index, item in enumerate(node.value):
-            self.mark((*key, index), item)
-            name = self.name(item, (*key, index))
-            if name is not None and unique and name in out:
-                self.report.add((*key, index), f"{name} is listed twice", "list it once")
-            elif name is not None:
-                out.append(name)
-        return out if len(out) == len(node.value) else None
-
-    def model(self, root: yaml.Node) -> _WrittenModel:
-        """Read the top-level mapping of a model file."""
-        out = _WrittenModel()
-        self.mark((), root)
-        top = self.mapping(root, (), TOP_KEYS, ("object", "robot", "units"))
-        if top is None:
-            out.robot_bad.update(ROBOT_KEYS)
-            return out
-        if "object" in top:
-            out.name = self.name(top["object"], ("object",))
-        self.robot(top.get("robot"), out)
-        out.families = self.parts(top.get("families"), "families", FAMILY_KEYS, ())
-        out.units = self.parts(top.get("units"), "units", UNIT_KEYS, ("family",))
-        if "units" in top and isinstance(top["units"], yaml.MappingNode) and not out.units:
-            self.report.add(("units",), "the object has no units", "add at least one unit")
-        out.spares = self.parts(top.get("spares"), "spares", SPARE_KEYS, ("family", "location"))
-        if "scripts" in top:
-            out.scripts = self.scripts(top["scripts"])
-        if "durations" in top:
-            out.durations = self.durations(top["durations"])
-        return out
-
-    def robot(self, node: yaml.Node | None, out: _WrittenModel) -> None:
-        """Read the robot: its arms, their bare tools, the shared tools and the tool rack."""
-        out.robot_bad.update(ROBOT_KEYS)
-        entries = (
-            None
-            if node is None
-            else self.mapping(node, ("robot",), ROBOT_KEYS, ("arms", "bare", "tool-rack"))
-        )
-        if entries is None:
-            return
-        arms = self.names(entries["arms"], ("robot", "arms"), True) if "arms" in entries else None
-        if arms == []:
-            self.report.add(("robot", "arms"), "the robot has no arms", "list its arms")
-        bare = self.bare(entries["bare"]) if "bare" in entries else None
-        tools = self.names(entries["tools"], ("robot", "tools"), True) if "tools" in entries else []
-        rack = None
-        if "tool-rack" in entries:
-            rack = self.name(entries["tool-rack"], ("robot", "tool-rack"))
-        out.robot = Robot(tuple(arms or ()), bare or {}, tuple(tools or ()), rack or "")
-        values: dict[str, object] = {"arms": arms, "bare": bare, "tools": tools, "tool-rack": rack}
-        out.robot_bad = {name for name, value in values.items() if value is None}
-
-    def bare(self, node: yaml.Node) -> dict[str, str] | None:
-        """Read the robot's bare tools: arm -> tool name."""
-        entries = self.mapping(node, ("robot", "bare"))
-        if entries is None:
-            return None
-        out = {arm: self.name(value, ("robot", "bare", arm)) for arm, value in entries.items()}
-        return (
-            {arm: tool for arm, tool in out.items() if tool is not None}
-            if all(out.values())
-            else None
-        )
-
-    def parts(
-        self, node: yaml.Node | None, section: str, allowed: Sequence[str], required: Sequence[str]
-    ) -> dict[str, _Written]:
-        """Read the families, units or spares section.
-
-        An entry that is not a mapping is kept, empty, so that naming it is no error.
-        """
-        if node is None:
-            return {}
-        entries = self.mapping(node, (section,))
-        out: dict[str, _Written] = {}
-        for name, value in (entries or {}).items():
-            out[name] = _Written((section, name))
-            part = self.mapping(value, out[name].key, allowed, required)
-            if part is not None:
-                self.part(part, out[name])
-        return out
-
-    def part(self, entries: Mapping[str, yaml.Node], out: _Written) -> None:
-        """Read one family, unit or spare's keys into `out`."""
-        key = out.key
-        for name, value in entries.items():
-            if name in ("family", "location"):
-                setattr(out, name, self.name(value, (*key, name)))
-            elif name in ("comes-before", "comes-after", "connects"):
-                setattr(out, name.replace("-", "_"), self.names(value, (*key, name)) or [])
-            elif name in ("tool", "unplug", "plug"):
-                self.own(out, name, self.name(value, (*key, name)))
-            elif name == "arms":
-                arms = self.names(value, (*key, name), unique=True)
-                if arms == []:
-                    self.report.add((*key, name), "arms is empty", "list at least one arm")
-                self.own(out, name, tuple(arms) if arms else None)
-            elif name == "actions":
-                self.own(out, name, self.actions(value, (*key, name)))
-            else:
-                self.own(out, name, self.action_list(value, (*key, name)))
-
-    def own(self, out: _Written, name: str, value: object) -> None:
-        """Set family field `name` of `out`, or mark it unreadable when `value` is None."""
-        if value is None:
-            out.bad.add(name)
-        else:
-            setattr(out.own, name, value)
-
-    def actions(self, node: yaml.Node, key: Key) -> dict[str, ActionEntry] | None:
-        """Read an action table: abstract action -> [verb, where]."""
-        entries = self.mapping(node, key, ABSTRACT_ACTIONS, noun="abstract action")
-        if entries is None:
-            return None
-        table: dict[str, ActionEntry] = {}
-        for action, value in entries.items():
-            entry = self.entry(value, (*key, action))
-            if entry is not None:
-                table[action] = entry
-        return table if len(table) == len(entries) else None
-
-    def entry(self, node: yaml.Node, key: Key) -> ActionEntry | None:
-        """Read one action entry: a 2-element list [verb, where]."""
-        if isinstance(node, yaml.SequenceNode) and len(node.value) == 2:
-            words = self.names(node, key)
-            return ActionEntry(words[0], words[1]) if words else None
-        self.report.add(
-            key,
-            f"an action entry is a 2-element list [verb, where], found {_describe(node)}",
-            f"write e.g. {key[-1]}: [unscrew, outset]",
-        )
-        return None
-
-    def action_list(self, node: yaml.Node, key: Key) -> tuple[str, ...] | None:
-        """Read a dismantle or reassemble list of abstract actions."""
-        actions = self.names(node, key)
-        if actions is None:
-            return None
-        for index, action in enumerate(actions):
-            self.abstract(action, (*key, index))
-        return tuple(actions)
-
-    def abstract(self, action: str, key: Key) -> bool:
-        """Return whether `action` is an abstract action, reporting it if not."""
-        if action in ABSTRACT_ACTIONS:
-            return True
-        self.report.add(
-            key,
-            f"unknown abstract action {action}{suggest(action, ABSTRACT_ACTIONS)}",
-            f"use one of: {', '.join(ABSTRACT_ACTIONS)}",
-        )
-        return False
-
-    def scripts(self, node: yaml.Node) -> dict[str, tuple[ScriptStep, ...]]:
-        """Read the model's own scripts: name -> list of `ACTION ROLE` steps."""
-        out: dict[str, tuple[ScriptStep, ...]] = {}
-        for name, value in (self.mapping(node, ("scripts",)) or {}).items():
-            key: Key = ("scripts", name)
-            texts = self.names(value, key)
-            if texts == []:
-                self.report.add(key, "a script needs at least one step", "add a step")
-            steps = [self.step(text, (*key, i)) for i, text in enumerate(texts or ())]
-            if texts and all(steps):
-                out[name] = tuple(s for s in steps if s is not None)
-        return out
-
-    def step(self, text: str, key: Key) -> ScriptStep | None:
-        """Read one script step such as `remove target`."""
-        words = text.split()
-        if len(words) != 2:
-            self.report.add(
-                key, f"a step is `ACTION ROLE`, found `{text}`", "write e.g. `remove target`"
-            )
-            return None
-        action, role = words
-        ok = self.abstract(action, key)
-        if role not in ROLES:
-            self.report.add(
-                key, f"unknown role {role}{suggest(role, ROLES)}", "use target or replacement"
-            )
-            ok = False
-        return ScriptStep(action, role) if ok else None
-
-    def durations(self, node: yaml.Node) -> dict[str, int]:
-        """Read durations: primitive kind or verb -> a positive number of ticks."""
-        out: dict[str, int] = {}
-        for name, value in (self.mapping(node, ("durations",)) or {}).items():
-            text = self.name(value, ("durations", name))
-            if text is None:
-                continue
-            if re.fullmatch(r"[0-9]+", text) and int(text) > 0:
-                out[name] = int(text)
-            else:
-                self.report.add(
-                    ("durations", name),
-                    f"a duration is a positive whole number of ticks, found `{text}`",
-                    "write e.g. 1 or 3",
-                )
-        return out
-
-
-def _merged(family: _Written, part: _Written) -> tuple[_Fields, set[str]]:
-    """Return a part's family fields merged under its own, and those that are unreadable.
-
-    The part's own value of a field wins; its action table is merged with the
-    family's action by action. dismantle and reassemble default as domain.md says.
-    """
-    own = part.own.written()
-    out = replace(family.own, **{name: getattr(part.own, name) for name in own})
-    if family.own.actions is not None and part.own.actions is not None:
-        out.actions = {**family.own.actions, **part.own.actions}
-    inherited = {name for name in family.bad if name == "actions" or name not in own}
-    bad = part.bad | inherited
-    return _with_defaults(out), bad
-
-
-def _with_defaults(own: _Fields) -> _Fields:
-    """Return `own` with the default dismantle and reassemble lists where none is written."""
-    return replace(
-        own,
-        dismantle=own.dismantle if own.dismantle is not None else DEFAULT_DISMANTLE,
-        reassemble=own.reassemble if own.reassemble is not None else DEFAULT_REASSEMBLE,
-    )
-
-
-# Which family fields each check of a part's fields reads.
-_REACH = frozenset({"tool", "arms"})
-_LISTS = frozenset({"actions", "dismantle", "reassemble"})
-
-
-def _check(report: Report, model: _WrittenModel) -> None:
-    """Report every problem of meaning: references, tools and arms, lists, cycles, scripts."""
-    _check_robot(report, model)
-    for kin in model.families.values():
-        _check_refs(report, model, kin)
-        _check_family(report, model, kin)
-    for part in [*model.units.values(), *model.spares.values()]:
-        _check_refs(report, model, part)
-        family = _family_of(report, model, part)
-        if family is not None:
-            _check_merged(report, model, family, part)
-    _check_graph(report, model)
-    for name, steps in model.scripts.items():
-        for index, message in script_problems(steps):
-            key: Key = ("scripts", name) if index is None else ("scripts", name, index)
-            report.add(key, message, "reorder or change the script's steps")
-    _check_durations(report, model)
-
-
-def _check_robot(report: Report, model: _WrittenModel) -> None:
-    """Report bare tools of unknown arms, arms without one, shared ones, and tools named bare."""
-    robot = model.robot
-    if "arms" not in model.robot_bad and "bare" not in model.robot_bad:
-        for arm in robot.bare:
-            if arm not in robot.arms:
-                report.add(
-                    ("robot", "bare", arm),
-                    f"unknown arm {arm}{suggest(arm, robot.arms)}",
-                    f"give bare tools to the robot's arms: {', '.join(robot.arms)}",
-                )
-        for arm in robot.arms:
-            if arm not in robot.bare:
-                report.add(("robot", "bare"), f"arm {arm} has no bare tool", f"add {arm}: NAME")
-    owner: dict[str, str] = {}
-    for arm, tool in robot.bare.items():
-        if tool in owner:
-            report.add(
-                ("robot", "bare", arm),
-                f"{tool} is already the bare tool of {owner[tool]}",
-                "give each arm a bare tool of its own",
-            )
-        elif tool in robot.tools:
-            report.add(
-                ("robot", "bare", arm),
-                f"{tool} is a robot tool, so it cannot be a bare tool too",
-                "rename the bare tool",
-            )
-        elif tool == BARE:
-            report.add(("robot", "bare", arm), f"a tool may not be called {BARE}", "rename it")
-        owner.setdefault(tool, arm)
-    for index, tool in enumerate(robot.tools):
-        if tool == BARE:
-            report.add(("robot", "tools", index), f"a tool may not be called {BARE}", "rename it")
-
-
-def _check_refs(report: Report, model: _WrittenModel, part: _Written) -> None:
-    """Report unknown tools, arms and units named in one family, unit or spare."""
-    robot = model.robot
-    tool = part.own.tool
-    if tool is not None and not model.robot_bad & {"tools", "bare"}:
-        tools = known_tools(robot)
-        if tool not in tools:
-            report.add(
-                (*part.key, "tool"),
-                f"unknown tool {tool}{suggest(tool, tools)}",
-                f"use one of: {', '.join(tools)}",
-            )
-    if "arms" not in model.robot_bad:
-        for index, arm in enumerate(part.own.arms or ()):
-            if arm not in robot.arms:
-                report.add(
-                    (*part.key, "arms", index),
-                    f"unknown arm {arm}{suggest(arm, robot.arms)}",
-                    f"use the robot's arms: {', '.join(robot.arms)}",
-                )
-    for name in ("comes-before", "comes-after", "connects"):
-        for index, unit in enumerate(getattr(part, name.replace("-", "_"))):
-            if unit not in model.units:
-                report.add(
-                    (*part.key, name, index),
-                    f"unknown unit {unit}{suggest(unit, model.units)}",
-                    f"name one of the units: {brief(list(model.units))}",
-                )
-            elif unit == part.name and name == "connects":
-                report.add(
-                    (*part.key, name, index),
-                    "a unit cannot plug into itself",
-                    "name the units it plugs into",
-                )
-    if part.key[0] == "spares" and part.name in model.units:
-        report.add(part.key, f"a unit is also called {part.name}", "give the spare its own name")
-
-
-def _family_of(report: Report, model: _WrittenModel, part: _Written) -> _Written | None:
-    """Return a unit or spare's family, or None after reporting an unknown one."""
-    if part.family is None:
-        return None
-    if part.family not in model.families:
-        report.add(
-            (*part.key, "family"),
-            f"unknown family {part.family}{suggest(part.family, model.families)}",
-            f"name one of the families: {brief(list(model.families))}",
-        )
-        return None
-    return model.families[part.family]
-
-
-def _label(part: _Written) -> str:
-    """Return `family NAME`, `unit NAME` or `spare NAME`, for messages."""
-    kind = {"families": "family", "units": "unit", "spares": "spare"}[str(part.key[0])]
-    return f"{kind} {part.name}"
-
-
-def _readable(values: _Fields, bad: set[str], check: frozenset[str]) -> bool:
-    """Return whether every field `check` reads has a readable value."""
-    return not bad & check and all(getattr(values, name) is not None for name in check)
-
-
-def _check_family(report: Report, model: _WrittenModel, family: _Written) -> None:
-    """Check a family's own fields together, so that its units need not repeat the problem."""
-    values = _with_defaults(family.own)
-    label = _label(family)
-    if _readable(values, family.bad, _REACH) and not model.robot_bad & {"arms", "bare"}:
-        check_reach(
-            report, (*family.key, "tool"), label, str(values.tool), values.arms or (), model.robot
-        )
-    if _readable(values, family.bad, _LISTS):
-        _check_lists(report, family, values)
-
-
-def _check_merged(report: Report, model: _WrittenModel, family: _Written, part: _Written) -> None:
-    """Check a unit or spare's merged fields, where its own fields change what its family had.
-
-    A check that reads only fields the family sets has been done on the family.
-    The action lists of spares are not checked: a spare is never dismantled.
-    """
-    values, bad = _merged(family, part)
-    family_values = _with_defaults(family.own)
-    mine = part.own.written() | part.bad
-    label = _label(part)
-    for name in ("tool", "arms"):
-        if getattr(values, name) is None and name not in bad:
-            report.add(
-                part.key,
-                f"{label} has no {name}: neither it nor its family sets one",
-                f"add {name} to {label} or to its family",
-            )
-
-    def run(check: frozenset[str]) -> bool:
-        done_by_family = _readable(family_values, family.bad, check)
-        return bool(check & mine or not done_by_family) and not bad & check
-
-    if run(_REACH) and _readable(values, bad, _REACH) and not model.robot_bad & {"arms", "bare"}:
-        check_reach(
-            report, (*part.key, "tool"), label, str(values.tool), values.arms or (), model.robot
-        )
-    if part.key[0] == "units" and run(_LISTS):
-        _check_lists(report, part, replace(values, actions=values.actions or {}))
-    if part.connects and "unplug" not in bad and "plug" not in bad:
-        lacking = [name for name in ("unplug", "plug") if getattr(values, name) is None]
-        if lacking:
-            report.add(
-                (*part.key, "connects"),
-                f"{part.name} connects to {', '.join(part.connects)} "
-                f"but has no {' or '.join(lacking)} verb",
-                f"add {': VERB, '.join(lacking)}: VERB to {label} or to its family",
-            )
-
-
-def _check_lists(report: Report, part: _Written, values: _Fields) -> None:
-    """Check the dismantle and reassemble lists of a family or unit against its action table."""
-    mine = part.own.written()
-
-    def key_of(name: str, index: int | None) -> Key:
-        if name in mine:
-            return (*part.key, name) if index is None else (*part.key, name, index)
-        return (*part.key, "actions") if "actions" in mine else part.key
-
-    label = _label(part)
-    check_lists(
-        report,
-        key_of,
-        label,
-        values.actions or {},
-        values.dismantle or (),
-        values.reassemble or (),
-    )
-
-
-def _comes_before(model: _WrittenModel) -> tuple[dict[str, list[str]], dict[tuple[str, str], Key]]:
-    """Return each unit's comes-before list with comes-after folded in, and where each edge is.
-
-    A unit's own comes-before come first, in order; each `comes-after: [X]` on
-    unit U then appends U to X's list, in file order; no name is listed twice.
-    """
-    after: dict[str, list[str]] = {name: [] for name in model.units}
-    where: dict[tuple[str, str], Key] = {}
-    for unit in model.units.values():
-        for index, other in enumerate(unit.comes_before):
-            if other in after and other not in after[unit.name]:
-                after[unit.name].append(other)
-                where[(unit.name, other)] = (*unit.key, "comes-before", index)
-    for unit in model.units.values():
-        for index, other in enumerate(unit.comes_after):
-            if other in after and unit.name not in after[other]:
-                after[other].append(unit.name)
-                where[(other, unit.name)] = (*unit.key, "comes-after", index)
-    return after, where
-
-
-def _check_graph(report: Report, model: _WrittenModel) -> None:
-    """Report every comes-before cycle, naming it in order."""
-    after, where = _comes_before(model)
-    for cycle in find_cycles(list(model.units), after):
-        report.add(
-            where[(cycle[0], cycle[1])],
-            f"comes-before cycle: {' -> '.join(cycle)}",
-            "drop one of these comes-before or comes-after relations",
-        )
-
-
-def _check_durations(report: Report, model: _WrittenModel) -> None:
-    """Report a duration key that is neither a primitive kind nor a verb of the model."""
-    verbs: set[str] = set()
-    for part in [*model.families.values(), *model.units.values(), *model.spares.values()]:
-        verbs.update(entry.verb for entry in (part.own.actions or {}).values())
-        verbs.update(v for v in (part.own.unplug, part.own.plug) if v is not None)
-    names = [*PRIMITIVE_KINDS, *sorted(verbs)]
-    for name in model.durations:
-        if name not in names:
-            report.add(
-                ("durations", name),
-                f"{name} is neither a primitive kind nor a verb{suggest(name, names)}",
-                f"use a kind ({', '.join(PRIMITIVE_KINDS)}) or a verb of an action table",
-            )
 
 
 def _need(value: T | None) -> T:
@@ -712,9 +90,9 @@ def _need(value: T | None) -> T:
     return value
 
 
-def _build(model: _WrittenModel, path: str) -> Model:
-    """Assemble the Model of a written model that has no problem left."""
-    after, _ = _comes_before(model)
+def _build(model: Draft, path: str) -> Model:
+    """Assemble the Model of a draft that has no problem left."""
+    after, _ = comes_before(model)
     units = {
         name: _part(
             Unit, model, unit, connects=tuple(unit.connects), comes_before=tuple(after[name])
@@ -736,10 +114,10 @@ def _build(model: _WrittenModel, path: str) -> Model:
     )
 
 
-def _part(kind: type[P], model: _WrittenModel, part: _Written, **extra: Any) -> P:
+def _part(kind: type[P], model: Draft, part: WrittenPart, **extra: Any) -> P:
     """Return the Unit or Spare of a checked part, its family fields merged."""
     family = _need(part.family)
-    values, _ = _merged(model.families[family], part)
+    values, _ = merged(model.families[family], part)
     return kind(
         name=part.name,
         family=family,

@@ -274,19 +274,23 @@ def dismantle_set(model: Model, target: str) -> list[str]:
     return [name for name in model.units if name in found]
 
 
-def resolve_goals(model: Model, goals: Sequence[Goal], source: str = "goals") -> list[Goal]:
+def resolve_goals(
+    model: Model, goals: Sequence[Goal], source: str = "goals", meaning: bool = True
+) -> list[Goal]:
     """Check `goals` against `model`; return them with every swap's replacement filled in.
 
     A swap given no replacement gets the first spare, in file order, of the target's
     family that no goal names or has been given. `source` says where the goals came
     from (a file, "command line") and is the file of every problem; keys are
-    `goals[i].script`, `goals[i].target`, `goals[i].replacement`. Raises one
-    ModelError with every problem found.
+    `goals[i].script`, `goals[i].target`, `goals[i].replacement`. Without `meaning`
+    only the names are checked, not whether each part can run its script's actions
+    (`rplanes explain` leaves that to the solver). Raises one ModelError with every
+    problem found.
     """
     report = Report(source)
     chosen = _check_named(report, model, goals)
     _choose_spares(report, model, goals, chosen)
-    if not report.problems:
+    if meaning and not report.problems:
         _check_parts(report, model, goals, chosen)
     report.raise_if_any()
     return [Goal(g.script, g.target, chosen.get(i)) for i, g in enumerate(goals)]
