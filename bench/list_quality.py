@@ -6,7 +6,7 @@ Usage: python bench/list_quality.py [--sizes 25,50,100,200] [--seeds 1,2,3]
 
 Per instance (the swap of the deep target of `rplanes generate --units N
 --seed S`, and the deepest laser-station goals of bench/scale.py), each
-method (a name of `improve_list_plan`) starts from its own quick plan and then
+method (a name of `IMPROVERS` in bench/list_improvers.py) starts from its own quick plan and then
 improves it for `--seconds` of this process's CPU time (not wall time: the
 machine may be shared):
 
@@ -32,6 +32,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
+from list_improvers import FIRST_RULES, IMPROVERS  # bench/list_improvers.py, beside this script
 from run import machine  # bench/run.py, beside this script
 from scale import LASER_GOALS, instance  # bench/scale.py, beside this script
 
@@ -41,7 +42,8 @@ from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Model, StartState, default_start
 from rplanes.plan import Step
-from rplanes.quick.list_schedule import FIRST_RULES, RULES, improve_list_plan, list_plan
+from rplanes.quick.list_schedule import RULES, list_plan
+from rplanes.quick.list_search import improve_list_plan
 
 
 @dataclass
@@ -90,7 +92,7 @@ def run_method(task: Task, method: str, seconds: float, passes: int | None) -> O
         quick,
         left,
         passes=passes,
-        method=method,
+        improver=IMPROVERS[method],
         clock=time.process_time,
     )
     cpu = time.process_time() - began
@@ -142,6 +144,9 @@ def main() -> int:
         f"gen:{n}/{s}" for n in args.sizes.split(",") if n for s in args.seeds.split(",") if s
     ]
     methods = [m for m in args.methods.split(",") if m]
+    unknown = [m for m in methods if m not in IMPROVERS]
+    if unknown:
+        parser.error(f"unknown method {', '.join(unknown)}: one of {', '.join(IMPROVERS)}")
     budget = f"{args.seconds:g} CPU s per method" + (
         f", the searches {args.passes} passes" if args.passes is not None else ""
     )

@@ -13,7 +13,7 @@ from rplanes.ground.tasks import build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 from rplanes.plan import Plan
-from rplanes.quick.list_schedule import FIRST_RULES, list_plan
+from rplanes.quick.list_schedule import list_plan
 from rplanes.search.banded import band, banded_search, job_starts, radius_for
 
 
@@ -52,7 +52,7 @@ def test_the_band_search_shortens_a_plan_and_keeps_it_valid() -> None:
     graph = build_task_graph(facts)
     bounds = compute_bounds(graph, start)
     # the first rules alone, no perturbed passes: a plan with room to save
-    steps = list_plan(made.model, graph, bounds, start, tries=0, rules=FIRST_RULES)
+    steps = list_plan(made.model, graph, bounds, start, tries=0, rules=("start", "finish"))
     first = Plan(made.model.name, goals, steps)
     options = SolveOptions(ground_limit=1200, lns=1.0)
     found = banded_search(
@@ -73,7 +73,7 @@ def test_over_the_limit_bands_only_when_asked_each_plan_with_its_reason_and_no_p
     banded = plan(made.model, goals, SolveOptions(ground_limit=1200, lns=1.0, time_limit=10))
     for result in (listed, banded):
         assert result.status is Status.FEASIBLE  # a band proves nothing
-        assert result.plan is not None and check_plan(made.model, result.plan) == []
+        assert check_plan(made.model, result.plan) == []
         assert result.lower_bound == bound  # the computed one
     assert "large-neighbourhood search in" in banded.reason
     assert "large-neighbourhood" not in listed.reason

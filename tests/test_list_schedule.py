@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
+from bench.list_improvers import FIRST_RULES, IMPROVERS, balanced_score
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.check.checker import format_violations
@@ -14,18 +17,11 @@ from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import Model, StartState, default_start
 from rplanes.quick.greedy import greedy_plan
-from rplanes.quick.list_schedule import (
-    FIRST_RULES,
-    RULES,
-    ListScheduler,
-    _Choice,
-    _noisy,
-    improve_list_plan,
-    list_plan,
-)
-from rplanes.quick.list_search import _balanced, _summed
+from rplanes.quick.list_schedule import RULES, Choice, ListScheduler, list_plan, noisy_rule
+from rplanes.quick.list_search import improve_list_plan, summed_score
 
-FACTS = Path(__file__).resolve().parent.parent / "facts"
+ROOT = Path(__file__).resolve().parent.parent
+FACTS = ROOT / "facts"
 MODELS = {
     name: load_model(FACTS / f"{name}.yaml") for name in ("laser-station", "simple-satellite")
 }
@@ -148,7 +144,9 @@ def test_a_generated_task_is_improved_the_same_way_twice(method: str) -> None:
     model, goals, graph, bounds, start = generated_task()
     first = list_plan(model, graph, bounds, start)
     runs = [
-        improve_list_plan(model, graph, bounds, start, first, 0, passes=40, seed=3, method=method)
+        improve_list_plan(
+            model, graph, bounds, start, first, 0, passes=40, seed=3, improver=IMPROVERS[method]
+        )
         for _ in range(2)
     ]
     assert runs[0] == runs[1]
@@ -164,7 +162,9 @@ def test_the_search_on_a_generated_task_beats_the_independent_passes() -> None:
     model, goals, graph, bounds, start = generated_task()
     first = list_plan(model, graph, bounds, start)
     made = {
-        method: improve_list_plan(model, graph, bounds, start, first, 0, passes=100, method=method)
+        method: improve_list_plan(
+            model, graph, bounds, start, first, 0, passes=100, improver=IMPROVERS[method]
+        )
         for method in ("noisy", "search")
     }
     assert max(s.end for s in made["search"][0]) < max(s.end for s in made["noisy"][0])
@@ -172,10 +172,14 @@ def test_the_search_on_a_generated_task_beats_the_independent_passes() -> None:
 
 
 def test_an_unknown_method_is_refused() -> None:
-    model, _, graph, bounds, start = task_of("laser-station", Goal("stow", "door1"))
-    first = list_plan(model, graph, bounds, start)
-    with pytest.raises(ValueError, match="unknown method"):
-        improve_list_plan(model, graph, bounds, start, first, 0, method="annealing")
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "list_quality.py"), "--methods", "search,annealing"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 2
+    assert "unknown method annealing: one of balance, noisy, search" in run.stderr
 
 
 def test_the_first_rules_stay_reachable() -> None:
@@ -192,9 +196,9 @@ def test_the_skipped_trials_change_no_choice() -> None:
     # _place_one skips the trials that cannot start before the best so far; ranking every
     # trial (a rule whose first key is later than any start skips none) picks the same pairs
     model, _, graph, bounds, start = generated_task()
-    noisy = _noisy(7)
+    noisy = noisy_rule(7)
 
-    def unskippable(c: _Choice) -> tuple[int, ...]:
+    def unskippable(c: Choice) -> tuple[int, ...]:
         return (10**9, *noisy(c))
 
     fast = ListScheduler(model, graph, bounds, start, noisy)
@@ -208,16 +212,16 @@ def test_a_noisy_factor_does_not_depend_on_the_order_jobs_are_ranked() -> None:
     model, _, graph, bounds, start = generated_task()
     s = ListScheduler(model, graph, bounds, start, RULES["start"])
     choices = [
-        _Choice(arm, j, trial, s.tail[j], rank, j)
+        Choice(arm, j, trial, s.tail[j], rank, j)
         for j in s._candidates()
         for arm, rank in s.jobs[j].ranks.items()
         if (trial := s.trial(arm, j)) is not None
     ]
     assert len({c.job for c in choices}) > 1
-    forward, backward = _noisy(5), _noisy(5)
+    forward, backward = noisy_rule(5), noisy_rule(5)
     keys = [forward(c) for c in choices]
     assert keys == [backward(c) for c in reversed(choices)][::-1]
-    assert keys != [_noisy(6)(c) for c in choices]
+    assert keys != [noisy_rule(6)(c) for c in choices]
 
 
 def test_the_balanced_score_prefers_the_earlier_arm_later() -> None:
@@ -230,5 +234,5 @@ def test_the_balanced_score_prefers_the_earlier_arm_later() -> None:
     late, early = sorted(b.state.arms, key=lambda arm: b.state.arms[arm].free, reverse=True)
     b.state.arms[early].free += 1
     assert b.state.arms[early].free <= b.state.arms[late].free
-    assert _balanced(b) < _balanced(a)
-    assert _summed(a) < _summed(b)
+    assert balanced_score(b) < balanced_score(a)
+    assert summed_score(a) < summed_score(b)

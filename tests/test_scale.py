@@ -25,7 +25,7 @@ from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import default_start
-from rplanes.quick.list_schedule import improve_list_plan
+from rplanes.quick.list_search import improve_list_plan
 from rplanes.search.solve import TOP_DOWN_GAP, chosen, ground_estimate, quick_steps
 
 LASER = load_model(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")

@@ -12,7 +12,7 @@ from collections.abc import Iterable
 
 from clingo import Function, Number, String, Symbol, SymbolType
 
-from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
+from rplanes.decode.steps import Move, ToolChange, step_of
 from rplanes.errors import RplanesError
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import StartState
@@ -43,60 +43,24 @@ def decode_starts(atoms: Iterable[Symbol], graph: TaskGraph, start: StartState) 
             else:
                 job_place, kind = graph.jobs[job].place, graph.jobs[job].kind
             if job_place != place:
-                steps.append(
-                    Step(
-                        tick - graph.move_ticks,
-                        tick,
-                        arm,
-                        "move",
-                        job_place,
-                        move_text(arm, job_place),
-                    )
-                )
+                steps.append(step_of(Move(job_place), arm, tick - graph.move_ticks, tick))
                 place = job_place
             if job.name in ("rel", "acq"):
                 name = _text(job.arguments[0])
                 if job.name == "rel":
                     if tool != name:
                         raise DecodeError(f"{arm} releases {name} at {tick} holding {tool}")
-                    ticks, text, tool = graph.release_ticks, release_text(name), None
+                    ticks, tool = graph.release_ticks, None
                 else:
                     if tool is not None:
                         raise DecodeError(f"{arm} acquires {name} at {tick} holding {tool}")
-                    ticks, text, tool = graph.acquire_ticks, acquire_text(name), name
-                steps.append(Step(tick, tick + ticks, arm, kind, place, text, tool=name))
+                    ticks, tool = graph.acquire_ticks, name
+                steps.append(step_of(ToolChange(kind, name, place), arm, tick, tick + ticks))
                 continue
             info = graph.jobs[job]
             if info.tools.get(arm) != tool:
                 raise DecodeError(f"{arm} does {job} at {tick} holding {tool}")
-            if info.kind == "act":
-                assert info.action is not None and info.where is not None
-                steps.append(
-                    Step(
-                        tick,
-                        tick + info.duration,
-                        arm,
-                        "act",
-                        place,
-                        act_text(info.verb, info.part, info.action, info.where),
-                        unit=info.part,
-                        action=info.action,
-                        verb=info.verb,
-                    )
-                )
-            else:
-                steps.append(
-                    Step(
-                        tick,
-                        tick + info.duration,
-                        arm,
-                        info.kind,
-                        place,
-                        wire_text(info.verb, info.part),
-                        unit=info.part,
-                        verb=info.verb,
-                    )
-                )
+            steps.append(step_of(info, arm, tick, tick + info.duration))
     return steps
 
 

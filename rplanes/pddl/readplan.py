@@ -28,7 +28,7 @@ import re
 
 from clingo import Symbol
 
-from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
+from rplanes.decode.steps import Move, ToolChange, step_of
 from rplanes.model import Model
 from rplanes.pddl.export import PddlTask
 from rplanes.pddl.names import PddlError, decode
@@ -103,16 +103,16 @@ def _step(
         _name(where, "pl", args[1], task.places)
         to = _name(where, "pl", args[2], task.places)
         end = start + (g.move_ticks if ticks is None else ticks)
-        return Step(start, end, arm, "move", to, move_text(arm, to))
+        return step_of(Move(to), arm, start, end)
     if name in ("release", "acquire"):
         _arity(where, name, args, 2)
         arm = _name(where, "arm", args[0], arms)
         tool = _name(where, "tl", args[1], task.tools)
         if name == "release":
             end = start + (g.release_ticks if ticks is None else ticks)
-            return Step(start, end, arm, "release", g.rack, release_text(tool), tool=tool)
+            return step_of(ToolChange("release", tool, g.rack), arm, start, end)
         end = start + (g.acquire_ticks if ticks is None else ticks)
-        return Step(start, end, arm, "acquire", g.rack, acquire_text(tool), tool=tool)
+        return step_of(ToolChange("acquire", tool, g.rack), arm, start, end)
     if name not in jobs:
         raise PddlError(f"{where}: ({name} ...) is no action of this task's domain")
     job = g.jobs[jobs[name]]
@@ -120,27 +120,4 @@ def _step(
     arm = _name(where, "arm", args[0], arms)
     _name(where, "tl", args[1], task.tools)
     end = start + (job.duration if ticks is None else ticks)
-    if job.kind == "act":
-        assert job.action is not None and job.where is not None
-        text = act_text(job.verb, job.part, job.action, job.where)
-        return Step(
-            start,
-            end,
-            arm,
-            "act",
-            job.place,
-            text,
-            unit=job.part,
-            action=job.action,
-            verb=job.verb,
-        )
-    return Step(
-        start,
-        end,
-        arm,
-        job.kind,
-        job.place,
-        wire_text(job.verb, job.part),
-        unit=job.part,
-        verb=job.verb,
-    )
+    return step_of(job, arm, start, end)

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds
-from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
+from rplanes.decode.steps import Move, ToolChange, step_of
 from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import Model, StartState
@@ -28,13 +28,13 @@ class _World:
     clock: int = 0
     steps: list[Step] = field(default_factory=list)
 
-    def _emit(self, arm: str, kind: str, place: str, text: str, ticks: int, **extra: str) -> None:
-        self.steps.append(Step(self.clock, self.clock + ticks, arm, kind, place, text, **extra))
+    def _emit(self, arm: str, what: Job | Move | ToolChange, ticks: int) -> None:
+        self.steps.append(step_of(what, arm, self.clock, self.clock + ticks))
         self.clock += ticks
 
     def go(self, arm: str, place: str) -> None:
         if self.place[arm] != place:
-            self._emit(arm, "move", place, move_text(arm, place), self.graph.move_ticks)
+            self._emit(arm, Move(place), self.graph.move_ticks)
             self.place[arm] = place
 
     def change(self, arm: str, tool: str) -> None:
@@ -42,10 +42,8 @@ class _World:
         self.go(arm, rack)
         held = self.tool[arm]
         if held is not None:
-            self._emit(
-                arm, "release", rack, release_text(held), self.graph.release_ticks, tool=held
-            )
-        self._emit(arm, "acquire", rack, acquire_text(tool), self.graph.acquire_ticks, tool=tool)
+            self._emit(arm, ToolChange("release", held, rack), self.graph.release_ticks)
+        self._emit(arm, ToolChange("acquire", tool, rack), self.graph.acquire_ticks)
         self.tool[arm] = tool
 
     def do(self, arm: str, job: Job) -> None:
@@ -56,14 +54,7 @@ class _World:
                     self.change(other, self.model.robot.bare_of(other))
             self.change(arm, need)
         self.go(arm, job.place)
-        if job.kind == "act":
-            assert job.action is not None and job.where is not None
-            text = act_text(job.verb, job.part, job.action, job.where)
-            extra = {"unit": job.part, "action": job.action, "verb": job.verb}
-        else:
-            text = wire_text(job.verb, job.part)
-            extra = {"unit": job.part, "verb": job.verb}
-        self._emit(arm, job.kind, job.place, text, job.duration, **extra)
+        self._emit(arm, job, job.duration)
 
 
 def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:

@@ -15,11 +15,7 @@ bounds the optimum from above.
 
 A schedule is also a *sequence*: the (job, arm) pairs in the order they were
 placed. Replaying a sequence (each pair placed as soon as its job may go)
-rebuilds the same plan, so `improve_list_plan` searches over sequences
-(iterated greedy): it rebuilds a random segment greedily with perturbed
-priorities, or shifts one pair, or hands one to the other arm, and keeps the
-result when it is not worse. With the same seed and number of passes it gives
-the same plan; a time limit only decides how many passes run.
+rebuilds the same plan; rplanes.quick.list_search searches over sequences.
 """
 
 from __future__ import annotations
@@ -33,7 +29,7 @@ from typing import NamedTuple
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds
-from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
+from rplanes.decode.steps import Move, ToolChange, step_of
 from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import Model, StartState
@@ -94,14 +90,14 @@ class _Trial:
 # A rule ranks the choices (arm, job, trial) that could go next; the least goes.
 # Its first key is never less than the trial's act start (`_place_one` skips
 # the trials that could not start soon enough to win).
-Rule = Callable[["_Choice"], tuple[int, ...]]
+Rule = Callable[["Choice"], tuple[int, ...]]
 
 # One placed decision: a job (a take stands for its carried put too) and its arm.
 Item = tuple[int, str]
 
 
 @dataclass(frozen=True)
-class _Choice:
+class Choice:
     arm: str
     job: int  # the job's number: its place in the bounds' topological order
     trial: _Trial
@@ -110,15 +106,15 @@ class _Choice:
     order: int
 
 
-def _by_start(c: _Choice) -> tuple[int, ...]:
+def _by_start(c: Choice) -> tuple[int, ...]:
     return (c.trial.act_start, -c.tail, c.rank, c.order)
 
 
-def _by_finish(c: _Choice) -> tuple[int, ...]:
+def _by_finish(c: Choice) -> tuple[int, ...]:
     return (c.trial.finish, -c.tail, c.rank, c.order)
 
 
-def _by_start_then_finish(c: _Choice) -> tuple[int, ...]:
+def _by_start_then_finish(c: Choice) -> tuple[int, ...]:
     # of the jobs that start as soon, the one done soonest: no tool change, a near put
     return (c.trial.act_start, c.trial.finish, -c.tail, c.rank, c.order)
 
@@ -161,7 +157,7 @@ class _Placer:
 
 
 @dataclass(frozen=True)
-class _Numbered:
+class Numbered:
     """A task's jobs by number (their place in the bounds' topological order).
 
     Clingo symbols hash slowly, and the scheduler looks jobs up a great many
@@ -178,7 +174,7 @@ class _Numbered:
     tail: list[int]
 
     @classmethod
-    def of(cls, graph: TaskGraph, bounds: Bounds) -> _Numbered:
+    def of(cls, graph: TaskGraph, bounds: Bounds) -> Numbered:
         symbols = list(bounds.order)
         number = {j: n for n, j in enumerate(symbols)}
         preds, succs = graph.preds(), graph.succs()
@@ -205,13 +201,13 @@ class ListScheduler:
         bounds: Bounds,
         start: StartState,
         rule: Rule,
-        numbered: _Numbered | None = None,
+        numbered: Numbered | None = None,
     ) -> None:
         self.model = model
         self.graph = graph
         self.bounds = bounds
         self.rule = rule
-        self.numbered = numbered or _Numbered.of(graph, bounds)
+        self.numbered = numbered or Numbered.of(graph, bounds)
         self.number = self.numbered.number
         self.jobs = self.numbered.jobs
         self.preds = self.numbered.preds
@@ -378,7 +374,7 @@ class ListScheduler:
 
     def _place_one(self, rule: Rule, among: set[int] | None) -> None:
         """Place the best choice by `rule` (of the jobs `among`, if given)."""
-        best: _Choice | None = None
+        best: Choice | None = None
         best_key: tuple[int, ...] = ()
         arms = self.state.arms
         move = self.graph.move_ticks
@@ -395,7 +391,7 @@ class ListScheduler:
                 trial = self.trial(arm, j)
                 if trial is None:
                     continue
-                choice = _Choice(arm, j, trial, self.tail[j], rank, j)
+                choice = Choice(arm, j, trial, self.tail[j], rank, j)
                 key = rule(choice)
                 if best is None or key < best_key:
                     best, best_key = choice, key
@@ -466,24 +462,14 @@ class ListScheduler:
 
     def _step(self, p: _Prim) -> Step:
         if p.kind == "move":
-            return Step(p.start, p.end, p.arm, "move", p.place, move_text(p.arm, p.place))
+            return step_of(Move(p.place), p.arm, p.start, p.end)
         if isinstance(p.what, str):
-            text = (release_text if p.kind == "release" else acquire_text)(p.what)
-            return Step(p.start, p.end, p.arm, p.kind, p.place, text, tool=p.what)
+            return step_of(ToolChange(p.kind, p.what, p.place), p.arm, p.start, p.end)
         assert p.what is not None
-        job = self.jobs[p.what]
-        if job.kind == "act":
-            assert job.action is not None and job.where is not None
-            text = act_text(job.verb, job.part, job.action, job.where)
-            return Step(
-                p.start, p.end, p.arm, "act", p.place, text,
-                unit=job.part, action=job.action, verb=job.verb,
-            )  # fmt: skip
-        text = wire_text(job.verb, job.part)
-        return Step(p.start, p.end, p.arm, job.kind, p.place, text, unit=job.part, verb=job.verb)
+        return step_of(self.jobs[p.what], p.arm, p.start, p.end)
 
 
-def _noisy(seed: int) -> Rule:
+def noisy_rule(seed: int) -> Rule:
     """Return the start rule with the tails scaled by a random factor in [0.7, 1.3).
 
     A job's factor depends on the seed and the job alone, not on which jobs
@@ -491,17 +477,13 @@ def _noisy(seed: int) -> Rule:
     """
     factors: dict[int, float] = {}
 
-    def rule(c: _Choice) -> tuple[int, ...]:
+    def rule(c: Choice) -> tuple[int, ...]:
         f = factors.get(c.job)
         if f is None:
             f = factors[c.job] = random.Random(seed * 100_003 + c.job).uniform(0.7, 1.3)
         return (c.trial.act_start, -round(c.tail * f * 100), c.rank, c.order)
 
     return rule
-
-
-# The rules of the first list scheduler, before "start-finish" (bench/list_quality.py).
-FIRST_RULES = ("start", "finish")
 
 
 def list_plan(
@@ -523,60 +505,20 @@ def list_plan(
     """
     best: list[Step] | None = None
     began = time.perf_counter()
-    numbered = _Numbered.of(graph, bounds)
+    numbered = Numbered.of(graph, bounds)
     fixed = [RULES[name] for name in rules]
-    for i, rule in enumerate(fixed + [_noisy(first_seed + n) for n in range(tries)]):
+    for i, rule in enumerate(fixed + [noisy_rule(first_seed + n) for n in range(tries)]):
         if i >= len(fixed) and time.perf_counter() - began > seconds:
             break
         steps = ListScheduler(model, graph, bounds, start, rule, numbered).run()
-        if best is None or _makespan(steps) < _makespan(best):
+        if best is None or makespan_of(steps) < makespan_of(best):
             best = steps
-        if _makespan(best) <= bounds.lower:
+        if makespan_of(best) <= bounds.lower:
             break
     assert best is not None
     return best
 
 
-def improve_list_plan(
-    model: Model,
-    graph: TaskGraph,
-    bounds: Bounds,
-    start: StartState,
-    best: list[Step],
-    seconds: float,
-    stop: Callable[[], bool] = lambda: False,
-    progress: Callable[[int], None] = lambda makespan: None,
-    passes: int | None = None,
-    seed: int = 0,
-    method: str = "search",
-    clock: Callable[[], float] = time.perf_counter,
-) -> tuple[list[Step], int]:
-    """Improve `best` for `seconds` (or `passes` passes); return the best plan and passes.
-
-    For tasks too big to ground. `method` "search" is the iterated greedy over
-    sequences of the module docstring, started from `best`; "noisy" is the
-    first method, independent randomised list-scheduling passes; "balance" the
-    search with another tie-break (rplanes/quick/list_search.py). A pass that
-    meets the lower bound (or `stop()`) ends it. The same `seed` and number of
-    passes give the same plan. `seconds` are read on `clock` (a benchmark on a
-    shared machine may pass `time.process_time`); `passes`, if given, counts
-    instead.
-    """
-    from rplanes.quick.list_search import IMPROVERS, Task  # it builds on this module
-
-    if method not in IMPROVERS:
-        raise ValueError(f"unknown method {method!r}: one of {', '.join(IMPROVERS)}")
-    began = clock()
-
-    def more(done: int, makespan: int) -> bool:
-        if makespan <= bounds.lower or stop():
-            return False
-        if passes is not None:
-            return done < passes
-        return clock() - began < seconds
-
-    return IMPROVERS[method](Task(model, graph, bounds, start), best, more, progress, seed)
-
-
-def _makespan(steps: list[Step]) -> int:
+def makespan_of(steps: list[Step]) -> int:
+    """Return the tick at which the last of `steps` ends."""
     return max((s.end for s in steps), default=0)

@@ -1,15 +1,18 @@
 """The list scheduler's search: from a plan, shorter plans by changing its sequence.
 
 A list-scheduled plan is rebuilt by replaying its *sequence*, the (job, arm)
-pairs in the order they were placed (rplanes.quick.list_schedule). The searches
-here change a sequence (rebuild a random segment greedily with perturbed
-priorities, shift one pair, hand one to the other arm) and replay it; with
-the same seed and number of passes they give the same plan.
+pairs in the order they were placed (rplanes.quick.list_schedule).
+`improve_list_plan` searches over sequences (iterated greedy): it rebuilds a
+random segment greedily with perturbed priorities, or shifts one pair, or
+hands one to the other arm, replays the result and keeps it when it is not
+worse. With the same seed and number of passes it gives the same plan; a time
+limit only decides how many passes run.
 """
 
 from __future__ import annotations
 
 import random
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -19,14 +22,16 @@ from rplanes.ground.tasks import TaskGraph
 from rplanes.model import Model, StartState
 from rplanes.plan import Plan, Step
 from rplanes.quick.list_schedule import (
+    RULES,
     Item,
     ListScheduler,
+    Numbered,
     Rule,
-    _by_start,
-    _makespan,
-    _noisy,
-    _Numbered,
+    makespan_of,
+    noisy_rule,
 )
+
+__all__ = ["Improver", "More", "Task", "improve_list_plan", "improve_search", "summed_score"]
 
 
 @dataclass
@@ -37,32 +42,21 @@ class Task:
     graph: TaskGraph
     bounds: Bounds
     start: StartState
-    numbered: _Numbered | None = None
+    numbered: Numbered | None = None
 
-    def scheduler(self, rule: Rule = _by_start) -> ListScheduler:
+    def scheduler(self, rule: Rule = RULES["start"]) -> ListScheduler:
+        """Return an empty scheduler of the task, placing by `rule`."""
         if self.numbered is None:
-            self.numbered = _Numbered.of(self.graph, self.bounds)
+            self.numbered = Numbered.of(self.graph, self.bounds)
         return ListScheduler(self.model, self.graph, self.bounds, self.start, rule, self.numbered)
 
 
 More = Callable[[int, int], bool]  # (passes done, best makespan) -> run another pass?
+# (task, plan to start from, more, progress, seed) -> (best plan, passes run)
+Improver = Callable[[Task, list[Step], More, Callable[[int], None], int], tuple[list[Step], int]]
 
 
-def _improve_noisy(
-    task: Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
-) -> tuple[list[Step], int]:
-    """Independent passes with perturbed tails, the best kept."""
-    done = 0
-    while more(done, _makespan(best)):
-        steps = task.scheduler(_noisy(1000 + seed + done)).run()
-        done += 1
-        if _makespan(steps) < _makespan(best):
-            best = steps
-            progress(_makespan(best))
-    return best, done
-
-
-def _improve_search(
+def improve_search(
     task: Task,
     best: list[Step],
     more: More,
@@ -71,27 +65,22 @@ def _improve_search(
     score: Callable[[ListScheduler], tuple[int, int]] | None = None,
 ) -> tuple[list[Step], int]:
     """Iterated greedy over sequences, from `best` replayed; see the module docstring."""
-    _score = score or _summed
+    _score = score or summed_score
     rng = random.Random(seed)
     current = _replayed(task, best)
     done = 0
-    while more(done, min(_makespan(best), current.makespan())):
+    while more(done, min(makespan_of(best), current.makespan())):
         trial = _neighbour(task, current, rng)
         done += 1
         if trial is not None and _score(trial) <= _score(current):
             current = trial
-            if current.makespan() < _makespan(best):
+            if current.makespan() < makespan_of(best):
                 best = current.steps()
-                progress(_makespan(best))
+                progress(makespan_of(best))
     return best, done
 
 
-def _balanced(s: ListScheduler) -> tuple[int, int]:
-    """Makespan first; then the earliest arm's finish, latest first: work off the last arm."""
-    return (s.makespan(), -min(a.free for a in s.state.arms.values()))
-
-
-def _summed(s: ListScheduler) -> tuple[int, int]:
+def summed_score(s: ListScheduler) -> tuple[int, int]:
     """Makespan first; then the arms' summed finish, which leads towards a balanced plan."""
     return (s.makespan(), sum(a.free for a in s.state.arms.values()))
 
@@ -134,7 +123,7 @@ def _neighbour(task: Task, current: ListScheduler, rng: random.Random) -> ListSc
         size = rng.randint(2, max(2, min(SEGMENT_MOST, n // 4)))
         a = rng.randrange(max(1, n - size + 1))
         s.repeat(current, a)
-        rule = _noisy(rng.randrange(1 << 30))
+        rule = noisy_rule(rng.randrange(1 << 30))
         rebuilt = s.greedy(rule, {j for j, _ in items[a : a + size]}, limit)
         return s if rebuilt and s.follow(items[a + size :], limit) else None
     i = rng.randrange(n)
@@ -152,15 +141,36 @@ def _neighbour(task: Task, current: ListScheduler, rng: random.Random) -> ListSc
     return s if s.follow(items[first:], limit) else None
 
 
-def _improve_balance(
-    task: Task, best: list[Step], more: More, progress: Callable[[int], None], seed: int
+def improve_list_plan(
+    model: Model,
+    graph: TaskGraph,
+    bounds: Bounds,
+    start: StartState,
+    best: list[Step],
+    seconds: float,
+    stop: Callable[[], bool] = lambda: False,
+    progress: Callable[[int], None] = lambda makespan: None,
+    passes: int | None = None,
+    seed: int = 0,
+    improver: Improver = improve_search,
+    clock: Callable[[], float] = time.perf_counter,
 ) -> tuple[list[Step], int]:
-    """The search with `_balanced` as its score."""
-    return _improve_search(task, best, more, progress, seed, score=_balanced)
+    """Improve `best` for `seconds` (or `passes` passes); return the best plan and passes.
 
+    For tasks too big to ground. `improver` is the search of the module
+    docstring unless a benchmark passes another (bench/list_improvers.py). A
+    pass that meets the lower bound (or `stop()`) ends it. The same `seed` and
+    number of passes give the same plan. `seconds` are read on `clock` (a
+    benchmark on a shared machine may pass `time.process_time`); `passes`, if
+    given, counts instead.
+    """
+    began = clock()
 
-IMPROVERS = {
-    "balance": _improve_balance,
-    "noisy": _improve_noisy,
-    "search": _improve_search,
-}
+    def more(done: int, makespan: int) -> bool:
+        if makespan <= bounds.lower or stop():
+            return False
+        if passes is not None:
+            return done < passes
+        return clock() - began < seconds
+
+    return improver(Task(model, graph, bounds, start), best, more, progress, seed)

@@ -47,7 +47,8 @@ from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
 from rplanes.plan import Plan, Step
 from rplanes.quick.greedy import greedy_plan
-from rplanes.quick.list_schedule import improve_list_plan, list_plan
+from rplanes.quick.list_schedule import list_plan
+from rplanes.quick.list_search import improve_list_plan
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
