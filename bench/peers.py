@@ -87,7 +87,6 @@ def _work_rplanes(model_path: str, goal_text: str, limit: float) -> None:
             _emit({"event": "progress", "t": time.perf_counter() - began, "line": line})
 
     result = plan(model, [_goal(goal_text)], SolveOptions(time_limit=limit), progress=progress)
-    assert result.plan is not None
     _emit(
         {
             "event": "final",

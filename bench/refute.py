@@ -200,7 +200,6 @@ def main() -> None:
         graph = build_task_graph(facts)
         bounds = compute_bounds(graph, start, False)
         result = solve_goals(model, goals, SolveOptions(time_limit=args.time_limit * 5))
-        assert result.plan is not None
         if not result.plan.optimal:
             print(f"{name}: optimum not proven, skipped", flush=True)
             continue

@@ -105,7 +105,6 @@ def run(task: Task, formulation: str, limit: float) -> dict[str, object]:
     began = time.perf_counter()
     result = solve_goals(model, goals, options)
     wall = time.perf_counter() - began
-    assert result.plan is not None
     valid = not check_plan(model, result.plan, serial=task.serial)
     return {
         "ground": result.ground_seconds,

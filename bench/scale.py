@@ -126,7 +126,6 @@ def worker(name: str, variant: str, limit: float) -> Row:
 
     model, goals, row.dismantled = instance(name)
     result = solve_goals(model, goals, options(variant, limit), progress)
-    assert result.plan is not None
     row.lower, row.quick = result.lower_bound, result.quick_makespan
     row.quick_s = stamps.get("quick", 0.0)
     row.best = result.plan.makespan

@@ -31,15 +31,14 @@ def test_the_formulations_agree_on_every_level(model_name: str, goal: Goal) -> N
     results["fixed+lns"] = plan(model, [goal], SolveOptions(formulation="fixed", lns=1.0))
     for result in results.values():
         assert result.status is Status.OPTIMAL
-        assert result.plan is not None and check_plan(model, result.plan) == []
+        assert check_plan(model, result.plan) == []
     fixed, incremental = results["fixed"], results["incremental"]
-    assert fixed.plan is not None and incremental.plan is not None
     assert fixed.plan.makespan == incremental.plan.makespan
     # fixed minimises the makespan at a level of its own; the lower levels are the same
     assert fixed.costs == incremental.costs
     for name in ("bisect", "fixed+lns"):
         other = results[name]
-        assert other.plan is not None and other.plan.makespan == incremental.plan.makespan
+        assert other.plan.makespan == incremental.plan.makespan
         assert other.costs == incremental.costs
 
 
@@ -50,4 +49,4 @@ def test_swap_blanket_optimum_is_below_its_quick_plan(formulation: str) -> None:
     options = SolveOptions(formulation=formulation, nogap=True)
     result = plan(model, [Goal("swap", "blanket")], options)
     assert result.quick_makespan == 29
-    assert result.plan is not None and result.plan.makespan == 25
+    assert result.plan.makespan == 25

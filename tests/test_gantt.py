@@ -42,7 +42,6 @@ def stow_plan() -> Plan:
     """The laser-station's two-arm plan for `stow radar-rt-cable`, checked valid."""
     model = load_model(LASER)
     result = plan(model, [Goal("stow", "radar-rt-cable")], SolveOptions(time_limit=60))
-    assert result.plan is not None
     assert check_plan(model, result.plan) == []
     assert {s.arm for s in result.plan.steps} == set(ARMS)  # both arms work
     return result.plan

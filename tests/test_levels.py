@@ -42,7 +42,7 @@ def _solve(name: str, script: str, unit: str) -> tuple[int, list[int]]:
     model = load_model(FACTS / f"{name}.yaml")
     goals = resolve_goals(model, [Goal(script, unit)])
     result = solve_goals(model, goals, SolveOptions(time_limit=120))
-    assert result.status is Status.OPTIMAL and result.plan is not None
+    assert result.status is Status.OPTIMAL
     problems = check_plan(model, result.plan)
     assert not problems, format_violations(problems)
     return result.plan.makespan, result.costs

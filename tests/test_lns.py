@@ -167,5 +167,5 @@ def test_it_shortens_the_quick_plan_and_the_proof_follows(hint: str) -> None:
     options = SolveOptions(formulation="bisect", hint=hint, lns=2.0)
     result = plan(model, [Goal("swap", "radar-antenna-cable")], options)
     assert result.status is Status.OPTIMAL
-    assert result.plan is not None and check_plan(model, result.plan) == []
+    assert check_plan(model, result.plan) == []
     assert result.quick_makespan > result.plan.makespan == 34

@@ -132,7 +132,6 @@ def _solve(
     `proven`: insist that the solve end proven optimal within its time limit.
     """
     result = plan(model, goals, options)
-    assert result.plan is not None
     found = check_plan(model, result.plan, serial=options.serial, first_choice=options.first_choice)
     assert found == [], format_violations(found)
     assert result.quick_makespan >= result.plan.makespan >= result.lower_bound
@@ -150,7 +149,6 @@ def objective(model: Model, result: SolveResult) -> tuple[int, int, int]:
     (makespan, acts, unplugs and plugs by an arm other than the part's first
     choice, primitives).
     """
-    assert result.plan is not None
     steps = result.plan.steps
     off = sum(1 for s in steps if s.unit is not None and s.arm != model.part(s.unit).arms[0])
     return (result.plan.makespan, off, len(steps))
@@ -163,7 +161,6 @@ def _check_properties(drawn: Drawn, proven: bool = True) -> None:
     serial = _solve(
         model, drawn.goals, SolveOptions(serial=True, first_choice=fc, time_limit=LIMIT), proven
     )
-    assert two_arm.plan is not None and serial.plan is not None
     # A serial plan is a two-arm plan too.
     assert two_arm.lower_bound <= serial.plan.makespan
     if two_arm.status is Status.OPTIMAL:

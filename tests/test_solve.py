@@ -67,7 +67,6 @@ def checked(model: Model, result: SolveResult, options: SolveOptions) -> Plan:
 
     SERIAL_BOUND solves need only pass the checker.
     """
-    assert result.plan is not None, result.reason
     found = check_plan(model, result.plan, serial=options.serial, first_choice=options.first_choice)
     assert found == [], format_violations(found)
     if options is not SERIAL_BOUND:
@@ -90,13 +89,11 @@ def solve_fact(name: str, goals: tuple[Goal, ...], options: SolveOptions) -> Sol
 
 
 def makespan(result: SolveResult) -> int:
-    assert result.plan is not None
     return result.plan.makespan
 
 
 def objective(model: Model, result: SolveResult) -> tuple[int, int, int]:
     """Return (makespan, part steps by an arm not the part's first choice, primitives)."""
-    assert result.plan is not None
     steps = result.plan.steps
     off = sum(1 for s in steps if s.unit is not None and s.arm != model.part(s.unit).arms[0])
     return (result.plan.makespan, off, len(steps))
@@ -398,7 +395,7 @@ def test_every_goal_plans_optimally_two_arm_and_serial(name: str, script: str, u
         assert goal.replacement is None
     two_arm = solve_fact(name, (Goal(script, unit),), TWO_ARM)
     serial = solve_fact(name, (Goal(script, unit),), SERIAL_BOUND)
-    assert two_arm.plan is not None and two_arm.plan.goals == [goal]
+    assert two_arm.plan.goals == [goal]
     for result in (two_arm, serial):
         assert result.quick_makespan >= makespan(result) >= result.lower_bound
     assert makespan(two_arm) <= makespan(serial)
@@ -406,7 +403,7 @@ def test_every_goal_plans_optimally_two_arm_and_serial(name: str, script: str, u
     if want_two_arm is not None:
         assert makespan(two_arm) == want_two_arm
     if (name, script, unit) in FAST:
-        assert serial.status is Status.OPTIMAL and serial.plan is not None
+        assert serial.status is Status.OPTIMAL
         assert serial.plan.optimal
     if want_serial is not None and serial.status is Status.OPTIMAL:
         assert makespan(serial) == want_serial
@@ -436,7 +433,6 @@ def check_shared(model: Model, goals: tuple[Goal, ...], name: str) -> None:
     """Solve `goals` together: each part taken out at most once, shared blockers once,
     and faster than the goals one after the other."""
     together = solve_fact(name, goals, TWO_ARM)
-    assert together.plan is not None
     counts = take_outs(together.plan.steps)
     assert max(counts.values()) == 1, counts
     sets = [set(dismantle_set(model, g.target)) for g in goals]
@@ -484,7 +480,6 @@ def test_durations_stretch_the_plan(script: str, unit: str, expected: int) -> No
     model = slow_laser()
     goals = (Goal(script, unit),)
     result = solve(model, goals)
-    assert result.plan is not None
     steps = result.plan.steps
     moves = [s for s in steps if s.kind == "move"]
     unscrews = [s for s in steps if s.verb == "unscrew"]
@@ -621,7 +616,6 @@ def test_odd_names_plan_like_plain_ones(goal: Goal, options: SolveOptions, tmp_p
     assert odd.robot.arms == tuple(odd_keeping_order(a) for a in LASER.robot.arms)
     plain = solve_fact("laser-station", (goal,), options)
     renamed = solve(odd, [Goal(goal.script, odd_keeping_order(goal.target))], options)
-    assert plain.plan is not None and renamed.plan is not None
     assert makespan(renamed) == makespan(plain)
     assert renamed.costs == plain.costs
     assert renamed.plan.object == odd_keeping_order(LASER.name)
@@ -721,5 +715,5 @@ def test_a_stop_from_another_thread_ends_the_solve_with_the_best_plan_so_far() -
     stop.set()  # stopped before it starts: the quick plan comes back, not proven
     result = plan(model, [Goal("swap", "radar-antenna")], stop=stop)
     assert result.status is Status.FEASIBLE
-    assert result.plan is not None and not result.plan.optimal
+    assert not result.plan.optimal
     assert check_plan(model, result.plan) == []

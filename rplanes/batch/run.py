@@ -119,10 +119,6 @@ def _solve_into(task: Task, out: Record) -> None:
         proof = "proven impossible" if exc.proven else "none found (not proven impossible)"
         out["error"] = f"{proof}: {exc.reason}"
         return
-    if result.plan is None:
-        out["status"] = NO_PLAN
-        out["error"] = result.reason or "no plan"
-        return
     plan = result.plan
     out["status"] = result.status.value  # optimal or feasible
     out["makespan"] = plan.makespan

@@ -50,10 +50,10 @@ class SolveOptions:
 
 @dataclass
 class SolveResult:
-    """A plan (or why there is none) with what was proven and what it cost."""
+    """A plan with what was proven and what it cost; no plan is a NoPlanError instead."""
 
     status: Status
-    plan: Plan | None
+    plan: Plan
     lower_bound: int
     quick_makespan: int
     ground_seconds: float = 0.0

@@ -279,29 +279,30 @@ def solve_goals(
     makespan, exhausted, lower = FORMULATIONS[options.formulation](
         run, bounds.lower, quick.makespan
     )
+    reason = ""
+    if run.best_atoms is None:
+        # the quick plan, or on a big grounding the list scheduler's better one
+        quick.makespan = max((s.end for s in quick.steps), default=0)
+        plan = quick
+        reason = (
+            f"the solver found no plan shorter than the best one before it "
+            f"({quick.makespan} ticks) within the time limit"
+        )
+    else:
+        steps = decode_starts(run.best_atoms, graph, start)
+        plan = Plan(model.name, list(goals), steps, optimal=exhausted)
+        if plan.makespan != makespan:
+            raise AssertionError(f"decoded makespan {plan.makespan} != {makespan}")
     stats = ctl.statistics.get("problem", {}).get("lp", {})
-    result = SolveResult(
+    return SolveResult(
         status=Status.OPTIMAL if exhausted else Status.FEASIBLE,
-        plan=None,
+        plan=plan,
         lower_bound=lower,
         quick_makespan=first_makespan,
         ground_seconds=run.ground_seconds,
         solve_seconds=run.solve_seconds,
         atoms=int(stats.get("atoms", 0)),
         rules=int(stats.get("rules", 0)),
+        reason=reason,
         costs=run.best_cost,
     )
-    if run.best_atoms is None:
-        quick.makespan = max((s.end for s in quick.steps), default=0)
-        result.plan = quick
-        # the quick plan, or on a big grounding the list scheduler's better one
-        result.reason = (
-            f"the solver found no plan shorter than the best one before it "
-            f"({quick.makespan} ticks) within the time limit"
-        )
-        return result
-    steps = decode_starts(run.best_atoms, graph, start)
-    result.plan = Plan(model.name, list(goals), steps, optimal=exhausted)
-    if result.plan.makespan != makespan:
-        raise AssertionError(f"decoded makespan {result.plan.makespan} != {makespan}")
-    return result

@@ -174,9 +174,6 @@ class Job:
     def done(self, result: SolveResult) -> None:
         """Record a plan and everything the page draws from it."""
         plan = result.plan
-        if plan is None:  # solve_goals returns a plan or raises; keep the page honest anyway
-            self.finish(CONFLICT, {"kind": "no-plan", "reason": result.reason, "proven": False})
-            return
         model = self.model
         targets = [g.target for g in self.goals]
         stopped = self.stop.is_set() and not plan.optimal
