@@ -153,6 +153,7 @@ def test_bad_tasks_file_names_every_problem_with_line_key_and_fix() -> None:
         ("tasks: []\n", "tasks must be a non-empty list"),
         ("tasks: [1]\n", "tasks[0]: an entry is a mapping"),
         ("tasks:\n  - {model: m.yaml, goals: [stow a b c]}\n", "2 or 3 words"),
+        ('tasks:\n  - {model: m.yaml, goals: ["stow \'a b"]}\n', "no closing quotation"),
         ("tasks:\n  - {model: m.yaml, each: {swap: 1}}\n", "each must be a script"),
         ("tasks:\n  - {model: m.yaml, goals: [a b], formulation: fix}\n", "did you mean fixed?"),
         ("tasks:\n  - {model: m.yaml, goals: [a b], time-limit: -1}\n", "positive number"),

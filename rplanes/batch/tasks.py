@@ -40,13 +40,13 @@ from typing import Any
 import yaml
 
 from rplanes.errors import ModelError, Problem
+from rplanes.load.goals import GOAL_FORM, GoalSyntaxError, parse_goal
 from rplanes.load.loader import model_from_text, resolve_goals
 from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import Goal, Model
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions
 
 ENTRY_KEYS = ("model", "goals", "each", "time-limit", "serial", "first-choice", "formulation")
-GOAL_FORM = '"SCRIPT TARGET [SPARE]", e.g. "swap door1 new-door"'
 
 
 class TasksFileError(ModelError):
@@ -230,11 +230,13 @@ class _Reader:
         for j, item in enumerate(items):
             where = key if isinstance(node, yaml.ScalarNode) else (*key, j)
             self.mark(where, item)
-            words = str(item.value).split() if isinstance(item, yaml.ScalarNode) else []
-            if len(words) not in (2, 3):
+            if not isinstance(item, yaml.ScalarNode):
                 self.report.add(where, "a goal is one string of 2 or 3 words", f"write {GOAL_FORM}")
                 continue
-            goals.append(Goal(words[0], words[1], words[2] if len(words) == 3 else None))
+            try:
+                goals.append(parse_goal(str(item.value)))
+            except GoalSyntaxError as error:
+                self.report.add(where, error.reason, f"write {GOAL_FORM}")
         return goals
 
     def each(self, node: yaml.Node | None, key: Key) -> list[str] | None:
