@@ -5,6 +5,12 @@ sorted list of strings, so that a test compares it with a literal. Facts are
 either ASP text (hand-written, with constants such as `a` or `rack`) or clingo
 symbols (from `rplanes.ground.facts.build_facts`, with string names such as `"screw1"`).
 
+The task encodings are one `base` program each, so their tests state what they
+expect as clintest tests (`expect_atoms`, `expect_unsat`): exactly one answer
+set whose atoms of the named predicates are a literal set, or no answer set.
+clintest's solver grounds `base` only, so the schedule encodings' tests, which
+ground `step(t)` parts up to a horizon, use `solve_all` and `solve_one` instead.
+
 The schedule helpers turn a hand-made `Plan` into fixed `start(A,J,T)` atoms
 and ask the encodings whether exactly that schedule is one of their answers.
 """
@@ -16,6 +22,10 @@ from dataclasses import dataclass
 
 import clingo
 from clingo import Function, Number, Symbol
+from clintest.assertion import Equals, False_, True_
+from clintest.quantifier import All, Exact
+from clintest.solver import Clingo
+from clintest.test import And, Assert, Context
 
 from rplanes.ground.encodings import HORIZON_FILES, SCHEDULE_FILES, TASK_FILES, encoding_paths
 from rplanes.ground.facts import build_facts
@@ -120,6 +130,51 @@ def task_atoms(
     """Return the atoms of `names` in the one model of `files` on `facts`, or None if UNSAT."""
     answer = solve_one(files, facts, consts=consts)
     return None if answer is None else answer.of(*names)
+
+
+def _program(facts: Facts) -> str:
+    return facts if isinstance(facts, str) else "".join(f"{symbol}.\n" for symbol in facts)
+
+
+def _clingo(files: Sequence[str], program: str, consts: Mapping[str, int] | None) -> Clingo:
+    args = ["--warn=none", "0", *(f"-c {name}={value}" for name, value in (consts or {}).items())]
+    return Clingo(args, program, encoding_paths(tuple(files)))
+
+
+# `#show` takes a signature; the tests' predicates have at most this many arguments
+MOST_ARGUMENTS = 5
+
+
+def expect_atoms(
+    facts: Facts,
+    *names: str,
+    equal: Iterable[str],
+    files: Sequence[str] = TASK_FILES,
+    consts: Mapping[str, int] | None = None,
+) -> None:
+    """Assert with clintest: `files` on `facts` have one answer set, its `names` atoms `equal`.
+
+    Only the predicates `names` are shown, so `Equals` compares exactly their atoms.
+    """
+    expected = sorted(equal)
+    show = "".join(f"\n#show {n}/{k}." for n in names for k in range(MOST_ARGUMENTS + 1))
+    test = Context(
+        And(Assert(Exact(1), True_()), Assert(All(), Equals(set(expected)))),
+        str_=lambda t: f"one answer set whose atoms of {', '.join(names)} are {expected}: {t}",
+    )
+    _clingo(files, _program(facts) + show, consts).solve(test)
+    if not test.outcome().is_certainly_true():
+        found = task_atoms(facts, *names, files=files, consts=consts)
+        raise AssertionError(f"expected {test}\nfound {found} (None: no answer set)")
+
+
+def expect_unsat(
+    facts: Facts, files: Sequence[str] = TASK_FILES, consts: Mapping[str, int] | None = None
+) -> None:
+    """Assert with clintest that `files` on `facts` have no answer set."""
+    test = Context(Assert(All(), False_()), str_=lambda t: f"no answer set: {t}")
+    _clingo(files, _program(facts), consts).solve(test)
+    test.assert_()
 
 
 # Plans as fixed starts

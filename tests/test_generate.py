@@ -136,9 +136,14 @@ def test_model_is_realistic(seed: int) -> None:
 @pytest.mark.parametrize("units", [10, 25])
 def test_goals_pass_the_checks(units: int) -> None:
     made = generate_model(units, 0)
-    goals = [*made.goals(), *(Goal("stow", other) for other in made.others)]
-    for goal in goals:
-        resolve_goals(made.model, [goal])
+    family = made.model.units[made.target].family
+    spares = [s.name for s in made.model.spares.values() if s.family == family]
+    # a swap gets the first spare of its target's family, in file order
+    assert resolve_goals(made.model, [Goal("swap", made.target)]) == [
+        Goal("swap", made.target, spares[0])
+    ]
+    for target in (made.target, *made.others):
+        assert resolve_goals(made.model, [Goal("stow", target)]) == [Goal("stow", target)]
 
 
 @pytest.mark.parametrize("depth", range(MIN_DEPTH, MAX_DEPTH + 1))
@@ -187,7 +192,6 @@ def test_quick_plan_of_a_big_model_is_valid(units: int) -> None:
 def test_small_model_solves(script: str) -> None:
     made = generate_model(10, 0)
     result = plan(made.model, [Goal(script, made.target)], SolveOptions(time_limit=60))
-    assert result.plan is not None
     assert result.status in (Status.OPTIMAL, Status.FEASIBLE)
     assert check_plan(made.model, result.plan) == []
 
