@@ -26,6 +26,10 @@ from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import StartState, default_start
 
+# The relaxations run on the extra `formulations` (also in `test`); without it, skip.
+pytest.importorskip("clingodl", reason="clingo-dl is missing: pip install '.[formulations]'")
+pytest.importorskip("ortools", reason="OR-Tools is missing: pip install '.[formulations]'")
+
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = ROOT / "bench"
 
