@@ -1,11 +1,12 @@
-"""Read a model file (domain.md section 7) into a `Model`, reporting every problem at once.
+"""Read a model file into a `Model`, reporting every problem at once.
 
-Reading goes in three stages, each public so that `rplanes explain` can run them
-with fewer checks: `read_draft` (rplanes.load.reader) turns the YAML into a
-`Draft` of what was written, reporting problems of form; `check_draft`
-(rplanes.load.checks) reports problems of reference and meaning, on the family
-fields merged under each unit's and spare's own; `build_model` sorts every
-problem into file order, raises them as one ModelError, or assembles the `Model`.
+The format is docs/reference.md, The model file. Reading goes in three stages,
+each public so that `rplanes explain` can run them with fewer checks:
+`read_draft` (rplanes.load.reader) turns the YAML into a `Draft` of what was
+written, reporting problems of form; `check_draft` (rplanes.load.checks)
+reports problems of reference and meaning, on the family fields merged under
+each unit's and spare's own; `build_model` sorts every problem into file
+order, raises them as one ModelError, or assembles the `Model`.
 """
 
 from __future__ import annotations
@@ -71,7 +72,7 @@ def build_model(report: Report, draft: Draft | None) -> Model:
     if draft is None:
         report.raise_if_any()
         raise ModelError(
-            [Problem(report.file, "", "the file is empty", "write a model: see domain.md")]
+            [Problem(report.file, "", "the file is empty", "write a model: see docs/reference.md")]
         )
     report.problems.sort(key=_reading_order)
     report.raise_if_any()

@@ -79,7 +79,7 @@ def _compose(report: Report, text: str) -> yaml.Node | None:
 
 @dataclass
 class Fields:
-    """The family fields (domain.md section 2) as written in one place; None: not written."""
+    """The family fields (docs/reference.md) as written in one place; None: not written."""
 
     tool: str | None = None
     arms: tuple[str, ...] | None = None
@@ -402,7 +402,8 @@ def merged(family: WrittenPart, part: WrittenPart) -> tuple[Fields, set[str]]:
     """Return a part's family fields merged under its own, and those that are unreadable.
 
     The part's own value of a field wins; its action table is merged with the
-    family's action by action. dismantle and reassemble default as domain.md says.
+    family's action by action. dismantle and reassemble default as docs/reference.md,
+    Family fields, says.
     """
     own = part.own.written()
     out = replace(family.own, **{name: getattr(part.own, name) for name in own})
