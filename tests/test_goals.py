@@ -1,7 +1,10 @@
-"""The one goal syntax, `SCRIPT TARGET [SPARE]` with shell quoting, as the batch file uses it."""
+"""The one goal syntax, `SCRIPT TARGET [SPARE]` with shell quoting, in the CLI and batch file."""
 
 from __future__ import annotations
 
+import contextlib
+import io
+import json
 from pathlib import Path
 from typing import Any
 
@@ -9,6 +12,7 @@ import pytest
 import yaml
 
 from rplanes.batch.tasks import TasksFileError, load_tasks
+from rplanes.cli.main import main
 from rplanes.load.goals import GoalSyntaxError, parse_goal
 from rplanes.model import Goal
 
@@ -80,3 +84,32 @@ def test_the_batch_file_names_an_unclosed_quote(tmp_path: Path) -> None:
     assert problem.key == "tasks[0].goals[0]"
     assert problem.message.startswith("no closing quotation")
     assert problem.fix.startswith('write "SCRIPT TARGET [SPARE]"')
+
+
+def _model(tmp_path: Path) -> str:
+    """Write the laser station with door1 called `door 1`; return its path."""
+    model = _renamed(yaml.safe_load(LASER.read_text(encoding="utf-8")), "door1", "door 1")
+    path = tmp_path / "m.yaml"
+    path.write_text(yaml.safe_dump(model, sort_keys=False), encoding="utf-8")
+    return str(path)
+
+
+def _run(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_solve_takes_a_quoted_name_in_a_goal(tmp_path: Path) -> None:
+    code, out, _ = _run(["solve", _model(tmp_path), "--goal", "swap 'door 1'", "--json", "--quiet"])
+    assert code == 0
+    plan = json.loads(out)
+    assert plan["goals"] == [{"script": "swap", "target": "door 1", "replacement": "new-door"}]
+    assert (plan["makespan"], plan["optimal"]) == (20, True)  # as swap door1 on the laser station
+
+
+def test_facts_takes_a_quoted_name_in_a_goal(tmp_path: Path) -> None:
+    code, out, _ = _run(["facts", _model(tmp_path), "stow 'door 1'"])
+    assert code == 0
+    assert 'target(1,"door 1").' in out.splitlines()

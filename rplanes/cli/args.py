@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rplanes.load.goals import GoalSyntaxError, parse_goal
 from rplanes.model import Goal
 from rplanes.render.pictures import FORMATS
 
@@ -12,11 +13,11 @@ GOAL_HELP = '"SCRIPT TARGET [SPARE]", one quoted string, e.g. "swap door1 new-do
 
 
 def goal_arg(text: str) -> Goal:
-    """Parse a goal string `SCRIPT TARGET [SPARE]` (an argparse type)."""
-    words = text.split()
-    if len(words) not in (2, 3):
-        raise argparse.ArgumentTypeError(f"bad goal {text!r}: expected {GOAL_HELP}")
-    return Goal(words[0], words[1], words[2] if len(words) == 3 else None)
+    """Parse a goal string `SCRIPT TARGET [SPARE]`, names shell-quoted (an argparse type)."""
+    try:
+        return parse_goal(text)
+    except GoalSyntaxError as error:
+        raise argparse.ArgumentTypeError(f"{error} (write {GOAL_HELP})") from None
 
 
 def seconds_arg(text: str) -> float:

@@ -21,7 +21,6 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
-from rplanes.errors import NoPlanError
 from rplanes.load.loader import load_model
 from rplanes.render.pictures import path_problem
 from rplanes.render.text import (
@@ -121,8 +120,6 @@ def _solve(args: argparse.Namespace) -> int:
     )
     progress = None if args.quiet else say
     result = solve_goals(model, resolved, options, progress)
-    if result.plan is None:
-        raise NoPlanError(result.reason or result.status.value, proven=False)
     if not args.quiet and result.reason:
         say(result.reason)
     if args.json:
