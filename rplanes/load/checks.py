@@ -31,7 +31,7 @@ from rplanes.load.validate import (
 )
 from rplanes.model import BARE, PRIMITIVE_KINDS
 
-__all__ = ["check_draft", "check_refs", "check_robot"]
+__all__ = ["check_draft"]
 
 # Which family fields each check of a part's fields reads.
 _REACH = frozenset({"tool", "arms"})
@@ -46,13 +46,13 @@ def check_draft(report: Report, draft: Draft, meaning: bool = True) -> None:
     permitted arm can hold, action lists out of order, comes-before cycles, scripts
     out of order; `rplanes explain` leaves those to the solver's cores.
     """
-    check_robot(report, draft)
+    _check_robot(report, draft)
     for kin in draft.families.values():
-        check_refs(report, draft, kin)
+        _check_refs(report, draft, kin)
         if meaning:
             _check_family(report, draft, kin)
     for part in [*draft.units.values(), *draft.spares.values()]:
-        check_refs(report, draft, part)
+        _check_refs(report, draft, part)
         family = _family_of(report, draft, part)
         if family is not None:
             _check_merged(report, draft, family, part, meaning)
@@ -65,7 +65,7 @@ def check_draft(report: Report, draft: Draft, meaning: bool = True) -> None:
     _check_durations(report, draft)
 
 
-def check_robot(report: Report, model: Draft) -> None:
+def _check_robot(report: Report, model: Draft) -> None:
     """Report bare tools of unknown arms, arms without one, shared ones, and tools named bare."""
     robot = model.robot
     if "arms" not in model.robot_bad and "bare" not in model.robot_bad:
@@ -101,7 +101,7 @@ def check_robot(report: Report, model: Draft) -> None:
             report.add(("robot", "tools", index), f"a tool may not be called {BARE}", "rename it")
 
 
-def check_refs(report: Report, model: Draft, part: WrittenPart) -> None:
+def _check_refs(report: Report, model: Draft, part: WrittenPart) -> None:
     """Report unknown tools, arms and units named in one family, unit or spare."""
     robot = model.robot
     tool = part.own.tool
