@@ -2,7 +2,7 @@
 
 Usage: python bench/levels.py [--goals "MODEL:SCRIPT UNIT" ...] [--files F.lp ...]
        [--opt solver.opt_heuristic=sign ...] [--args CLINGO_ARG ...] [--nogap]
-       [--leftshift] [--trace] [--time-limit S] [--formulation auto|incremental|...]
+       [--trace] [--time-limit S] [--formulation auto|incremental|...]
 
 For each goal: the makespan, the optimum costs, the CPU seconds of the
 satisfiability calls that refute the horizons below the optimum and find the
@@ -88,7 +88,6 @@ def main() -> None:
     parser.add_argument("--opt", nargs="*", default=[])
     parser.add_argument("--args", nargs="*", default=[])
     parser.add_argument("--nogap", action="store_true")
-    parser.add_argument("--leftshift", action="store_true")
     parser.add_argument("--trace", action="store_true")
     parser.add_argument("--time-limit", type=float, default=60)
     parser.add_argument("--formulation", default="auto", help="as rplanes solve's")
@@ -112,7 +111,6 @@ def main() -> None:
             formulation=ns.formulation,
             clingo_args=tuple(ns.args),
             nogap=True if ns.nogap else None,
-            leftshift=ns.leftshift,
         )
         result = S.solve_goals(model, goals, options)
         total = time.process_time() - began

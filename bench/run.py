@@ -9,8 +9,7 @@ rplanes.bounds.compute computes before solving, the quick serial plan's makespan
 whether the optimum was proven, for each formulation in the same run. Every
 plan is checked with rplanes.check.checker; a plan that fails is reported as INVALID.
 
-A formulation may carry variants of the encodings: `incremental+leftshift`
-adds the semi-active dominance (asp/leftshift.lp), `incremental+nogap` adds
+A formulation may carry variants of the encodings: `incremental+nogap` adds
 the no-gap dominance (asp/nogap.lp) in parallel mode too, `incremental-nogap`
 drops it in serial mode too.
 """
@@ -85,14 +84,13 @@ def lower_bound(model_name: str, task: Task) -> int:
 
 def options_for(name: str, task: Task, limit: float) -> SolveOptions:
     """Return the solve options a formulation name with its variants stands for."""
-    base = name.replace("+leftshift", "").replace("+nogap", "").replace("-nogap", "")
+    base = name.replace("+nogap", "").replace("-nogap", "")
     if base not in FORMULATION_NAMES:
         raise ValueError(f"unknown formulation {name!r} (one of {', '.join(FORMULATION_NAMES)})")
     return SolveOptions(
         serial=task.serial,
         formulation=base,
         time_limit=limit,
-        leftshift="+leftshift" in name,
         nogap=True if "+nogap" in name else False if "-nogap" in name else None,
     )
 

@@ -1,7 +1,7 @@
 """Benchmark rplanes as structures grow: generated satellites, variants side by side.
 
 Usage: python bench/scale.py [--sizes 10,25,50,100,200] [--seeds 1,2,3]
-       [--variants incremental,bisect,bisect+level] [--time-limit 60]
+       [--variants incremental,bisect,auto+lns0] [--time-limit 60]
        [--memory-gib 2] [--laser] [--markdown FILE]
 
 Each instance is the swap of the deep target of `rplanes generate --units N
@@ -19,12 +19,11 @@ it came, best / lower bound, whether all three objective levels were proven,
 clingo's ground size (atoms, rules), grounding and solving seconds, and the
 peak resident memory of the process.
 
-Variants: `incremental` and `bisect` are rplanes.search.solve's formulations (with
-their defaults); `+level` makes the bisecting search decide the quick plan's
-starts first; `+nohint` turns the quick-plan hint off; `+nolimit` lifts the
-ground limit, `+limit5000` sets it; `+lns0` turns the large-neighbourhood
-search off, `+lns2` gives it two seconds per neighbourhood; `+threads2` runs
-clingo with two threads (`--parallel-mode=2`).
+Variants: `auto`, `incremental`, `fixed` and `bisect` are rplanes.search.solve's
+formulations (with their defaults); `+nolimit` lifts the ground limit,
+`+limit5000` sets it; `+lns0` turns the large-neighbourhood search off, `+lns2`
+gives it two seconds per neighbourhood; `+threads2` runs clingo with two
+threads (`--parallel-mode=2`).
 """
 
 from __future__ import annotations
@@ -94,11 +93,7 @@ def options(variant: str, limit: float) -> SolveOptions:
     name, *extras = variant.split("+")
     out = SolveOptions(time_limit=limit, formulation=name)
     for extra in extras:
-        if extra == "level":
-            out = replace(out, hint="level")
-        elif extra == "nohint":
-            out = replace(out, hint="none")
-        elif extra == "nolimit":
+        if extra == "nolimit":
             out = replace(out, ground_limit=None)
         elif extra.startswith("limit"):  # +limit5000: ground at most 5000 start atoms
             out = replace(out, ground_limit=int(extra[5:]))
@@ -196,7 +191,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="10,25,50,100,200")
     parser.add_argument("--seeds", default="1,2,3")
-    parser.add_argument("--variants", default="incremental,bisect,bisect+level")
+    parser.add_argument("--variants", default="incremental,bisect")
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--memory-gib", type=float, default=2.0)
     parser.add_argument("--laser", action="store_true", help="add the deep laser-station goals")

@@ -15,6 +15,7 @@ from rplanes.model import default_start
 from rplanes.plan import Plan
 from rplanes.quick.list_schedule import FIRST_RULES, list_plan
 from rplanes.search.banded import band, banded_search, job_starts, radius_for
+from rplanes.search.strategy import plan_strategy
 
 
 def test_a_band_cuts_each_window_around_the_start_and_never_widens_it() -> None:
@@ -55,8 +56,11 @@ def test_the_band_search_shortens_a_plan_and_keeps_it_valid() -> None:
     steps = list_plan(made.model, graph, bounds, start, tries=0, rules=FIRST_RULES)
     first = Plan(made.model.name, goals, steps)
     options = SolveOptions(ground_limit=1200, lns=1.0)
+    strategy = plan_strategy(10**6, 0, options)  # over the limit: bands
+    assert strategy.bands
+    deadline = time.perf_counter() + 60
     found = banded_search(
-        graph, facts, bounds, start, first, options, time.perf_counter() + 60, None, print, 0.0
+        graph, facts, bounds, start, first, options, strategy, deadline, None, print, 0.0
     )
     shorter = Plan(made.model.name, goals, found.steps)
     assert check_plan(made.model, shorter) == []

@@ -172,10 +172,10 @@ def test_fixed_formulation_finds_the_same_makespan() -> None:
 def test_neighbourhood_search_is_asked_for_and_said() -> None:
     code, out, err = run_main([*STOW_CABLE, "--formulation", "bisect", "--lns", "0.5"])
     assert code == 0
-    assert "formulation bisect, hint sign, neighbourhoods 0.5 s" in err
+    assert "strategy: bisect after LNS 0.5 s windows (1 round), about " in err
     assert out.splitlines()[-1] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
     code, _, err = run_main([*STOW_CABLE, "--formulation", "bisect", "--lns", "0"])
-    assert code == 0 and "neighbourhoods" not in err
+    assert code == 0 and "strategy: bisect, about " in err
 
 
 def test_serial_first_choice_plan_passes_the_checker_in_those_modes(tmp_path: Path) -> None:

@@ -5,7 +5,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-import pytest
 from clingo import Function, Number, Symbol
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan
@@ -161,10 +160,9 @@ def test_the_search_stops_at_the_deadline() -> None:
     assert (found.makespan, found.asked) == (20, 0)
 
 
-@pytest.mark.parametrize("hint", ["none", "level"])
-def test_it_shortens_the_quick_plan_and_the_proof_follows(hint: str) -> None:
+def test_it_shortens_the_quick_plan_and_the_proof_follows() -> None:
     model = load_model(FACTS / "laser-station.yaml")
-    options = SolveOptions(formulation="bisect", hint=hint, lns=2.0)
+    options = SolveOptions(formulation="bisect", lns=2.0)
     result = plan(model, [Goal("swap", "radar-antenna-cable")], options)
     assert result.status is Status.OPTIMAL
     assert result.plan is not None and check_plan(model, result.plan) == []

@@ -1,4 +1,4 @@
-"""Bigger tasks: the ground limit, the quick-plan hint, generated satellites.
+"""Bigger tasks: the ground limit, list scheduling, generated satellites.
 
 The slow instances of the benchmark (bench/scale.py) stay out of the default
 run; one small instance of each kind is planned here and checked.
@@ -26,7 +26,7 @@ from rplanes.ground.tasks import build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 from rplanes.quick.list_schedule import improve_list_plan
-from rplanes.search.solve import TOP_DOWN_GAP, chosen, ground_estimate, quick_steps
+from rplanes.search.solve import ground_estimate, quick_steps
 
 LASER = load_model(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")
 
@@ -67,10 +67,8 @@ def test_the_ground_estimate_counts_start_windows_on_allowed_arms() -> None:
     assert ground_estimate(graph, bounds, bounds.lower + 3) == 2 * (sum(windows.values()) + 6)
 
 
-@pytest.mark.parametrize("hint", ["none", "sign", "level"])
-def test_every_hint_finds_the_same_optimum(hint: str) -> None:
-    options = SolveOptions(formulation="bisect", hint=hint)
-    result = plan(LASER, [Goal("swap", "blanket")], options)
+def test_the_bisecting_search_finds_the_optimum() -> None:
+    result = plan(LASER, [Goal("swap", "blanket")], SolveOptions(formulation="bisect"))
     assert result.status is Status.OPTIMAL
     assert result.plan is not None and result.plan.makespan == 25
     assert check_plan(LASER, result.plan) == []
@@ -106,52 +104,22 @@ def test_the_two_arm_quick_plan_beats_the_serial_one_on_a_generated_satellite() 
     assert {s.arm for s in parallel} == set(start.arm_place)
 
 
-def test_auto_proves_small_tasks_incrementally_and_searches_big_ones_from_the_quick_plan() -> None:
-    small = SolveOptions()
-    assert small.formulation == "auto"
-    assert (chosen(small, big=False).formulation, chosen(small, big=False).lns) == (
-        "incremental",
-        0.0,
-    )
-    big = chosen(small, big=True)
-    assert (big.formulation, big.hint, big.lns) == ("bisect", "none", 1.0)
-    # a small task far from its bound: from the top down, one call after the LNS
-    far = chosen(small, big=False, gap=TOP_DOWN_GAP)
-    assert (far.formulation, far.hint, far.lns) == ("fixed", "none", 1.0)
-    assert chosen(small, big=False, gap=TOP_DOWN_GAP - 1).formulation == "incremental"
-    assert chosen(SolveOptions(formulation="incremental"), False, 99).formulation == "incremental"
-    assert chosen(SolveOptions(hint="level"), big=True).hint == "level"  # asked for: kept
-    assert chosen(SolveOptions(lns=0.0), big=True).lns == 0.0
-    assert chosen(SolveOptions(formulation="fixed"), big=True).formulation == "fixed"
-    assert chosen(SolveOptions(formulation="bisect"), big=True).lns == 0.0
-    said: list[str] = []
-    result = plan(LASER, [Goal("stow", "radar-rt-cable")], progress=said.append)
-    assert result.status is Status.OPTIMAL
-    assert any(m.startswith("formulation incremental") for m in said)
-    generated = generate_model(25, seed=1)
-    said.clear()
-    options = SolveOptions(time_limit=8)
-    result = plan(generated.model, generated.goals()[:1], options, progress=said.append)
-    assert any(m.startswith("formulation bisect, hint none, neighbourhoods 1") for m in said)
-    assert result.plan is not None and check_plan(generated.model, result.plan) == []
-
-
 def test_a_small_task_far_from_its_bound_is_proven_from_the_top_down(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     # stow blanket: bound 18, quick plan 25, optimum 21; the gap made to count
-    monkeypatch.setattr("rplanes.search.solve.TOP_DOWN_GAP", 5)
+    monkeypatch.setattr("rplanes.search.strategy.TOP_DOWN_GAP", 5)
     said: list[str] = []
     result = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
-    assert any(m.startswith("formulation fixed, hint none, neighbourhoods 1") for m in said)
+    assert any(m.startswith("strategy: fixed after LNS 1 s windows") for m in said)
     assert result.status is Status.OPTIMAL and result.lower_bound == 21
     assert result.plan is not None and result.plan.makespan == 21
     assert check_plan(LASER, result.plan) == []
-    monkeypatch.setattr("rplanes.search.solve.TOP_DOWN_GAP", 8)
+    monkeypatch.setattr("rplanes.search.strategy.TOP_DOWN_GAP", 8)
     said.clear()
     again = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
     assert again.plan is not None and again.plan.makespan == 21
-    assert any(m.startswith("formulation incremental") for m in said)
+    assert any(m.startswith("strategy: incremental") for m in said)
     assert result.costs == again.costs  # the lower levels too
 
 
@@ -161,10 +129,10 @@ def test_the_top_down_search_proves_the_serial_seed_task_alike(
     serial = SolveOptions(serial=True)
     goals = [Goal("stow", "radar-rt-cable")]
     incremental = plan(LASER, goals, serial)
-    monkeypatch.setattr("rplanes.search.solve.TOP_DOWN_GAP", 1)
+    monkeypatch.setattr("rplanes.search.strategy.TOP_DOWN_GAP", 1)
     said: list[str] = []
     top_down = plan(LASER, goals, serial, progress=said.append)
-    assert any(m.startswith("formulation fixed, hint none, neighbourhoods") for m in said)
+    assert any(m.startswith("strategy: fixed after LNS 1 s windows") for m in said)
     assert top_down.status is incremental.status is Status.OPTIMAL
     assert top_down.costs == incremental.costs and top_down.plan is not None
     assert top_down.plan.makespan == 37 and check_plan(LASER, top_down.plan) == []

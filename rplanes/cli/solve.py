@@ -29,6 +29,7 @@ from rplanes.render.text import (
     render_plan,
 )
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, solve_goals
+from rplanes.search.strategy import BIG_DIVISOR, LNS_SECONDS, TOP_DOWN_GAP
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -59,7 +60,16 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--formulation",
         choices=sorted(FORMULATION_NAMES),
         default=SolveOptions.formulation,
-        help="how the makespan is searched (default: %(default)s; see docs/benchmarks.md)",
+        help="how the makespan is searched: incremental grounds one tick at a time from "
+        "the lower bound up and proves the first horizon that fits; fixed (branch and "
+        "bound) and bisect (satisfiability calls, stepping down, then bisecting) ground "
+        "every tick up to the quick plan's makespan and search down from it; auto picks "
+        f"by the task (incremental within {TOP_DOWN_GAP - 1} ticks of the lower bound, "
+        "fixed after a "
+        "neighbourhood search farther from it, list scheduling then bisect after one on "
+        f"groundings over 1/{BIG_DIVISOR} of --ground-limit, list scheduling only over "
+        "it; the progress line "
+        "says which; default: %(default)s; see docs/lns.md)",
     )
     sub.add_argument(
         "--threads", metavar="N", type=count_arg, default=1, help="solver threads (default: 1)"
@@ -74,19 +84,15 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "about 400 MB; see docs/lns.md)",
     )
     sub.add_argument(
-        "--hint",
-        choices=("sign", "level", "none"),
-        default=SolveOptions.hint,
-        help="how the bisecting search starts from the quick plan (default: %(default)s)",
-    )
-    sub.add_argument(
         "--lns",
         metavar="S",
         type=seconds_or_off_arg,
         help="seconds per neighbourhood of the large-neighbourhood search that shortens "
-        "the quick plan before the bisecting search, and over the ground limit searches "
-        "bands around it; 0: off (default: 1 on big groundings, off on small ones and "
-        "over the limit; see docs/lns.md)",
+        "the quick plan before the fixed or bisecting search, and over the ground limit "
+        "searches bands around the list-scheduled plan; 0: off; never with incremental "
+        f"(default: {LNS_SECONDS:g} where auto picks fixed or bisect, off with "
+        "--formulation fixed or "
+        "bisect and over the limit; see docs/lns.md)",
     )
     sub.add_argument(
         "--json", action="store_true", help="print the plan file (JSON) instead of the table"
@@ -116,7 +122,6 @@ def _solve(args: argparse.Namespace) -> int:
         formulation=args.formulation,
         threads=args.threads,
         ground_limit=args.ground_limit,
-        hint=args.hint,
         lns=args.lns,
     )
     progress = None if args.quiet else say

@@ -23,8 +23,6 @@ SCHEDULE_FILES = (
 # Not part of the rules, so a valid plan may be refused: the solver loads it,
 # the tests of the rules do not.
 DOMINANCE_FILES = ("nogap.lp",)
-# Optional: keep only semi-active schedules (measured slower; see docs/benchmarks.md).
-LEFTSHIFT_FILES = ("leftshift.lp",)
 # One grounding asked many horizons (the bisecting formulation): no work after the one asked.
 DEADLINE_FILES = ("deadline.lp",)
 # `#program horizon(h).`: the makespan objective of the fixed-horizon formulation.

@@ -30,6 +30,7 @@ from rplanes.search import lns
 from rplanes.search.formulations import neighbourhoods
 from rplanes.search.options import Progress, SolveOptions
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
+from rplanes.search.strategy import BISECT, Strategy
 
 
 @dataclass
@@ -68,6 +69,7 @@ def banded_search(
     start: StartState,
     plan: Plan,
     options: SolveOptions,
+    strategy: Strategy,
     deadline: float,
     stop: threading.Event | None,
     report: Progress,
@@ -77,7 +79,8 @@ def banded_search(
     assert options.ground_limit is not None
     radius = radius_for(graph, options.ground_limit)
     result = Banded(plan.steps, radius=radius)
-    settings = replace(options, formulation="bisect", hint="none")
+    # each band is one grounding asked many horizons, as the bisecting search's
+    settings = replace(strategy, formulation=BISECT)
     measure = functools.partial(makespan_of_starts, graph)
     starts = plan_starts(plan, graph)
     makespan = measure(starts)
@@ -86,12 +89,12 @@ def banded_search(
             break
         narrowed = band(bounds, job_starts(starts), makespan, radius)
         known = [*facts, *bound_facts(narrowed), ceiling(makespan)]
-        run = Run(control(settings, known), deadline, began, report, measure, stop)
+        run = Run(control(options, settings, known), deadline, began, report, measure, stop)
         run.best_makespan = makespan
         run.ground([("base", [])])
         run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
         run.horizon = makespan
-        found = neighbourhoods(run, starts, makespan, bounds.lower, options.lns or 1.0)
+        found = neighbourhoods(run, starts, makespan, bounds.lower, strategy.lns_seconds)
         result.bands += 1
         result.ground_seconds += run.ground_seconds
         result.solve_seconds += run.solve_seconds

@@ -14,7 +14,7 @@ from clingo import Number, Symbol
 
 from rplanes.errors import NoPlanError
 from rplanes.search import lns
-from rplanes.search.session import Run, add_hints, ask, ask_fixed, grounded, opt_mode, query
+from rplanes.search.session import Run, ask, ask_fixed, grounded, opt_mode, query
 
 
 def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
@@ -103,7 +103,6 @@ def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
     """
     run.ground([("step", [Number(t)]) for t in range(upper + 1)])
     run.horizon = upper
-    add_hints(run)
     upper = _shorten(run, lower, upper)
     lo, hi, stride, refuted = lower, upper, 1, False
     while lo < hi:

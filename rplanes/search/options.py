@@ -8,6 +8,7 @@ from enum import Enum
 
 from rplanes.model import StartState
 from rplanes.plan import Plan
+from rplanes.search.strategy import GROUND_LIMIT, Strategy
 
 Progress = Callable[[str], None]
 
@@ -32,18 +33,12 @@ class SolveOptions:
     # asp/nogap.lp (no tick with every arm idle): None = in serial mode only, where
     # it decides (docs/benchmarks.md); in parallel mode it measured slower
     nogap: bool | None = None
-    leftshift: bool = False  # add the semi-active dominance of asp/leftshift.lp
     # the most start atoms the schedule may ground (memory); None: no limit
-    ground_limit: int | None = 30_000
-    # start the search from the quick plan (domain heuristic; the bisecting formulation)
-    # "sign": try the quick plan's starts first when deciding them; "level":
-    # decide them before anything else (finds better plans on big goals, slows
-    # proofs); "none" (docs/benchmarks.md)
-    hint: str = "sign"
+    ground_limit: int | None = GROUND_LIMIT
     # seconds per neighbourhood of the large-neighbourhood search that shortens the
-    # quick plan before the bisecting search (rplanes.search.lns), and over the ground
-    # limit searches bands around it (rplanes.search.banded); 0: off; None: as `auto`
-    # picks (on for big groundings, off over the limit; docs/lns.md)
+    # quick plan before the fixed or bisecting search (rplanes.search.lns), and over
+    # the ground limit searches bands around it (rplanes.search.banded); 0: off;
+    # None: as rplanes.search.strategy decides (docs/lns.md)
     lns: float | None = None
     clingo_args: tuple[str, ...] = ()  # more options for clingo, e.g. "--opt-strategy=usc"
 
@@ -62,3 +57,4 @@ class SolveResult:
     rules: int = 0
     reason: str = ""
     costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (domain.md 6)
+    strategy: Strategy | None = None  # what the search ran; None: nothing to search (no jobs)

@@ -20,13 +20,13 @@ from rplanes.ground.encodings import (
     DEADLINE_FILES,
     DOMINANCE_FILES,
     HORIZON_FILES,
-    LEFTSHIFT_FILES,
     SCHEDULE_FILES,
     TASK_FILES,
     encoding_paths,
 )
 from rplanes.ground.tasks import TaskGraph
 from rplanes.search.options import Progress, SolveOptions
+from rplanes.search.strategy import INCREMENTAL, Strategy
 
 
 @dataclass
@@ -45,8 +45,6 @@ class Run:
     solve_seconds: float = 0.0
     horizon: int = 0
     best_makespan: int | None = None
-    hints: list[Symbol] = field(default_factory=list)  # start atoms to try first
-    hint_level: bool = False  # decide the hinted atoms before any other
     quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
     lns_call: float = 0.0  # seconds per neighbourhood of the large-neighbourhood search; 0: off
     lns_rounds: int | None = None  # at most this many rounds of windows (rplanes.search.lns)
@@ -120,32 +118,22 @@ def bound_facts(bounds: Bounds) -> list[Symbol]:
     return out
 
 
-def hinted(options: SolveOptions) -> bool:
-    """Return whether the search starts from the quick plan's starts (bisect only)."""
-    return options.hint != "none" and options.formulation == "bisect"
-
-
-def control(options: SolveOptions, facts: list[Symbol]) -> clingo.Control:
+def control(options: SolveOptions, strategy: Strategy, facts: list[Symbol]) -> clingo.Control:
+    """Return a control with the encodings `strategy` runs loaded and `facts` added."""
     args = [
         "--warn=none",
         "--opt-mode=opt",
         f"-c serial={int(options.serial)}",
         f"-c first_choice={int(options.first_choice)}",
-        f"-c horizon_is_makespan={int(options.formulation == 'incremental')}",
+        f"-c horizon_is_makespan={int(strategy.formulation == INCREMENTAL)}",
     ]
-    if hinted(options):
-        args.append("--heuristic=Domain")
     if options.threads > 1:
         args.append(f"--parallel-mode={options.threads}")
     args.extend(options.clingo_args)
     ctl = clingo.Control(args)
     files: tuple[str, ...] = TASK_FILES + SCHEDULE_FILES + HORIZON_FILES
-    # Many horizons asked of one grounding: the bisecting search's, the neighbourhoods'.
-    asked = options.formulation == "bisect" or (options.formulation == "fixed" and options.lns)
-    files += DEADLINE_FILES if asked else ()
-    nogap = options.serial if options.nogap is None else options.nogap
-    files += DOMINANCE_FILES if nogap else ()
-    files += LEFTSHIFT_FILES if options.leftshift else ()
+    files += DEADLINE_FILES if strategy.many_horizons else ()
+    files += DOMINANCE_FILES if strategy.nogap else ()
     for path in encoding_paths(files):
         ctl.load(path)
     with ctl.backend() as backend:
@@ -173,25 +161,6 @@ def opt_mode(ctl: clingo.Control, mode: str) -> None:
     solve = ctl.configuration.solve
     assert isinstance(solve, clingo.Configuration)
     solve.opt_mode = mode
-
-
-def add_hints(run: Run) -> None:
-    """Tell the solver's domain heuristic to try the quick plan's starts first.
-
-    The search then starts next to a valid plan and repairs it, rather than
-    building a schedule from nothing (only with `--heuristic=Domain`): the
-    hinted starts are tried true (sign) and, with `hint_level`, decided first.
-    """
-    if not run.hints:
-        return
-    atoms = run.ctl.symbolic_atoms
-    with run.ctl.backend() as backend:
-        for symbol in run.hints:
-            found = atoms[symbol]
-            if found is not None:
-                if run.hint_level:
-                    backend.add_heuristic(found.literal, clingo.HeuristicType.Level, 1, 0, [])
-                backend.add_heuristic(found.literal, clingo.HeuristicType.Sign, 1, 0, [])
 
 
 def ask(run: Run, h: int, mode: str) -> tuple[bool | None, bool]:

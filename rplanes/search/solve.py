@@ -18,16 +18,13 @@ one of three formulations (rplanes.search.formulations):
 The quick plan is the shorter of a serial greedy plan and, in parallel mode,
 a two-arm list-scheduled one (``rplanes.quick.list_schedule``).
 
-docs/benchmarks.md compares them. The default, ``auto``, picks by the size of
-the grounding and the gap between the quick plan and the lower bound:
-``incremental`` (which proves optima soonest when few horizons lie below
-them) for tasks up to a third of the ground limit whose quick plan is within
-TOP_DOWN_GAP ticks of the bound; otherwise, on a small task, ``fixed`` after
-a large-neighbourhood search from the quick plan, so that one call refutes
-the horizon below the shortened plan and optimises the lower levels; on a big
-one, where no proof comes within a minute, ``bisect`` after that search;
-over the ground limit, the best list-scheduled plan found in the time left
-(with ``lns``, also searched in bands around it: rplanes.search.banded).
+docs/benchmarks.md compares them. Which one runs, with or without a
+large-neighbourhood search first and list scheduling before it, is decided in
+one place, rplanes.search.strategy, from the size of the grounding and the gap
+between the quick plan and the lower bound; this module measures those two
+and runs the `Strategy` it returns (over the ground limit, the best
+list-scheduled plan found in the time left, with ``lns`` also searched in
+bands around it: rplanes.search.banded).
 """
 
 from __future__ import annotations
@@ -36,7 +33,6 @@ import functools
 import threading
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 
 from clingo import Symbol
 
@@ -51,7 +47,8 @@ from rplanes.quick.list_schedule import improve_list_plan, list_plan
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
-from rplanes.search.session import Run, bound_facts, ceiling, control, hinted, makespan_of_starts
+from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
+from rplanes.search.strategy import AUTO, LIST, Strategy, plan_strategy
 
 __all__ = [
     "FORMULATION_NAMES",
@@ -59,7 +56,6 @@ __all__ = [
     "SolveOptions",
     "SolveResult",
     "Status",
-    "chosen",
     "ground_estimate",
     "quick_steps",
     "solve_goals",
@@ -78,13 +74,6 @@ def quick_steps(
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
 
 
-# Seconds spent on a task too big to ground whole, when no time limit is set.
-UNGROUNDED_SECONDS = 60.0
-# Of a big grounding's time a fifth goes to list scheduling first; this many
-# seconds are the whole when no time limit is set.
-LIST_SECONDS = 10.0
-
-
 def _too_big(
     model: Model,
     goals: Sequence[Goal],
@@ -94,6 +83,7 @@ def _too_big(
     start: StartState,
     quick: Plan,
     options: SolveOptions,
+    strategy: Strategy,
     began: float,
     stop: threading.Event | None,
     report: Progress,
@@ -101,25 +91,22 @@ def _too_big(
 ) -> SolveResult:
     """Return the best plan found in the time left for a task too big to ground whole.
 
-    The time goes to list scheduling (two-arm plans only); when asked for
-    (`lns` seconds per neighbourhood), a fifth of it does, and the rest to
-    large-neighbourhood search in bands around the best plan (rplanes.search.banded).
+    The time goes to list scheduling (two-arm plans only) until the strategy's
+    `list_until`, then, with `bands`, to large-neighbourhood search in bands
+    around the best plan (rplanes.search.banded).
     """
-    total = UNGROUNDED_SECONDS if options.time_limit is None else options.time_limit
     steps, passes = quick.steps, 0
-    # Only when asked: since the list scheduler searches its placement orders, it
-    # alone beats a fifth of its time plus bands at 50-200 units (docs/lns.md).
-    banding = bool(options.lns)
-    if not options.serial:  # list-scheduled plans are two-arm plans
-        share = total / 5 if banding else 0.9 * total - (time.perf_counter() - began)
+    if strategy.list_seconds > 0:
+        share = strategy.list_share(time.perf_counter() - began)
         steps, passes = _improve(model, graph, bounds, start, quick, share, began, stop, report)
     how = f"the best of {passes + 1} list-scheduled plans"
     found = Banded(steps)
-    if banding:
+    if strategy.bands:
+        assert strategy.search_until is not None
         listed = Plan(model.name, list(goals), steps)
-        deadline = began + 0.95 * total
+        deadline = began + strategy.search_until
         found = banded_search(
-            graph, facts, bounds, start, listed, options, deadline, stop, report, began
+            graph, facts, bounds, start, listed, options, strategy, deadline, stop, report, began
         )
         how += (
             f", shortened by a large-neighbourhood search in {found.bands} bands of "
@@ -136,6 +123,7 @@ def _too_big(
         solve_seconds=found.solve_seconds,
         reason=f"{why}: {how} is returned; "
         "raise the limit (--ground-limit) to search the whole schedule",
+        strategy=strategy,
     )
 
 
@@ -161,31 +149,6 @@ def _improve(
         stop=lambda: stop is not None and stop.is_set(),
         progress=lambda m: report(f"makespan {m} at {time.perf_counter() - began:.2f} s"),
     )
-
-
-AUTO = "auto"
-# Seconds per neighbourhood of the large-neighbourhood search on big groundings.
-LNS_SECONDS = 1.0
-# Ticks between the quick plan and the lower bound from which a small task is
-# searched from the top down: the incremental chain refutes every horizon from
-# the bound up, each dearer than the last; after a neighbourhood search, only
-# the one below its plan is left to refute (docs/benchmarks.md).
-TOP_DOWN_GAP = 10
-
-
-def chosen(options: SolveOptions, big: bool, gap: int = 0) -> SolveOptions:
-    """Return `options` with the `auto` formulation made concrete (see the module
-    docstring); `gap` is the quick plan's makespan less the lower bound."""
-    seconds = options.lns
-    if options.formulation != AUTO:
-        return replace(options, lns=seconds or 0.0)
-    if not big and gap < TOP_DOWN_GAP:
-        return replace(options, formulation="incremental", lns=seconds or 0.0)
-    hint = "none" if options.hint == "sign" else options.hint
-    # small: the whole proof is affordable, one call after the neighbourhoods
-    formulation = "bisect" if big else "fixed"
-    lns = LNS_SECONDS if seconds is None else seconds
-    return replace(options, formulation=formulation, hint=hint, lns=lns)
 
 
 def ground_estimate(graph: TaskGraph, bounds: Bounds, horizon: int) -> int:
@@ -230,8 +193,10 @@ def solve_goals(
         quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
     size = ground_estimate(graph, bounds, quick.makespan)
-    if options.ground_limit is not None and size > options.ground_limit:
-        report(f"about {size} start atoms to ground, over the limit {options.ground_limit}")
+    strategy = plan_strategy(size, quick.makespan - bounds.lower, options)
+    over = f" (over the limit {options.ground_limit})" if strategy.formulation == LIST else ""
+    report(f"strategy: {strategy.describe()}, about {size} start atoms{over}")
+    if strategy.formulation == LIST:
         return _too_big(
             model,
             goals,
@@ -241,6 +206,7 @@ def solve_goals(
             start,
             quick,
             options,
+            strategy,
             began,
             stop,
             report,
@@ -248,34 +214,23 @@ def solve_goals(
             f"atoms, over the limit of {options.ground_limit} (memory)",
         )
     first_makespan = quick.makespan
-    big = options.ground_limit is not None and size > options.ground_limit // 3
-    options = chosen(options, big, quick.makespan - bounds.lower)
-    if not options.serial and big:
-        # A big grounding rarely improves on the quick plan within the limit (docs/
-        # benchmarks.md): spend a fifth of the time on list scheduling first.
-        share = (LIST_SECONDS if options.time_limit is None else options.time_limit) / 5
+    if strategy.list_seconds > 0:
+        share = strategy.list_share(time.perf_counter() - began)
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
-    deadline = None if options.time_limit is None else began + options.time_limit
+    until = strategy.search_until
+    deadline = None if until is None else began + until
     known = facts + bound_facts(bounds)
-    if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
+    if strategy.top_down:  # grounds every tick up to the quick plan's end
         known.append(ceiling(quick.makespan))
-    ctl = control(options, known)
+    ctl = control(options, strategy, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
-    if hinted(options):  # only the bisecting search reads the hints
-        run.hints = plan_starts(quick, graph)
-        run.hint_level = options.hint == "level"
-    if options.lns:
+    if strategy.lns_seconds > 0:
         run.quick_starts = plan_starts(quick, graph)
-        run.lns_call = options.lns
-        # A small grounding refutes a whole horizon affordably: after one sweep
-        # of windows the search hands over to that proof.
-        run.lns_rounds = None if big else 1
+        run.lns_call = strategy.lns_seconds
+        run.lns_rounds = strategy.lns_rounds
     run.ground([("base", [])])
-    search = f"formulation {options.formulation}, hint {options.hint}"
-    search += f", neighbourhoods {options.lns:g} s" if options.lns else ""
-    report(f"{search}, about {size} start atoms")
-    makespan, exhausted, lower = FORMULATIONS[options.formulation](
+    makespan, exhausted, lower = FORMULATIONS[strategy.formulation](
         run, bounds.lower, quick.makespan
     )
     stats = ctl.statistics.get("problem", {}).get("lp", {})
@@ -289,6 +244,7 @@ def solve_goals(
         atoms=int(stats.get("atoms", 0)),
         rules=int(stats.get("rules", 0)),
         costs=run.best_cost,
+        strategy=strategy,
     )
     if run.best_atoms is None:
         quick.makespan = max((s.end for s in quick.steps), default=0)
