@@ -1,6 +1,7 @@
 """Stage 5, the search: the time-stepped encodings solved for the least makespan.
 
-`solve` runs a task end to end, `session` owns the clingo control, `formulations`
-the ways to search the horizon, `lns` and `banded` the large-neighbourhood searches,
-`options` the knobs a caller sets.
+`strategy` decides how a task is searched (a pure function to a `Strategy`),
+`solve` runs a task end to end by that strategy, `session` owns the clingo
+control, `formulations` the ways to search the horizon, `lns` and `banded` the
+large-neighbourhood searches, `options` the knobs a caller sets.
 """
