@@ -50,6 +50,7 @@ from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import StartState, default_start
 from rplanes.search.session import bound_facts, ceiling, control, opt_mode, query
 from rplanes.search.solve import solve_goals
+from rplanes.search.strategy import FIXED, Strategy
 
 ENCODING = Path(__file__).resolve().parent / "dl_relaxation.lp"  # the difference-logic model
 DEFAULT = [
@@ -130,7 +131,7 @@ def steps_question(
     """Ground rplanes' schedule encoding to `horizon` and ask it; (ground s, answer, s)."""
     began = time.perf_counter()
     known = [*facts, *bound_facts(bounds), ceiling(horizon)]
-    ctl = control(SolveOptions(formulation="fixed"), known)
+    ctl = control(SolveOptions(formulation=FIXED), Strategy(FIXED), known)  # one horizon
     ctl.ground([("base", [])] + [("step", [Number(t)]) for t in range(horizon + 1)])
     ctl.assign_external(query(horizon), True)
     opt_mode(ctl, "ignore")

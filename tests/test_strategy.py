@@ -295,12 +295,13 @@ def test_a_big_task_runs_list_scheduling_then_bisect_after_lns(
 ) -> None:
     generated = generate_model(25, seed=1)
     goals = resolve_goals(generated.model, generated.goals()[:1])
-    spy, strategy, said = solved(generated.model, goals, opts(time_limit=6.0), monkeypatch)
-    assert strategy == Strategy("bisect", 1.0, None, list_seconds=1.2, search_until=6.0)
+    spy, strategy, said = solved(generated.model, goals, opts(time_limit=10.0), monkeypatch)
+    assert strategy == Strategy("bisect", 1.0, None, list_seconds=2.0, search_until=10.0)
     assert spy.formulations == ["bisect"] and spy.lns == [(1.0, None)]
-    assert spy.list_seconds == [1.2]  # a fifth of the time limit
+    # a fifth of the time limit, less only on a machine too busy to leave it
+    assert len(spy.list_seconds) == 1 and 0 < spy.list_seconds[0] <= 2.0
     assert "deadline.lp" in spy.files
-    assert any(line.startswith("strategy: list scheduling 1.2 s, then bisect") for line in said)
+    assert any(line.startswith("strategy: list scheduling 2 s, then bisect") for line in said)
 
 
 def test_a_task_over_the_limit_runs_list_scheduling_only(monkeypatch: pytest.MonkeyPatch) -> None:

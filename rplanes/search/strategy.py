@@ -8,9 +8,9 @@ Every threshold it uses is a named constant of this module.
 What `auto` takes, by the size of the grounding and the gap:
 
 - over the ground limit (memory): no grounding of the whole schedule; list
-  scheduling gets the time (two-arm plans only), and with `lns` a fifth of it,
+  scheduling gets the time (two-arm plans only), or with `lns` a fifth of it,
   the rest going to large-neighbourhood search in bands around the best plan
-  (rplanes.search.banded; measured no better by default: docs/lns.md);
+  (rplanes.search.banded; measured no better, so off by default: docs/lns.md);
 - small (up to a third of the limit) and within TOP_DOWN_GAP ticks of the
   bound: ``incremental``, whose few refutations from the bound up are cheap;
 - small and farther: ``fixed`` after one sweep of large-neighbourhood windows
@@ -51,15 +51,15 @@ LNS_SECONDS = 1.0
 # Rounds of windows on a small grounding, where the whole refutation is
 # affordable and more windows at the same horizon only fail again.
 SMALL_LNS_ROUNDS = 1
-# A big grounding's list scheduling takes one BIG_LIST_PARTth of the time
-# limit, or of LIST_SECONDS when no limit is set: the search rarely improves on
-# the list scheduler's plan there within a minute (docs/benchmarks.md).
+# A big grounding's list scheduling takes 1/BIG_LIST_PART of the time limit,
+# or of LIST_SECONDS when no limit is set: the search rarely improves on the
+# list scheduler's plan there within a minute (docs/benchmarks.md).
 BIG_LIST_PART = 5
 LIST_SECONDS = 10.0
 # Over the ground limit: seconds in all when no time limit is set; list
 # scheduling alone ends at LIST_ONLY_SHARE of them (the rest is the margin to
-# decode and check); with bands, list scheduling ends at one BANDED_LIST_PARTth
-# and the bands at BANDS_SHARE.
+# decode and check); with bands, list scheduling takes 1/BANDED_LIST_PART of
+# them and the bands end at BANDS_SHARE.
 UNGROUNDED_SECONDS = 60.0
 LIST_ONLY_SHARE = 0.9
 BANDED_LIST_PART = 5
@@ -67,7 +67,11 @@ BANDS_SHARE = 0.95
 
 
 class Asked(Protocol):
-    """What `plan_strategy` reads of rplanes.search.options.SolveOptions."""
+    """What `plan_strategy` reads of rplanes.search.options.SolveOptions.
+
+    A protocol, so that the options module can take GROUND_LIMIT and
+    Strategy from here without an import cycle.
+    """
 
     @property
     def serial(self) -> bool: ...
@@ -145,6 +149,8 @@ def is_big(size: int, ground_limit: int | None) -> bool:
 def plan_strategy(size: int, gap: int, options: Asked) -> Strategy:
     """Return how to search a task whose schedule grounds about `size` start atoms
     up to the quick plan's makespan, `gap` ticks above the lower bound."""
+    # asp/nogap.lp decides in serial mode; in parallel mode it measured slower
+    # (docs/benchmarks.md), so by default it is loaded in serial mode only
     nogap = options.serial if options.nogap is None else options.nogap
     limit = options.ground_limit
     if limit is not None and size > limit:
