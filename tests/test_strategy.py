@@ -233,11 +233,11 @@ class Spy:
         )
 
         def listed(*args: Any, **kwargs: Any) -> Any:
-            self.list_seconds.append(args[5])
+            self.list_seconds.append(args[5])  # improve_list_plan(..., steps, seconds)
             return improve(*args, **kwargs)
 
         def shortened(*args: Any) -> Any:
-            self.lns.append((args[6], args[8]))
+            self.lns.append((args[6], args[8]))  # shorten(..., call_seconds, exists, rounds)
             return shorten(*args)
 
         def loaded(names: tuple[str, ...]) -> list[str]:
