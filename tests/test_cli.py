@@ -172,10 +172,10 @@ def test_fixed_formulation_finds_the_same_makespan() -> None:
 def test_neighbourhood_search_is_asked_for_and_said() -> None:
     code, out, err = run_main([*STOW_CABLE, "--formulation", "bisect", "--lns", "0.5"])
     assert code == 0
-    assert "formulation bisect, hint sign, neighbourhoods 0.5 s" in err
+    assert "strategy: bisect after LNS 0.5 s windows (1 round), about " in err
     assert out.splitlines()[-1] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
     code, _, err = run_main([*STOW_CABLE, "--formulation", "bisect", "--lns", "0"])
-    assert code == 0 and "neighbourhoods" not in err
+    assert code == 0 and "strategy: bisect, about " in err
 
 
 def test_serial_first_choice_plan_passes_the_checker_in_those_modes(tmp_path: Path) -> None:
@@ -223,6 +223,9 @@ def test_no_plan_exits_1_and_says_it_is_proven(knob_model: str) -> None:
         (["solve", "nope.yaml", "stow", "x"], r"nope\.yaml: cannot read the model file"),
         (["solve", LASER, "--goal", "stow"], r"bad goal 'stow'"),
         (["solve", LASER, "--goal", "a b c d"], r"bad goal 'a b c d'"),
+        (["solve", LASER, "--goal", "stow 'door 1"], r"bad goal .*: no closing quotation"),
+        (["explain", LASER, "stow", "door1", "--goal", "stow"], r"bad goal 'stow': .*found 1"),
+        (["pddl", LASER, "stow", "--out", "x"], r"bad goal 'stow': .*2 or 3 words"),
         (["solve", LASER, "stow", "screw1", "--time-limit", "abc"], r"not a number of seconds"),
         (["solve", LASER, "stow", "screw1", "--time-limit", "-1"], r"positive number"),
         (["solve", LASER, "stow", "screw1", "--lns", "-2"], r"positive number"),
@@ -235,6 +238,7 @@ def test_no_plan_exits_1_and_says_it_is_proven(knob_model: str) -> None:
         (["show", LASER, "--target", "nosuch"], r"nosuch is not a unit"),
         (["show", LASER, "--target", "new-cable"], r"new-cable is a spare"),
         (["facts", LASER, "stow"], r"bad goal 'stow'"),
+        (["facts", LASER, "stow ''"], r"bad goal .*an empty word"),
         (["facts", LASER, "stow nosuch"], r"goals\[0\]\.target"),
         (["facts"], r"give a MODEL"),
         (["facts", LASER, "--encodings"], r"--encodings takes no MODEL"),
