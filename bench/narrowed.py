@@ -36,6 +36,7 @@ from rplanes.load.generate import generate_model
 from rplanes.model import Model, default_start
 from rplanes.search import solve as solving
 from rplanes.search.session import bound_facts, ceiling, control
+from rplanes.search.strategy import FIXED, Strategy
 
 
 def run(model: Model, goals: list[Goal], limit: float, narrow: bool) -> list[str]:
@@ -67,7 +68,7 @@ def ground(model: Model, goals: list[Goal], narrow: bool) -> list[str]:
     if narrow:
         bounds = narrowed(graph, bounds, quick.makespan)
     known = [*facts, *bound_facts(bounds), ceiling(quick.makespan)]
-    ctl = control(SolveOptions(formulation="fixed"), known)
+    ctl = control(SolveOptions(), Strategy(FIXED), known)
     began = time.perf_counter()
     ctl.ground([("base", [])])
     ctl.ground([("step", [Number(t)]) for t in range(quick.makespan + 1)])
