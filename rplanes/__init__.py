@@ -14,15 +14,24 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Sequence
+from dataclasses import replace
 
 from rplanes.check.checker import Violation, check_plan
-from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem, RplanesError
+from rplanes.errors import (
+    DeadlineError,
+    ModelError,
+    NoPlanError,
+    PlanFileError,
+    Problem,
+    RplanesError,
+)
 from rplanes.load.loader import load_model, model_from_text, resolve_goals
 from rplanes.model import Goal, Model, StartState, default_start
 from rplanes.plan import Plan, Step, load_plan
 from rplanes.search.solve import Progress, SolveOptions, SolveResult, Status, solve_goals
 
 __all__ = [
+    "DeadlineError",
     "Goal",
     "Model",
     "ModelError",
@@ -57,7 +66,11 @@ def plan(
     """Check `goals` against `model`, then return the best plan the solver finds.
 
     Raises ModelError for goals that conflict with the model and NoPlanError
-    when no plan exists (or none is found in time). Setting `stop` from another
-    thread ends the search early with the best plan so far.
+    when no plan exists (or none is found in time; DeadlineError when none ends by
+    `options.deadline`). The optional goals of `options` are checked with the goals.
+    Setting `stop` from another thread ends the search early with the best plan so far.
     """
-    return solve_goals(model, resolve_goals(model, goals), options, progress, stop)
+    options = options or SolveOptions()
+    resolved = resolve_goals(model, [*goals, *options.optional])
+    options = replace(options, optional=tuple(resolved[len(goals) :]))
+    return solve_goals(model, resolved[: len(goals)], options, progress, stop)

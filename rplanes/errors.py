@@ -49,3 +49,19 @@ class NoPlanError(RplanesError):
         self.reason = reason
         self.proven = proven
         super().__init__(reason)
+
+
+class DeadlineError(NoPlanError):
+    """No plan ends by the deadline; `lower` and `best` say what the shortest plan takes.
+
+    `lower` is the best lower bound on the makespan, `best` the makespan of the
+    best plan known (None if none); they are equal when the optimum is proven.
+    """
+
+    def __init__(
+        self, reason: str, proven: bool, deadline: int, lower: int, best: int | None
+    ) -> None:
+        super().__init__(reason, proven)
+        self.deadline = deadline
+        self.lower = lower
+        self.best = best

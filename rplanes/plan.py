@@ -46,6 +46,19 @@ class Step:
         return out
 
 
+@dataclass(frozen=True)
+class Dropped:
+    """A goal the plan does not do, and why (plan file: `{"goal": "stow x", "reason": ...}`)."""
+
+    goal: Goal
+    reason: str
+
+    def to_json(self) -> dict[str, str]:
+        """Return the plan-file object: the goal as written on the command line."""
+        words = (self.goal.script, self.goal.target, self.goal.replacement)
+        return {"goal": " ".join(w for w in words if w), "reason": self.reason}
+
+
 @dataclass
 class Plan:
     """A whole plan: the goals it serves, its steps, and what the solver proved."""
@@ -55,6 +68,7 @@ class Plan:
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
+    dropped: list[Dropped] = field(default_factory=list)  # goals asked for but not done
 
     def __post_init__(self) -> None:
         self.steps.sort(key=lambda s: (s.start, s.arm, s.end))
@@ -72,7 +86,7 @@ class Plan:
             "makespan": self.makespan,
             "optimal": self.optimal,
             "steps": [s.to_json() for s in self.steps],
-        }
+        } | ({"dropped": [d.to_json() for d in self.dropped]} if self.dropped else {})
 
     def dumps(self) -> str:
         """Return the plan file text: one JSON object, one step a line."""
@@ -144,8 +158,26 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
         steps=steps,
         optimal=_optimal(data, source),
         makespan=_field(data, "makespan", int, source),
+        dropped=_dropped(data, source),
     )
     return plan
+
+
+def _dropped(data: Mapping[str, Any], source: str) -> list[Dropped]:
+    """Read the optional `dropped` list: goals as `SCRIPT TARGET [SPARE]`, with a reason."""
+    out: list[Dropped] = []
+    listed = data.get("dropped", [])
+    if not isinstance(listed, list):
+        raise PlanFileError(f"{source}: 'dropped' must be a list, not {listed!r}")
+    for i, d in enumerate(listed):
+        where = f"{source}: dropped[{i}]"
+        if not isinstance(d, dict):
+            raise PlanFileError(f"{where}: a dropped goal is an object")
+        words = _field(d, "goal", str, where).split()
+        if len(words) not in (2, 3):
+            raise PlanFileError(f"{where}: 'goal' must read SCRIPT TARGET [SPARE], not {words!r}")
+        out.append(Dropped(Goal(*words), _field(d, "reason", str, where)))
+    return out
 
 
 def load_plan(path: str) -> Plan:

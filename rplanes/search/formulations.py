@@ -1,8 +1,10 @@
 """The three ways to search the makespan on the schedule encoding (rplanes.search.solve).
 
 Each takes a session whose `base` part is grounded, the lower bound and the
-quick plan's makespan, and returns (makespan found, every level proven, the
-highest horizon proven out of reach or the optimum).
+quick plan's makespan or a deadline below it, and returns (makespan found, every
+level proven, the highest horizon proven out of reach or the optimum); a lower end
+above the upper one says that no plan fits within it, which happens only when the
+upper end is a deadline with no plan known there (rplanes.search.deadline).
 """
 
 from __future__ import annotations
@@ -12,7 +14,6 @@ from collections.abc import Callable
 
 from clingo import Number, Symbol
 
-from rplanes.errors import NoPlanError
 from rplanes.search import lns
 from rplanes.search.session import Run, add_hints, ask, ask_fixed, grounded, opt_mode, query
 
@@ -34,6 +35,8 @@ def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
         run.ground([("horizon", [Number(hi)])])
     # optimising, with the one horizon hi assumed (the neighbourhoods asked others)
     sat, exhausted = ask(run, hi, "opt")
+    if sat is False:  # nothing within hi, so hi was a deadline (the quick plan fits otherwise)
+        return upper, True, upper + 1
     best = run.best_makespan or upper  # the neighbourhoods' plan if this call found none
     if sat and minimised:  # report the levels below the makespan, as the others do
         run.best_cost = run.best_cost[1:]
@@ -59,8 +62,8 @@ def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
             return h, bool(exhausted and sat), h
         if sat is None or run.stopped():  # out of time (or stopped) at this horizon
             return upper, False, h
-        if h >= upper:
-            raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
+        if h >= upper:  # proven: nothing fits within upper
+            return upper, True, upper + 1
         run.ctl.release_external(query(h))
         h += 1
         run.ground([("step", [Number(h)])])
@@ -118,6 +121,8 @@ def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
         else:
             lo, refuted = mid + 1, True
     sat, exhausted = ask(run, hi, "opt")
+    if sat is False:  # refuted: hi was a deadline with no plan known there
+        return hi, True, hi + 1
     return hi, bool(sat and exhausted), hi
 
 

@@ -6,8 +6,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
 
-from rplanes.model import StartState
-from rplanes.plan import Plan
+from rplanes.model import Goal, StartState
+from rplanes.plan import Dropped, Plan
 
 Progress = Callable[[str], None]
 
@@ -46,6 +46,11 @@ class SolveOptions:
     # picks (on for big groundings, off over the limit; docs/lns.md)
     lns: float | None = None
     clingo_args: tuple[str, ...] = ()  # more options for clingo, e.g. "--opt-strategy=usc"
+    # the plan must end by this tick, counted from its start (rplanes.search.deadline)
+    deadline: int | None = None
+    # goals done only if they fit by the deadline, first one first (resolved like the
+    # goals); with no deadline every goal fits, so all are done (rplanes.search.deadline)
+    optional: tuple[Goal, ...] = ()
 
 
 @dataclass
@@ -62,3 +67,5 @@ class SolveResult:
     rules: int = 0
     reason: str = ""
     costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (domain.md 6)
+    done: list[Goal] = field(default_factory=list)  # the optional goals the plan does
+    dropped: list[Dropped] = field(default_factory=list)  # the optional goals it does not

@@ -28,6 +28,9 @@ the horizon below the shortened plan and optimises the lower levels; on a big
 one, where no proof comes within a minute, ``bisect`` after that search;
 over the ground limit, the best list-scheduled plan found in the time left
 (with ``lns``, also searched in bands around it: rplanes.search.banded).
+
+A deadline (``SolveOptions.deadline``) bounds the horizon searched, and optional
+goals are planned around it: rplanes.search.deadline.
 """
 
 from __future__ import annotations
@@ -42,6 +45,7 @@ from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.decode.replay import decode_starts, plan_starts
+from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
@@ -49,6 +53,7 @@ from rplanes.plan import Plan, Step
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import improve_list_plan, list_plan
 from rplanes.search.banded import Banded, banded_search
+from rplanes.search.deadline import deadline_upper, refuted, solve_within
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, hinted, makespan_of_starts
@@ -215,9 +220,24 @@ def solve_goals(
     """Plan `goals` (already resolved against `model`) and return the best plan found.
 
     Setting `stop` from another thread ends the search as the time limit would:
-    the result holds the best plan found so far, not proven optimal.
+    the result holds the best plan found so far, not proven optimal. With a
+    deadline or optional goals, rplanes.search.deadline runs the solves.
     """
     options = options or SolveOptions()
+    if options.deadline is None and not options.optional:
+        return _solve(model, goals, options, progress, stop)
+    return solve_within(_solve, model, goals, options, progress, stop)
+
+
+def _solve(
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions,
+    progress: Progress | None,
+    stop: threading.Event | None,
+) -> SolveResult:
+    """Plan `goals` with no horizon past `options.deadline` searched (`optional` unread);
+    raise DeadlineError when the search proves that no plan ends by it."""
     report: Progress = progress or (lambda _message: None)
     began = time.perf_counter()
     start = options.start or default_start(model)
@@ -229,7 +249,11 @@ def solve_goals(
     if not graph.jobs:
         quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
-    size = ground_estimate(graph, bounds, quick.makespan)
+    # a deadline below the quick plan's end is the highest horizon searched
+    upper = quick.makespan
+    if options.deadline is not None:
+        upper = deadline_upper(bounds.lower, quick.makespan, options.deadline)
+    size = ground_estimate(graph, bounds, upper)
     if options.ground_limit is not None and size > options.ground_limit:
         report(f"about {size} start atoms to ground, over the limit {options.ground_limit}")
         return _too_big(
@@ -249,17 +273,20 @@ def solve_goals(
         )
     first_makespan = quick.makespan
     big = options.ground_limit is not None and size > options.ground_limit // 3
-    options = chosen(options, big, quick.makespan - bounds.lower)
+    options = chosen(options, big, upper - bounds.lower)
     if not options.serial and big:
         # A big grounding rarely improves on the quick plan within the limit (docs/
         # benchmarks.md): spend a fifth of the time on list scheduling first.
         share = (LIST_SECONDS if options.time_limit is None else options.time_limit) / 5
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
+    upper = min(upper, quick.makespan)
+    if quick.makespan > upper:  # no plan is known within the horizon: none to start from
+        options = replace(options, lns=0.0, hint="none")
     deadline = None if options.time_limit is None else began + options.time_limit
     known = facts + bound_facts(bounds)
     if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
-        known.append(ceiling(quick.makespan))
+        known.append(ceiling(upper))
     ctl = control(options, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
     if hinted(options):  # only the bisecting search reads the hints
@@ -275,9 +302,11 @@ def solve_goals(
     search = f"formulation {options.formulation}, hint {options.hint}"
     search += f", neighbourhoods {options.lns:g} s" if options.lns else ""
     report(f"{search}, about {size} start atoms")
-    makespan, exhausted, lower = FORMULATIONS[options.formulation](
-        run, bounds.lower, quick.makespan
-    )
+    makespan, exhausted, lower = FORMULATIONS[options.formulation](run, bounds.lower, upper)
+    if lower > upper:  # proven: no plan within upper, so upper is a deadline below the quick plan
+        if options.deadline is None:
+            raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
+        raise refuted(options.deadline, quick.makespan)
     stats = ctl.statistics.get("problem", {}).get("lp", {})
     result = SolveResult(
         status=Status.OPTIMAL if exhausted else Status.FEASIBLE,

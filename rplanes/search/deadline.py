@@ -1,0 +1,225 @@
+"""Deadlines and optional goals: `SolveOptions.deadline` and `SolveOptions.optional`.
+
+A deadline D bounds the search of one solve (rplanes.search.solve): a lower
+bound above D refuses at once (proven); a quick plan that ends by D is a plan,
+and the makespan is minimised below it as usual; otherwise the schedule is
+grounded up to tick D only, and a search that exhausts it proves that no plan
+ends by D. The plan returned is the optimum (least makespan, then the lower
+levels) among the plans that end by D. When none does, a second solve without
+the deadline, in the time left, says what the shortest plan takes.
+
+Optional goals rank above the makespan, lexicographically in the order given:
+the first one outranks all later ones together. So the best set is the one a
+loop in priority order builds: each goal is tried with the goals and the optional
+goals taken so far, and kept when a plan of them all ends by D. Each try is one
+bounded solve; a try that fits returns the optimal plan of its set, so the plan
+of the last try that fits is the answer. A loop of solves, not an ASP objective
+level, because a goal changes the jobs themselves (its dismantle set, what is
+put back and what stays out), which the task encodings derive while grounding:
+an objective over optional goals would need every job, precedence and end-state
+rule made conditional on the goals chosen, in every encoding (docs/deadlines.md).
+With no deadline every goal fits, so every optional goal is done.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+
+from rplanes.errors import DeadlineError, NoPlanError
+from rplanes.model import Goal, Model
+from rplanes.plan import Dropped
+from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
+
+# One solve that honours `options.deadline` and ignores `options.optional`.
+Bounded = Callable[
+    [Model, Sequence[Goal], SolveOptions, Progress | None, threading.Event | None], SolveResult
+]
+
+
+class Refuted(DeadlineError):
+    """The search proved that no plan ends by the deadline; the shortest is still unknown."""
+
+
+def deadline_upper(lower: int, quick: int, deadline: int) -> int:
+    """Return the highest horizon to search: the quick plan's end or the deadline below it.
+
+    A lower bound above the deadline refuses at once, with no search.
+    """
+    if lower > deadline:
+        raise DeadlineError(
+            f"no plan ends by tick {deadline}: every plan takes at least {lower} ticks "
+            f"(the lower bound; the quick plan takes {quick})",
+            proven=True,
+            deadline=deadline,
+            lower=lower,
+            best=quick,
+        )
+    return min(quick, deadline)
+
+
+def refuted(deadline: int, quick: int) -> Refuted:
+    """Return the error of a search that proved no plan ends by `deadline`."""
+    return Refuted(
+        f"no plan ends by tick {deadline}",
+        proven=True,
+        deadline=deadline,
+        lower=deadline + 1,
+        best=quick,
+    )
+
+
+def goal_text(goal: Goal) -> str:
+    """Return a goal as written on the command line, e.g. `swap door1 new-door`."""
+    return " ".join(w for w in (goal.script, goal.target, goal.replacement) if w)
+
+
+def solve_within(
+    bounded: Bounded,
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions,
+    progress: Progress | None = None,
+    stop: threading.Event | None = None,
+) -> SolveResult:
+    """Plan `goals` and as many of `options.optional` as fit by `options.deadline`.
+
+    Raises DeadlineError when `goals` alone fit by no plan that ends by the
+    deadline, saying what the shortest plan takes as far as the time allows.
+    """
+    report: Progress = progress or (lambda _message: None)
+    if options.deadline is None:  # every goal fits: the optional goals are goals
+        result = bounded(model, [*goals, *options.optional], options, progress, stop)
+        result.done = list(options.optional)
+        return result
+    clock = _Clock(options.time_limit, stop)
+    try:
+        result = _fit(bounded, model, goals, options, clock, progress, stop)
+    except Refuted as error:
+        raise _shortest(bounded, model, goals, options, error, clock, progress, stop) from error
+    taken, done = list(goals), list[Goal]()
+    dropped: list[Dropped] = []
+    for goal in options.optional:
+        words = goal_text(goal)
+        if clock.out():
+            why = "the time limit ran out before it was tried"
+            dropped.append(Dropped(goal, why))
+            report(f"optional goal `{words}` dropped: {why}")
+            continue
+        report(f"optional goal `{words}`: does it fit by tick {options.deadline}?")
+        try:
+            result = _fit(bounded, model, [*taken, goal], options, clock, progress, stop)
+        except NoPlanError as error:
+            why = _why_not(error, options.deadline, done)
+            dropped.append(Dropped(goal, why))
+            report(f"optional goal `{words}` dropped: {why}")
+            continue
+        taken.append(goal)
+        done.append(goal)
+        report(f"optional goal `{words}` fits: makespan {_makespan(result)}")
+    result.done, result.dropped = done, dropped
+    if result.plan is not None:
+        result.plan.dropped = list(dropped)
+    return result
+
+
+class _Clock:
+    """The time left of the whole solve, shared by its calls."""
+
+    def __init__(self, limit: float | None, stop: threading.Event | None) -> None:
+        self.limit = limit
+        self.stop = stop
+        self.began = time.perf_counter()
+
+    def left(self) -> float | None:
+        if self.limit is None:
+            return None
+        return max(0.0, self.limit - (time.perf_counter() - self.began))
+
+    def out(self) -> bool:
+        left = self.left()
+        return (left is not None and left <= 0.0) or (self.stop is not None and self.stop.is_set())
+
+
+def _makespan(result: SolveResult) -> int:
+    return -1 if result.plan is None else result.plan.makespan
+
+
+def _fit(
+    bounded: Bounded,
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions,
+    clock: _Clock,
+    progress: Progress | None,
+    stop: threading.Event | None,
+) -> SolveResult:
+    """Return the optimal plan of `goals` that ends by the deadline, or raise DeadlineError."""
+    assert options.deadline is not None
+    asked = replace(options, optional=(), time_limit=clock.left())
+    result = bounded(model, goals, asked, progress, stop)
+    if result.plan is not None and result.plan.makespan <= options.deadline:
+        return result
+    # the time ran out, or the task was too big to search, before a plan ending by D
+    best = None if result.plan is None else result.plan.makespan
+    known = "" if best is None else f"; the best plan found takes {best} ticks"
+    raise DeadlineError(
+        f"no plan ending by tick {options.deadline} found: every plan takes at least "
+        f"{result.lower_bound} ticks (lower bound){known}",
+        proven=False,
+        deadline=options.deadline,
+        lower=result.lower_bound,
+        best=best,
+    )
+
+
+def _shortest(
+    bounded: Bounded,
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions,
+    error: Refuted,
+    clock: _Clock,
+    progress: Progress | None,
+    stop: threading.Event | None,
+) -> DeadlineError:
+    """Return `error` completed with what the shortest plan of `goals` takes, searched
+    without the deadline in the time left."""
+    report: Progress = progress or (lambda _message: None)
+    lower, best, proven = error.lower, error.best, False
+    if not clock.out():
+        report(f"no plan ends by tick {error.deadline} (proven); searching for the shortest plan")
+        asked = replace(options, deadline=None, optional=(), time_limit=clock.left())
+        try:
+            result = bounded(model, goals, asked, progress, stop)
+        except NoPlanError as other:  # no plan at all: that is the reason, then
+            return DeadlineError(
+                f"{error.reason}: {other.reason}", other.proven, error.deadline, lower, None
+            )
+        if result.plan is not None:
+            best = result.plan.makespan
+            lower = max(lower, result.lower_bound)
+            proven = result.status is Status.OPTIMAL
+    if proven:
+        takes = f"the shortest plan takes {best} ticks (proven)"
+        lower = best if best is not None else lower
+    else:
+        takes = f"every plan takes at least {lower} ticks (lower bound)"
+        takes += "" if best is None else f"; the best plan found takes {best}, not proven optimal"
+    return DeadlineError(f"{error.reason}: {takes}", True, error.deadline, lower, best)
+
+
+def _why_not(error: NoPlanError, deadline: int, done: Sequence[Goal]) -> str:
+    """Say why an optional goal was dropped."""
+    if not isinstance(error, DeadlineError):
+        return error.reason
+    taken = ", ".join(goal_text(g) for g in done)
+    together = f" together with the optional goals done before it ({taken})" if done else ""
+    if error.proven:
+        return f"does not fit by tick {deadline}{together}"
+    return (
+        f"no plan with it ending by tick {deadline}{together} found within the time limit "
+        "(not proven impossible)"
+    )
