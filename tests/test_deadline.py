@@ -110,7 +110,7 @@ def test_a_search_out_of_time_says_what_it_knows_unproven() -> None:
     error = caught.value
     assert not error.proven
     assert error.best is not None and error.best > 66 and error.lower <= 66
-    assert error.reason.startswith("no plan ending by tick 66 found: every plan takes at least")
+    assert error.reason.startswith("no plan ending by tick 66 found in the time given (not proven")
 
 
 def test_an_optional_goal_that_fits_is_done_and_one_that_does_not_is_dropped() -> None:

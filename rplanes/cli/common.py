@@ -9,7 +9,7 @@ from collections.abc import Callable, Sequence
 from typing import TextIO
 
 from rplanes.cli.args import GOAL_HELP, goal_arg
-from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem
+from rplanes.errors import DeadlineError, ModelError, NoPlanError, PlanFileError, Problem
 from rplanes.load.loader import resolve_goals
 from rplanes.model import Goal, Model
 from rplanes.plan import Plan, load_plan, plan_from_json
@@ -38,6 +38,8 @@ def print_problems(error: ModelError) -> None:
 
 def no_plan_text(error: NoPlanError, time_limit: float | None) -> str:
     """Return why there is no plan, and whether that is proven."""
+    if isinstance(error, DeadlineError):  # it says whether it is proven, and what is known
+        return error.reason
     if error.proven:
         return f"no plan: proven impossible: {error.reason}"
     if time_limit is not None:

@@ -6,10 +6,13 @@ import argparse
 import sys
 
 from rplanes.cli.args import (
+    GOAL_HELP,
     count_arg,
+    goal_arg,
     picture_arg,
     seconds_arg,
     seconds_or_off_arg,
+    whole_arg,
 )
 from rplanes.cli.common import (
     EXIT_OK,
@@ -28,7 +31,8 @@ from rplanes.render.text import (
     makespan_line,
     render_plan,
 )
-from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, solve_goals
+from rplanes.search.deadline import goal_text
+from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, SolveResult, solve_goals
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -42,8 +46,14 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  rplanes solve facts/laser-station.yaml swap door1 --replacement new-door --json\n"
         "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --gantt plan.svg\n"
         '  rplanes solve facts/laser-station.yaml --goal "adjust-in screw1" '
-        '--goal "adjust-out screw2"\n\n'
+        '--goal "adjust-out screw2"\n'
+        "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --deadline 36 "
+        '--optional "stow blanket"\n\n'
         "Progress (each better makespan found) goes to stderr, the plan alone to stdout.\n"
+        "With --deadline D the plan ends by tick D, or the command says what the shortest\n"
+        "plan takes and exits 1. Optional goals are done only if they fit by the deadline,\n"
+        "the first given first: it outranks all later ones together, and all of them\n"
+        "outrank the makespan. With no deadline every goal fits, so all are done.\n"
         "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
         "1 no plan, 2 bad input.",
         _solve,
@@ -54,6 +64,21 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="S",
         type=seconds_arg,
         help="stop after S seconds with the best plan so far (then not proven optimal)",
+    )
+    sub.add_argument(
+        "--deadline",
+        metavar="D",
+        type=whole_arg,
+        help="the plan must end by tick D (exit 1, with the shortest plan's makespan, if none can)",
+    )
+    sub.add_argument(
+        "--optional",
+        metavar="GOAL",
+        action="append",
+        type=goal_arg,
+        default=[],
+        help=f"a goal done only if it fits by the deadline, as {GOAL_HELP}; repeat for more, "
+        "first one first (without --deadline every optional goal is done)",
     )
     sub.add_argument(
         "--formulation",
@@ -107,8 +132,10 @@ def _solve(args: argparse.Namespace) -> int:
         return usage_error(args, goals)
     if args.gantt is not None and (problem := path_problem(args.gantt)) is not None:
         return usage_error(args, f"--gantt {problem}")  # before a solve that may be long
+    if args.deadline is not None and args.deadline < 0:
+        return usage_error(args, f"--deadline must be a tick, 0 or more, not {args.deadline}")
     model = load_model(args.model)
-    resolved = resolve(model, goals)
+    resolved = resolve(model, [*goals, *args.optional])  # goals[i] in the order given
     options = SolveOptions(
         serial=args.serial,
         first_choice=args.first_choice,
@@ -118,9 +145,11 @@ def _solve(args: argparse.Namespace) -> int:
         ground_limit=args.ground_limit,
         hint=args.hint,
         lns=args.lns,
+        deadline=args.deadline,
+        optional=tuple(resolved[len(goals) :]),
     )
     progress = None if args.quiet else say
-    result = solve_goals(model, resolved, options, progress)
+    result = solve_goals(model, resolved[: len(goals)], options, progress)
     if result.plan is None:
         raise NoPlanError(result.reason or result.status.value, proven=False)
     if not args.quiet and result.reason:
@@ -131,6 +160,16 @@ def _solve(args: argparse.Namespace) -> int:
             say(makespan_line(result.plan, result.lower_bound))
     else:
         say(render_plan(result.plan, model.robot.arms, result.lower_bound), sys.stdout)
+        for line in optional_lines(result):
+            say(line, sys.stdout)
     if args.gantt is not None:
         draw_gantt(result.plan, args.gantt, model.robot.arms, args.quiet)
     return EXIT_OK
+
+
+def optional_lines(result: SolveResult) -> list[str]:
+    """Return one line per optional goal: done, or dropped and why (the plan file's
+    `dropped`)."""
+    lines = [f"optional goal done: {goal_text(goal)}" for goal in result.done]
+    lines += [f"optional goal dropped: {goal_text(d.goal)}: {d.reason}" for d in result.dropped]
+    return lines

@@ -166,7 +166,8 @@ def _fit(
     best = None if result.plan is None else result.plan.makespan
     known = "" if best is None else f"; the best plan found takes {best} ticks"
     raise DeadlineError(
-        f"no plan ending by tick {options.deadline} found: every plan takes at least "
+        f"no plan ending by tick {options.deadline} found in the time given (not proven "
+        f"impossible): every plan takes at least "
         f"{result.lower_bound} ticks (lower bound){known}",
         proven=False,
         deadline=options.deadline,
