@@ -31,7 +31,7 @@ from rplanes.render.text import (
     makespan_line,
     render_plan,
 )
-from rplanes.search.deadline import goal_text
+from rplanes.search.optional import goal_text
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, SolveResult, solve_goals
 
 

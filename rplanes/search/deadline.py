@@ -8,17 +8,14 @@ ends by D. The plan returned is the optimum (least makespan, then the lower
 levels) among the plans that end by D. When none does, a second solve without
 the deadline, in the time left, says what the shortest plan takes.
 
-Optional goals rank above the makespan, lexicographically in the order given:
-the first one outranks all later ones together. So the best set is the one a
-loop in priority order builds: each goal is tried with the goals and the optional
-goals taken so far, and kept when a plan of them all ends by D. Each try is one
-bounded solve; a try that fits returns the optimal plan of its set, so the plan
-of the last try that fits is the answer. A loop of solves, not an ASP objective
-level, because a goal changes the jobs themselves (its dismantle set, what is
-put back and what stays out), which the task encodings derive while grounding:
-an objective over optional goals would need every job, precedence and end-state
-rule made conditional on the goals chosen, in every encoding (docs/deadlines.md).
-With no deadline every goal fits, so every optional goal is done.
+Optional goals rank above the makespan, first one first; rplanes.search.optional
+chooses them, asking one bounded solve per set of goals whether it fits by D.
+A loop of solves, not an ASP objective level, because a goal changes the jobs
+themselves (its dismantle set, what is put back and what stays out), which the
+task encodings derive while grounding, before the schedule is searched; an
+objective over optional goals would need every job, precedence and end-state
+rule made conditional on the goals chosen (docs/deadlines.md). With no deadline
+every goal fits, so every optional goal is done.
 """
 
 from __future__ import annotations
@@ -29,8 +26,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 from rplanes.errors import DeadlineError, NoPlanError
+from rplanes.load.validate import dismantle_set
 from rplanes.model import Goal, Model
-from rplanes.plan import Dropped
+from rplanes.search.optional import choose
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 
 # One solve that honours `options.deadline` and ignores `options.optional`.
@@ -71,11 +69,6 @@ def refuted(deadline: int, quick: int) -> Refuted:
     )
 
 
-def goal_text(goal: Goal) -> str:
-    """Return a goal as written on the command line, e.g. `swap door1 new-door`."""
-    return " ".join(w for w in (goal.script, goal.target, goal.replacement) if w)
-
-
 def solve_within(
     bounded: Bounded,
     model: Model,
@@ -84,10 +77,11 @@ def solve_within(
     progress: Progress | None = None,
     stop: threading.Event | None = None,
 ) -> SolveResult:
-    """Plan `goals` and as many of `options.optional` as fit by `options.deadline`.
+    """Plan `goals` and the best set of `options.optional` that fits by `options.deadline`.
 
-    Raises DeadlineError when `goals` alone fit by no plan that ends by the
-    deadline, saying what the shortest plan takes as far as the time allows.
+    Raises DeadlineError when no plan of `goals` (with any optional goals) ends
+    by the deadline, saying what the shortest plan of `goals` takes as far as
+    the time allows.
     """
     report: Progress = progress or (lambda _message: None)
     if options.deadline is None:  # every goal fits: the optional goals are goals
@@ -95,33 +89,28 @@ def solve_within(
         result.done = list(options.optional)
         return result
     clock = _Clock(options.time_limit, stop)
+
+    def fits(asked: tuple[Goal, ...]) -> SolveResult | NoPlanError:
+        if asked[len(goals) :] and clock.out():
+            return NoPlanError("the time limit ran out before it was tried", proven=False)
+        try:
+            return _fit(bounded, model, asked, options, clock, progress, stop)
+        except NoPlanError as error:
+            return error
+
+    below = {g.target: set(dismantle_set(model, g.target)) for g in [*goals, *options.optional]}
+
+    def relieves(goal: Goal, others: Sequence[Goal]) -> bool:
+        return any(goal.target in below[other.target] for other in others)
+
     try:
-        result = _fit(bounded, model, goals, options, clock, progress, stop)
+        choice = choose(goals, options.optional, fits, relieves, options.deadline, report)
     except Refuted as error:
         raise _shortest(bounded, model, goals, options, error, clock, progress, stop) from error
-    taken, done = list(goals), list[Goal]()
-    dropped: list[Dropped] = []
-    for goal in options.optional:
-        words = goal_text(goal)
-        if clock.out():
-            why = "the time limit ran out before it was tried"
-            dropped.append(Dropped(goal, why))
-            report(f"optional goal `{words}` dropped: {why}")
-            continue
-        report(f"optional goal `{words}`: does it fit by tick {options.deadline}?")
-        try:
-            result = _fit(bounded, model, [*taken, goal], options, clock, progress, stop)
-        except NoPlanError as error:
-            why = _why_not(error, options.deadline, done)
-            dropped.append(Dropped(goal, why))
-            report(f"optional goal `{words}` dropped: {why}")
-            continue
-        taken.append(goal)
-        done.append(goal)
-        report(f"optional goal `{words}` fits: makespan {_makespan(result)}")
-    result.done, result.dropped = done, dropped
+    result = choice.result
+    result.done, result.dropped = list(choice.goals[len(goals) :]), choice.dropped
     if result.plan is not None:
-        result.plan.dropped = list(dropped)
+        result.plan.dropped = list(choice.dropped)
     return result
 
 
@@ -141,10 +130,6 @@ class _Clock:
     def out(self) -> bool:
         left = self.left()
         return (left is not None and left <= 0.0) or (self.stop is not None and self.stop.is_set())
-
-
-def _makespan(result: SolveResult) -> int:
-    return -1 if result.plan is None else result.plan.makespan
 
 
 def _fit(
@@ -210,17 +195,3 @@ def _shortest(
         takes = f"every plan takes at least {lower} ticks (lower bound)"
         takes += "" if best is None else f"; the best plan found takes {best}, not proven optimal"
     return DeadlineError(f"{error.reason}: {takes}", True, error.deadline, lower, best)
-
-
-def _why_not(error: NoPlanError, deadline: int, done: Sequence[Goal]) -> str:
-    """Say why an optional goal was dropped."""
-    if not isinstance(error, DeadlineError):
-        return error.reason
-    taken = ", ".join(goal_text(g) for g in done)
-    together = f" together with the optional goals done before it ({taken})" if done else ""
-    if error.proven:
-        return f"does not fit by tick {deadline}{together}"
-    return (
-        f"no plan with it ending by tick {deadline}{together} found within the time limit "
-        "(not proven impossible)"
-    )
