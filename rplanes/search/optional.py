@@ -80,10 +80,11 @@ class _Search:
         found = self.node((*chosen, first), later)
         if found is not None:
             return found
-        proven = self.unproven == unproven
+        why = self.why(self.unproven == unproven, chosen)
+        self.report(f"optional goal `{goal_text(first)}` dropped: {why}")
         found = self.node(chosen, later)
         if found is not None:
-            found.dropped.insert(0, Dropped(first, self.why(proven, chosen)))
+            found.dropped.insert(0, Dropped(first, why))
         return found
 
     def greedy(self, chosen: tuple[Goal, ...], rest: tuple[Goal, ...]) -> Choice | None:
