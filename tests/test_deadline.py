@@ -29,7 +29,8 @@ from rplanes import (
     plan,
 )
 from rplanes.errors import PlanFileError
-from rplanes.plan import Dropped, plan_from_json
+from rplanes.plan import Dropped, Plan, plan_from_json
+from rplanes.search.deadline import refuted, solve_within
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
 LASER = load_model(FACTS / "laser-station.yaml")
@@ -180,3 +181,31 @@ def test_a_malformed_dropped_list_is_refused(dropped: object, message: str) -> N
     data = {"object": "x", "goals": [], "makespan": 0, "steps": [], "dropped": dropped}
     with pytest.raises(PlanFileError, match=message):
         plan_from_json(data)
+
+
+def test_a_shortest_plan_not_proven_in_time_is_given_with_its_bounds() -> None:
+    # a stand-in for the bounded solve: the deadline is refuted, then the solve
+    # without it finds a plan of 31 ticks but no proof (lower bound 27)
+    asked: list[int | None] = []
+
+    def bounded(
+        model: Model,
+        goals: Sequence[Goal],
+        options: SolveOptions,
+        progress: object = None,
+        stop: object = None,
+    ) -> SolveResult:
+        asked.append(options.deadline)
+        if options.deadline is not None:
+            raise refuted(options.deadline, 32)
+        return SolveResult(Status.FEASIBLE, Plan(model.name, list(goals), [], makespan=31), 27, 32)
+
+    with pytest.raises(DeadlineError) as caught:
+        solve_within(bounded, SATELLITE, [DOOR_A], SolveOptions(deadline=29))
+    error = caught.value
+    assert asked == [29, None]
+    assert error.proven and (error.lower, error.best) == (30, 31)
+    assert error.reason == (
+        "no plan ends by tick 29: every plan takes at least 30 ticks (lower bound); "
+        "the best plan found takes 31 ticks, not proven optimal"
+    )

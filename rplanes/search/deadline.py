@@ -193,5 +193,7 @@ def _shortest(
         lower = best if best is not None else lower
     else:
         takes = f"every plan takes at least {lower} ticks (lower bound)"
-        takes += "" if best is None else f"; the best plan found takes {best}, not proven optimal"
+        takes += (
+            "" if best is None else f"; the best plan found takes {best} ticks, not proven optimal"
+        )
     return DeadlineError(f"{error.reason}: {takes}", True, error.deadline, lower, best)

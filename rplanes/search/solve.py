@@ -285,7 +285,7 @@ def _solve(
         options = replace(options, lns=0.0, hint="none")
     deadline = None if options.time_limit is None else began + options.time_limit
     known = facts + bound_facts(bounds)
-    if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
+    if options.formulation != "incremental":  # grounds every tick up to `upper` at once
         known.append(ceiling(upper))
     ctl = control(options, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
