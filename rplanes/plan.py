@@ -48,15 +48,10 @@ class Step:
 
 @dataclass(frozen=True)
 class Dropped:
-    """A goal the plan does not do, and why (plan file: `{"goal": "stow x", "reason": ...}`)."""
+    """A goal asked for that the plan does not do, and why."""
 
     goal: Goal
     reason: str
-
-    def to_json(self) -> dict[str, str]:
-        """Return the plan-file object: the goal as written on the command line."""
-        words = (self.goal.script, self.goal.target, self.goal.replacement)
-        return {"goal": " ".join(w for w in words if w), "reason": self.reason}
 
 
 @dataclass
@@ -68,7 +63,7 @@ class Plan:
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
-    dropped: list[Dropped] = field(default_factory=list)  # goals asked for but not done
+    dropped: list[Dropped] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.steps.sort(key=lambda s: (s.start, s.arm, s.end))
@@ -77,16 +72,16 @@ class Plan:
 
     def to_json(self) -> dict[str, Any]:
         """Return the plan file object (docs/reference.md, The plan file)."""
-        return {
+        out: dict[str, Any] = {
             "object": self.object,
-            "goals": [
-                {"script": g.script, "target": g.target, "replacement": g.replacement}
-                for g in self.goals
-            ],
+            "goals": [_goal_json(g) for g in self.goals],
             "makespan": self.makespan,
             "optimal": self.optimal,
-            "steps": [s.to_json() for s in self.steps],
-        } | ({"dropped": [d.to_json() for d in self.dropped]} if self.dropped else {})
+        }
+        if self.dropped:  # each as a goal is written, with its reason
+            out["dropped"] = [{**_goal_json(d.goal), "reason": d.reason} for d in self.dropped]
+        out["steps"] = [s.to_json() for s in self.steps]
+        return out
 
     def dumps(self) -> str:
         """Return the plan file text: one JSON object, one step a line."""
@@ -95,6 +90,10 @@ class Plan:
         body = json.dumps(head, ensure_ascii=False)[:-1]
         lines = ",\n  ".join(json.dumps(s, ensure_ascii=False) for s in steps)
         return f'{body}, "steps": [\n  {lines}]}}' if steps else f'{body}, "steps": []}}'
+
+
+def _goal_json(goal: Goal) -> dict[str, Any]:
+    return {"script": goal.script, "target": goal.target, "replacement": goal.replacement}
 
 
 def _field(obj: Mapping[str, Any], key: str, kind: type, where: str) -> Any:
@@ -119,17 +118,9 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
     """Build a Plan from a parsed plan file, with a clear error for any malformed part."""
     if not isinstance(data, dict):
         raise PlanFileError(f"{source}: a plan file holds one JSON object")
-    goals: list[Goal] = []
-    for i, g in enumerate(_field(data, "goals", list, source)):
-        where = f"{source}: goals[{i}]"
-        if not isinstance(g, dict):
-            raise PlanFileError(f"{where}: a goal is an object")
-        replacement = g.get("replacement")
-        if replacement is not None and not isinstance(replacement, str):
-            raise PlanFileError(f"{where}: 'replacement' must be a string or null")
-        goals.append(
-            Goal(_field(g, "script", str, where), _field(g, "target", str, where), replacement)
-        )
+    goals = [
+        _goal(g, f"{source}: goals[{i}]") for i, g in enumerate(_field(data, "goals", list, source))
+    ]
     steps: list[Step] = []
     for i, s in enumerate(_field(data, "steps", list, source)):
         where = f"{source}: steps[{i}]"
@@ -163,20 +154,26 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
     return plan
 
 
+def _goal(g: Any, where: str) -> Goal:
+    if not isinstance(g, dict):
+        raise PlanFileError(f"{where}: a goal is an object")
+    replacement = g.get("replacement")
+    if replacement is not None and not isinstance(replacement, str):
+        raise PlanFileError(f"{where}: 'replacement' must be a string or null")
+    return Goal(_field(g, "script", str, where), _field(g, "target", str, where), replacement)
+
+
 def _dropped(data: Mapping[str, Any], source: str) -> list[Dropped]:
-    """Read the optional `dropped` list: goals as `SCRIPT TARGET [SPARE]`, with a reason."""
+    """Read the optional `dropped` list: each a goal as in `goals`, with its reason."""
+    dropped = data.get("dropped", [])
+    if not isinstance(dropped, list):
+        raise PlanFileError(f"{source}: 'dropped' must be a list of goals with reasons")
     out: list[Dropped] = []
-    listed = data.get("dropped", [])
-    if not isinstance(listed, list):
-        raise PlanFileError(f"{source}: 'dropped' must be a list, not {listed!r}")
-    for i, d in enumerate(listed):
+    for i, d in enumerate(dropped):
         where = f"{source}: dropped[{i}]"
         if not isinstance(d, dict):
             raise PlanFileError(f"{where}: a dropped goal is an object")
-        words = _field(d, "goal", str, where).split()
-        if len(words) not in (2, 3):
-            raise PlanFileError(f"{where}: 'goal' must read SCRIPT TARGET [SPARE], not {words!r}")
-        out.append(Dropped(Goal(*words), _field(d, "reason", str, where)))
+        out.append(Dropped(_goal(d, where), _field(d, "reason", str, where)))
     return out
 
 

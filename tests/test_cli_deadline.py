@@ -49,7 +49,14 @@ def test_optional_goals_done_and_dropped_are_in_the_plan_file() -> None:
     assert code == 0
     data = json.loads(out)
     assert [g["target"] for g in data["goals"]] == ["door-a", "screw-b1"]
-    assert data["dropped"] == [{"goal": "stow door-b", "reason": "does not fit by tick 12"}]
+    assert data["dropped"] == [
+        {
+            "script": "stow",
+            "target": "door-b",
+            "replacement": None,
+            "reason": "does not fit by tick 12",
+        }
+    ]
     assert check_plan(load_model(SATELLITE), plan_from_json(data)) == []
     assert "optional goal `stow door-b` dropped: does not fit by tick 12" in err
 

@@ -161,7 +161,14 @@ def test_the_plan_file_lists_the_dropped_goals_and_reads_them_back() -> None:
     result = solved(SATELLITE, [DOOR_A], 12, optional=(DOOR_B, SCREW))
     assert result.plan is not None
     data = json.loads(result.plan.dumps())
-    assert data["dropped"] == [{"goal": "stow door-b", "reason": "does not fit by tick 12"}]
+    assert data["dropped"] == [
+        {
+            "script": "stow",
+            "target": "door-b",
+            "replacement": None,
+            "reason": "does not fit by tick 12",
+        }
+    ]
     assert plan_from_json(data).dropped == result.plan.dropped
     # a plan that drops nothing has no such field
     plain = solved(SATELLITE, [DOOR_A], None).plan
@@ -171,10 +178,10 @@ def test_the_plan_file_lists_the_dropped_goals_and_reads_them_back() -> None:
 @pytest.mark.parametrize(
     ("dropped", "message"),
     [
-        ("stow x", "'dropped' must be a list"),
+        ("stow x", "'dropped' must be a list of goals with reasons"),
         (["stow x"], r"dropped\[0\]: a dropped goal is an object"),
-        ([{"goal": "stow", "reason": "r"}], r"dropped\[0\]: 'goal' must read SCRIPT TARGET"),
-        ([{"goal": "stow x"}], r"dropped\[0\]: missing key 'reason'"),
+        ([{"script": "stow", "reason": "r"}], r"dropped\[0\]: missing key 'target'"),
+        ([{"script": "stow", "target": "x"}], r"dropped\[0\]: missing key 'reason'"),
     ],
 )
 def test_a_malformed_dropped_list_is_refused(dropped: object, message: str) -> None:
