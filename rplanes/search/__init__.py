@@ -2,5 +2,6 @@
 
 `solve` runs a task end to end, `session` owns the clingo control, `formulations`
 the ways to search the horizon, `lns` and `banded` the large-neighbourhood searches,
-`options` the knobs a caller sets.
+`options` the knobs a caller sets, `deadline` a deadline's bound and what the shortest
+plan takes, `optional` the choice of optional goals.
 """
