@@ -2,15 +2,19 @@
 
 `fits` answers from a table of goal sets (by target) instead of solving, so each
 case states exactly which sets fit; `relieves` says which goals spare another
-goal work. The last test solves for real: optional goals that make the goals fit.
+goal work. A property test compares the choice with the best of all sets on
+random worlds; the last test solves for real: optional goals that make the goals fit.
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rplanes import DeadlineError, Goal, SolveOptions, check_plan, load_model, plan
 from rplanes.errors import NoPlanError
@@ -88,3 +92,49 @@ def test_stowing_the_blockers_too_makes_a_deadline_the_goal_alone_misses() -> No
     assert result.done == list(screws) and result.dropped == []
     assert result.plan is not None and result.plan.makespan == 22
     assert check_plan(model, result.plan) == []
+
+
+@given(
+    st.lists(st.tuples(st.integers(0, 6), st.booleans()), min_size=1, max_size=5),
+    st.integers(0, 12),
+    st.integers(0, 20),
+)
+@settings(max_examples=300, deadline=None)
+def test_the_choice_is_the_lexicographic_best_of_all_sets(
+    goals: list[tuple[int, bool]], base: int, deadline: int
+) -> None:
+    # a goal adds its work to the goals' base, or, when it relieves, takes it away:
+    # the makespan of a set, which fits when it is at most the deadline
+    optional = [Goal("stow", f"g{i}") for i in range(len(goals))]
+    work = {
+        g.target: (-w if relieving else w)
+        for g, (w, relieving) in zip(optional, goals, strict=True)
+    }
+    relievers = {g.target for g, (_, relieving) in zip(optional, goals, strict=True) if relieving}
+
+    def makespan(chosen: Sequence[Goal]) -> int:
+        return base + sum(work[g.target] for g in chosen)
+
+    def fits(chosen: tuple[Goal, ...]) -> SolveResult | NoPlanError:
+        if makespan(chosen[1:]) > deadline:
+            return DeadlineError("late", True, deadline, deadline + 1, None)
+        return SolveResult(Status.OPTIMAL, Plan("x", list(chosen), []), 0, 0)
+
+    def relieves(goal: Goal, others: Sequence[Goal]) -> bool:
+        return goal.target in relievers
+
+    fitting = [
+        s
+        for n in range(len(optional) + 1)
+        for s in itertools.combinations(optional, n)
+        if makespan(s) <= deadline
+    ]
+    if not fitting:
+        with pytest.raises(DeadlineError):
+            choose([M], optional, fits, relieves, deadline, lambda _m: None)
+        return
+    # the best set: the first optional goal outranks all later ones together
+    best = max(fitting, key=lambda s: [g in s for g in optional])
+    choice = choose([M], optional, fits, relieves, deadline, lambda _m: None)
+    assert choice.goals == (M, *best)
+    assert [d.goal for d in choice.dropped] == [g for g in optional if g not in best]
