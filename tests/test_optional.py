@@ -3,7 +3,7 @@
 `fits` answers from a table of goal sets (by target) instead of solving, so each
 case states exactly which sets fit; `relieves` says which goals spare another
 goal work. A property test compares the choice with the best of all sets on
-random worlds; the last test solves for real: optional goals that make the goals fit.
+random worlds; one test solves for real: optional goals that make the goals fit.
 """
 
 from __future__ import annotations
