@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import json
+import threading
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -216,3 +217,22 @@ def test_a_shortest_plan_not_proven_in_time_is_given_with_its_bounds() -> None:
         "no plan ends by tick 29: every plan takes at least 30 ticks (lower bound); "
         "the best plan found takes 31 ticks, not proven optimal"
     )
+
+
+def test_optional_goals_not_tried_after_a_stop_are_dropped_saying_so() -> None:
+    # a stand-in for the bounded solve: every set fits; the stop comes first
+    def bounded(
+        model: Model,
+        goals: Sequence[Goal],
+        options: SolveOptions,
+        progress: object = None,
+        stop: object = None,
+    ) -> SolveResult:
+        return SolveResult(Status.FEASIBLE, Plan(model.name, list(goals), [], makespan=7), 6, 7)
+
+    stop = threading.Event()
+    stop.set()
+    options = SolveOptions(deadline=12, optional=(SCREW,))
+    result = solve_within(bounded, SATELLITE, [DOOR_A], options, stop=stop)
+    assert result.done == []
+    assert result.dropped == [Dropped(SCREW, "the solve was stopped before it was tried")]

@@ -92,7 +92,8 @@ def solve_within(
 
     def fits(asked: tuple[Goal, ...]) -> SolveResult | NoPlanError:
         if asked[len(goals) :] and clock.out():
-            return NoPlanError("the time limit ran out before it was tried", proven=False)
+            why = "the solve was stopped" if clock.stopped() else "the time limit ran out"
+            return NoPlanError(f"{why} before it was tried", proven=False)
         try:
             return _fit(bounded, model, asked, options, clock, progress, stop)
         except NoPlanError as error:
@@ -127,9 +128,12 @@ class _Clock:
             return None
         return max(0.0, self.limit - (time.perf_counter() - self.began))
 
+    def stopped(self) -> bool:
+        return self.stop is not None and self.stop.is_set()
+
     def out(self) -> bool:
         left = self.left()
-        return (left is not None and left <= 0.0) or (self.stop is not None and self.stop.is_set())
+        return (left is not None and left <= 0.0) or self.stopped()
 
 
 def _fit(
