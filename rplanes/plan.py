@@ -46,6 +46,14 @@ class Step:
         return out
 
 
+@dataclass(frozen=True)
+class Dropped:
+    """A goal asked for that the plan does not do, and why."""
+
+    goal: Goal
+    reason: str
+
+
 @dataclass
 class Plan:
     """A whole plan: the goals it serves, its steps, and what the solver proved."""
@@ -55,6 +63,7 @@ class Plan:
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
+    dropped: list[Dropped] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.steps.sort(key=lambda s: (s.start, s.arm, s.end))
@@ -63,16 +72,16 @@ class Plan:
 
     def to_json(self) -> dict[str, Any]:
         """Return the plan file object (docs/reference.md, The plan file)."""
-        return {
+        out: dict[str, Any] = {
             "object": self.object,
-            "goals": [
-                {"script": g.script, "target": g.target, "replacement": g.replacement}
-                for g in self.goals
-            ],
+            "goals": [_goal_json(g) for g in self.goals],
             "makespan": self.makespan,
             "optimal": self.optimal,
-            "steps": [s.to_json() for s in self.steps],
         }
+        if self.dropped:  # each as a goal is written, with its reason
+            out["dropped"] = [{**_goal_json(d.goal), "reason": d.reason} for d in self.dropped]
+        out["steps"] = [s.to_json() for s in self.steps]
+        return out
 
     def dumps(self) -> str:
         """Return the plan file text: one JSON object, one step a line."""
@@ -81,6 +90,10 @@ class Plan:
         body = json.dumps(head, ensure_ascii=False)[:-1]
         lines = ",\n  ".join(json.dumps(s, ensure_ascii=False) for s in steps)
         return f'{body}, "steps": [\n  {lines}]}}' if steps else f'{body}, "steps": []}}'
+
+
+def _goal_json(goal: Goal) -> dict[str, Any]:
+    return {"script": goal.script, "target": goal.target, "replacement": goal.replacement}
 
 
 def _field(obj: Mapping[str, Any], key: str, kind: type, where: str) -> Any:
@@ -105,17 +118,9 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
     """Build a Plan from a parsed plan file, with a clear error for any malformed part."""
     if not isinstance(data, dict):
         raise PlanFileError(f"{source}: a plan file holds one JSON object")
-    goals: list[Goal] = []
-    for i, g in enumerate(_field(data, "goals", list, source)):
-        where = f"{source}: goals[{i}]"
-        if not isinstance(g, dict):
-            raise PlanFileError(f"{where}: a goal is an object")
-        replacement = g.get("replacement")
-        if replacement is not None and not isinstance(replacement, str):
-            raise PlanFileError(f"{where}: 'replacement' must be a string or null")
-        goals.append(
-            Goal(_field(g, "script", str, where), _field(g, "target", str, where), replacement)
-        )
+    goals = [
+        _goal(g, f"{source}: goals[{i}]") for i, g in enumerate(_field(data, "goals", list, source))
+    ]
     steps: list[Step] = []
     for i, s in enumerate(_field(data, "steps", list, source)):
         where = f"{source}: steps[{i}]"
@@ -144,8 +149,32 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
         steps=steps,
         optimal=_optimal(data, source),
         makespan=_field(data, "makespan", int, source),
+        dropped=_dropped(data, source),
     )
     return plan
+
+
+def _goal(g: Any, where: str) -> Goal:
+    if not isinstance(g, dict):
+        raise PlanFileError(f"{where}: a goal is an object")
+    replacement = g.get("replacement")
+    if replacement is not None and not isinstance(replacement, str):
+        raise PlanFileError(f"{where}: 'replacement' must be a string or null")
+    return Goal(_field(g, "script", str, where), _field(g, "target", str, where), replacement)
+
+
+def _dropped(data: Mapping[str, Any], source: str) -> list[Dropped]:
+    """Read the optional `dropped` list: each a goal as in `goals`, with its reason."""
+    dropped = data.get("dropped", [])
+    if not isinstance(dropped, list):
+        raise PlanFileError(f"{source}: 'dropped' must be a list of goals with reasons")
+    out: list[Dropped] = []
+    for i, d in enumerate(dropped):
+        where = f"{source}: dropped[{i}]"
+        if not isinstance(d, dict):
+            raise PlanFileError(f"{where}: a dropped goal is an object")
+        out.append(Dropped(_goal(d, where), _field(d, "reason", str, where)))
+    return out
 
 
 def load_plan(path: str) -> Plan:
