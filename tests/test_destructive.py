@@ -10,6 +10,7 @@ keep that plan (checked by the independent checker) inside them.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -130,6 +131,55 @@ def test_the_arms_energy_in_an_interval_refutes_an_overload() -> None:
     with pytest.raises(Refuted):
         windows(moved, 3)  # from tick 0 every move is inside: 8 ticks in 6
     windows(moved, 4)
+
+
+def test_a_carry_on_an_arm_timeline_leaves_no_room_between_its_take_and_put() -> None:
+    # job 2 must run at tick 1, between the take (0) and the put (1): as three
+    # jobs on one timeline they fit, as a block and a job they do not
+    def arm(blocks: tuple[tuple[int, int], ...]) -> Problem:
+        line = Resource("arm a", (2,) if blocks else (0, 1, 2), 0, blocks)
+        heads, after = {0: 0, 1: 2, 2: 1}, {0: 2, 1: 0, 2: 1}
+        places = dict(enumerate("aab"))
+        preds: dict[int, list[tuple[int, int]]] = {0: [], 1: [(0, 0)], 2: []}
+        ones = {j: 1 for j in range(3)}
+        return build([0, 1, 2], ones, places, heads, after, ones, preds, [line], 2, 2, 1)
+
+    windows(arm(()), 3, energy=False)
+    with pytest.raises(Refuted):
+        windows(arm(((0, 1),)), 3, energy=False)
+
+
+def test_an_arm_timeline_counts_a_tool_change_and_the_way_to_the_rack() -> None:
+    # two jobs at one place with two tools: a release and an acquire (2 ticks)
+    # at the rack, one more place (the rule counts the move there, 1 tick, not
+    # the way back): 1 + 1 + 2 + 1 ticks
+    line = Resource("arm a", (0, 1), 1, (), ((0, "driver"), (1, "bare")), 2, "rack")
+    zero = {0: 0, 1: 0}
+    prob = build([0, 1], {0: 1, 1: 1}, {0: "a", 1: "a"}, zero, zero, zero, {}, [line], 2, 2, 1)
+    with pytest.raises(Refuted):
+        windows(prob, 4, energy=False)
+    windows(prob, 5, energy=False)
+
+
+def test_the_arm_split_raises_the_bound_of_swap_blanket() -> None:
+    # the door closes at 19 at the soonest by the heads; 25 is the optimum
+    graph, bounds = task(MODELS["laser-station"], [Goal("swap", "blanket")])
+    assert destructive_bound(graph, bounds, arms=False).lower == 19
+    assert 19 < destructive_bound(graph, bounds).lower <= 25
+
+
+def test_a_serial_plan_may_switch_arms_without_a_move() -> None:
+    # serially, the left arm's fix at u0 follows the right arm's pull at u1 at
+    # once (the left arm waits at u0): 4 jobs and 3 moves, optimal at 7
+    path = Path(__file__).parent / "data" / "serial-turns.yaml"
+    model = model_from_text(path.read_text(encoding="utf-8"), str(path))
+    goals = [Goal("stow", "u1")]
+    graph, bounds = task(model, goals, True)
+    assert destructive_bound(graph, bounds, serial=True).lower <= 7
+    options = SolveOptions(serial=True, formulation="incremental", time_limit=60)
+    result = solve_goals(model, resolve_goals(model, goals), options)
+    assert result.status is Status.OPTIMAL and result.plan is not None
+    assert result.plan.makespan == 7
 
 
 def task(model: Model, goals: list[Goal], serial: bool = False) -> tuple[TaskGraph, Bounds]:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 
 from clingo import Symbol
 
+from rplanes.bounds.arms import ArmSplit, arm_split, split_refutes
 from rplanes.bounds.compute import Bounds
 from rplanes.bounds.graph import number_jobs
 from rplanes.bounds.shaving import Problem, Refuted, Windows, initial, problem, propagate
@@ -33,8 +34,9 @@ class Destructive:
     seconds: float
 
 
-def setup(graph: TaskGraph, bounds: Bounds, serial: bool) -> tuple[Problem, list[Symbol]]:
-    """Return the propagation problem of `graph` under `bounds`, and the job of each number."""
+def setup(graph: TaskGraph, bounds: Bounds, serial: bool) -> tuple[Problem, list[Symbol], ArmSplit]:
+    """Return the propagation problem of `graph` under `bounds`, the job of each number, and
+    the case split on its arms."""
     numbered, names = number_jobs(graph)
     numbered = tool_precedences(numbered)
     index = {s: n for n, s in enumerate(names)}
@@ -42,15 +44,19 @@ def setup(graph: TaskGraph, bounds: Bounds, serial: bool) -> tuple[Problem, list
     earliest = {index[s]: e for s, e in bounds.earliest.items()}
     tail = {index[s]: t for s, t in bounds.tail.items()}
     unsaved = {index[s]: bounds.work[s] - graph.jobs[s].duration for s in graph.jobs}
-    return problem(numbered, order, earliest, tail, unsaved, serial), names
+    prob = problem(numbered, order, earliest, tail, unsaved, serial)
+    through = {j: earliest[j] + tail[j] for j in numbered.jobs}  # tails hold the durations
+    return prob, names, arm_split(numbered, through)
 
 
-def _refuted(prob: Problem, makespan: int, stop: Callable[[], bool]) -> bool:
+def _refuted(
+    prob: Problem, split: ArmSplit | None, makespan: int, stop: Callable[[], bool]
+) -> bool:
     try:
         propagate(prob, initial(prob, makespan), stop=stop)
     except Refuted:
         return True
-    return False
+    return split is not None and split_refutes(prob, split, makespan, stop)
 
 
 def destructive_bound(
@@ -59,12 +65,17 @@ def destructive_bound(
     serial: bool = False,
     seconds: float = SECONDS,
     stop: Callable[[], bool] | None = None,
+    arms: bool = True,
 ) -> Destructive:
-    """Return the largest makespan propagation refutes, plus one (at least `bounds.lower`)."""
+    """Return the largest makespan propagation refutes, plus one (at least `bounds.lower`).
+
+    With `arms`, a makespan that propagation leaves is tried again under the
+    case split on the arms (`rplanes.bounds.arms`).
+    """
     began = time.perf_counter()
     if not graph.jobs:
         return Destructive(bounds.lower, 0, 0.0)
-    prob, _ = setup(graph, bounds, serial)
+    prob, _, split = setup(graph, bounds, serial)
     deadline = began + seconds
 
     def late() -> bool:
@@ -80,11 +91,28 @@ def destructive_bound(
         else:
             break
         tried += 1
-        if _refuted(prob, t, late):
+        if _refuted(prob, split if arms else None, t, late):
             lower, step = t + 1, step * 2
         else:
             upper = t
     return Destructive(lower, tried, time.perf_counter() - began)
+
+
+SOLVE_SECONDS = 0.5  # the most the solve spends on it: a twentieth of its limit, if less
+SOLVE_SHARE = 0.05
+SOLVE_JOBS = 120  # above, building the propagation's view alone takes seconds (gen 200/1: 2 s)
+
+
+def raised(graph: TaskGraph, bounds: Bounds, serial: bool, time_limit: float | None) -> Bounds:
+    """Return `bounds` with `lower` raised to the destructive bound, within the solve's share.
+
+    Tasks of more than SOLVE_JOBS jobs keep their bound.
+    """
+    if len(graph.jobs) > SOLVE_JOBS:
+        return bounds
+    seconds = SOLVE_SECONDS if time_limit is None else min(SOLVE_SECONDS, SOLVE_SHARE * time_limit)
+    found = destructive_bound(graph, bounds, serial, seconds)
+    return replace(bounds, lower=found.lower) if found.lower > bounds.lower else bounds
 
 
 NARROW_ROUNDS = 8  # rounds of propagation in narrowed(): a count, so the same windows
@@ -110,7 +138,7 @@ def narrowed(
     """
     if not graph.jobs:
         return bounds
-    prob, names = setup(graph, bounds, serial)
+    prob, names, _ = setup(graph, bounds, serial)
     try:
         windows: Windows = propagate(
             prob, initial(prob, makespan), energy=False, stop=stop, rounds=NARROW_ROUNDS

@@ -8,7 +8,8 @@ before `est` or ends it after `lct`. It starts as the heads and tails of
 - the *one-at-a-time sets*: jobs that never overlap in time, with a move
   between two of them at different places where one timeline carries both
   (a tool's jobs, the jobs at one place (R4), the jobs only one arm may do,
-  every job in serial mode), by overload checking and edge finding,
+  every job in serial mode, with no move where two arms may take turns), by
+  overload checking and edge finding,
 - and the arms' energy in intervals (two arms share every interval's work).
 
 A window that empties (or an overloaded set, or an interval with more work
@@ -41,11 +42,22 @@ class Refuted(Exception):
 
 @dataclass(frozen=True)
 class Resource:
-    """Jobs that never overlap in time; `setup` ticks between two at different places."""
+    """Jobs that never overlap in time; `setup` ticks between two at different places.
+
+    A block `(take, put)` is a carry on one arm's timeline: from the take's
+    start to the put's end the arm does nothing else (R7), so the timeline
+    holds it as one job of both durations at both places. `tools`, on an
+    arm's timeline, names the tool the arm holds for each job: between two
+    tools it changes at the tool rack `rack`, `change` ticks (R2).
+    """
 
     name: str
     jobs: tuple[int, ...]
     setup: int
+    blocks: tuple[tuple[int, int], ...] = ()
+    tools: tuple[tuple[int, str], ...] = ()
+    change: int = 0
+    rack: str = ""
 
 
 @dataclass
@@ -116,7 +128,8 @@ def problem(
         if len(members) > 1:
             resources.append(Resource(f"arm {arm}", tuple(sorted(members)), move))
     if serial:
-        resources.append(Resource("serial", tuple(sorted(jobs)), move))
+        # one job after another, but two arms: the next arm may be at its place already
+        resources.append(Resource("serial", tuple(sorted(jobs)), move if len(arms) < 2 else 0))
     return build(
         order,
         duration,
@@ -284,34 +297,79 @@ def _precedence_energy(prob: Problem, w: Windows) -> bool:
     return changed
 
 
+@dataclass(frozen=True)
+class Span:
+    """The places and tools of a timeline's members, and what changing between them costs."""
+
+    places: dict[int, set[str]]
+    tools: dict[int, set[str]]  # empty: the timeline's jobs need no one tool of an arm
+    setup: int
+    change: int
+    rack: str
+
+    def between(self, places: set[str], tools: set[str]) -> int:
+        """Return the least ticks between the jobs of a set at `places` needing `tools`.
+
+        Every transition from one job to the next that changes place takes a
+        move (`setup`) and every one that changes tool takes a change at the
+        rack, so the timeline visits the rack too; each place but the first
+        and each tool but the first brings one.
+        """
+        if len(tools) < 2:
+            return self.setup * (len(places) - 1)
+        seen = len(places | {self.rack})
+        return self.setup * (seen - 1) + self.change * (len(tools) - 1)
+
+
 def _edge_find(prob: Problem, res: Resource, w: Windows) -> bool:
     """Overload checking and edge finding on one set of jobs that never overlap.
 
-    The span of a set is at least its durations and a setup for each place
+    The span of a set is at least its durations and a setup for each key
     but the first. For a latest end `b` let Omega be the jobs that end by it:
     for every earliest start `a`, those of them that start at `a` or later
     fit in `[a, b]` (else no plan), and a job outside Omega that cannot come
     before all of them (nor among them) comes after them all: it starts no
     earlier than the least end of Omega's best subset of that kind. The same
-    on the mirror image narrows latest ends.
+    on the mirror image narrows latest ends. A block starts with its take and
+    ends with its put.
     """
     est, lct = w.est, w.lct
-    before = _after_sets(prob, res, est, lct)
-    after = _after_sets(prob, res, {j: -lct[j] for j in res.jobs}, {j: -est[j] for j in res.jobs})
+    ends = {j: j for j in res.jobs} | {t: p for t, p in res.blocks}  # member -> its last job
+    members = list(ends)
+    d = {j: prob.duration[j] for j in res.jobs} | {
+        t: prob.duration[t] + prob.duration[p] for t, p in res.blocks
+    }
+    tool = dict(res.tools)
+    span = Span(
+        {j: {prob.place[j], prob.place[e]} for j, e in ends.items()},
+        {j: {tool[j], tool[e]} for j, e in ends.items()} if tool else {},
+        res.setup,
+        res.change,
+        res.rack,
+    )
+    first = {j: est[j] for j in members}
+    last = {j: lct[ends[j]] for j in members}
+    before = _after_sets(d, span, members, first, last)
+    mirror = {j: -last[j] for j in members}
+    after = _after_sets(d, span, members, mirror, {j: -first[j] for j in members})
     changed = False
     for j, e in before.items():
         if e > est[j]:
             est[j] = e
             changed = True
     for j, e in after.items():
-        if -e < lct[j]:
-            lct[j] = -e
+        if -e < lct[ends[j]]:
+            lct[ends[j]] = -e
             changed = True
     return changed
 
 
 def _after_sets(
-    prob: Problem, res: Resource, est: dict[int, int], lct: dict[int, int]
+    d: dict[int, int],
+    span_of: Span,
+    members: list[int],
+    est: dict[int, int],
+    lct: dict[int, int],
 ) -> dict[int, int]:
     """Return the earliest starts that edge finding implies on one side (see _edge_find).
 
@@ -322,8 +380,7 @@ def _after_sets(
     (`a' >= a`): `a' + span(Omega_a')`. The largest Omega_a that fails gives
     the most.
     """
-    d, place, setup = prob.duration, prob.place, res.setup
-    jobs = sorted(res.jobs, key=lambda j: est[j])
+    jobs = sorted(members, key=lambda j: est[j])
     out: dict[int, int] = {}
     for b in _spread(sorted({lct[j] for j in jobs}), ENDS):
         omega = [j for j in jobs if lct[j] <= b]
@@ -331,12 +388,15 @@ def _after_sets(
             continue
         total = 0
         places: set[str] = set()
+        tools: set[str] = set()
         starts: list[int] = []  # a, descending
         spans: list[int] = []  # span of Omega_a
         for j in reversed(omega):
             total += d[j]
-            places.add(place[j])
-            span = total + setup * (len(places) - 1)
+            places |= span_of.places[j]
+            if span_of.tools:
+                tools |= span_of.tools[j]
+            span = total + span_of.between(places, tools)
             if est[j] + span > b:
                 raise Refuted(j)
             starts.append(est[j])
