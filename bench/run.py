@@ -28,6 +28,7 @@ import clingo
 
 from rplanes import Goal, ModelError, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
+from rplanes.bounds.destructive import raised
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import default_start
@@ -74,12 +75,13 @@ def tasks(models: list[str], scripts: list[str], extra: bool = True) -> list[Tas
 
 
 def lower_bound(model_name: str, task: Task) -> int:
-    """Return the lower bound rplanes computes before solving."""
+    """Return the lower bound rplanes computes before solving (with a time limit of 10 s
+    or more: the destructive bound's share is its most, 0.5 s)."""
     model = load_model(ROOT / "facts" / f"{model_name}.yaml")
     goals = resolve_goals(model, list(task.goals))
     start = default_start(model)
     graph = build_task_graph(build_facts(model, goals, start))
-    return compute_bounds(graph, start, task.serial).lower
+    return raised(graph, compute_bounds(graph, start, task.serial), task.serial, None).lower
 
 
 def options_for(name: str, task: Task, limit: float) -> SolveOptions:

@@ -41,7 +41,7 @@ from dataclasses import replace
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
-from rplanes.bounds.destructive import narrowed
+from rplanes.bounds.destructive import narrowed, raised
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
@@ -209,7 +209,9 @@ def _solve(
     start = options.start or default_start(model)
     facts = build_facts(model, goals, start)
     graph: TaskGraph = build_task_graph(facts, options.first_choice)
-    bounds = compute_bounds(graph, start, options.serial)
+    bounds = raised(
+        graph, compute_bounds(graph, start, options.serial), options.serial, options.time_limit
+    )
     quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
     report(f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower}")
     if not graph.jobs:
