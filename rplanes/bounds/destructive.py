@@ -2,8 +2,9 @@
 
 `rplanes.bounds.shaving` refutes a proposed makespan `T` when narrowing the
 windows under `T` empties one (no search). Every refuted `T` is a proof that
-no plan ends by `T`, so the largest refuted `T` plus one is a lower bound,
-whatever the order the makespans are tried in. The makespans are tried from
+no plan ends by `T` (so is one that `rplanes.bounds.arms` refutes in every
+case of its split on the arms), so the largest refuted `T` plus one is a
+lower bound, whatever the order the makespans are tried in. The makespans are tried from
 `rplanes.bounds.compute`'s bound upward by doubling steps, then bisected.
 """
 
