@@ -4,7 +4,8 @@
 %
 % Reads:
 %   goal(G,S), target(G,X), replacement(G,R), script_step(S,I,C,Role)
-%   dismantle_step(X,I,C), reassemble_step(X,I,C), blocker(X), init_status(X,S), unit(X), spare(X)
+%   dismantle_step(X,I,C), reassemble_step(X,I,C), blocker(X), init_status(X,S), unit(X), spare(X),
+%   init_after(X,C) (a mid-work start: the last action done on X)
 % Defines:
 %   effect(C,S1,S2)    abstract action C turns status S1 into S2
 %   unfix(C) / fix(C)  C takes a part off the structure / fixes it on
@@ -15,6 +16,7 @@
 %   all(X,N,L,C)       the N-th action of part X's whole list is C, from list L
 %   resume(X,B)        part X starts from the B-th action of its list (the start state says
 %                      the ones before are done)
+%   has_work(X)        part X has an action still to do
 %   seq(X,N,L,C)       the N-th action of part X is C, from list L, and is still to do
 %   state(X,N,S)       part X has status S after its N-th action (N = B-1: at the start)
 %   part_last(X,N)     the last action of part X still to do is its N-th
@@ -47,21 +49,28 @@ it(X,3,I,C) :- blocker(X), not taken_out(X), reassemble_step(X,I,C).
 all(X,N,L,C) :- it(X,L,R,C), B = #count{ L2,R2 : it(X,L2,R2,_), L2 < L }, N = R + B.
 involved(X) :- all(X,_,_,_).
 
-% a start in mid-work: a part not in its usual status has done the head of its
-% list, which resumes at its first action that needs the status it is in
+% a start in mid-work: a part whose last action done is known (init_after)
+% resumes just after the first action of its list that is that action and
+% leaves the status the part is in; otherwise a part not in its usual status
+% has done the head of its list, which resumes at its first action that needs
+% the status it is in
 usual(X,attached) :- unit(X).
 usual(X,stowed)   :- spare(X).
 needs_status(C,S) :- effect(C,S,_).
-resume(X,1) :- involved(X), init_status(X,S), usual(X,S).
-resume(X,N) :- involved(X), init_status(X,S), not usual(X,S),
+after_at(X,N) :- involved(X), init_after(X,C0), init_status(X,S),
+                 N = #min{ N2+1 : all(X,N2,_,C0), effect(C0,_,S) }, N != #sup.
+resume(X,N) :- after_at(X,N).
+resume(X,1) :- involved(X), init_status(X,S), usual(X,S), not after_at(X,_).
+resume(X,N) :- involved(X), init_status(X,S), not usual(X,S), not after_at(X,_),
                N = #min{ N2 : all(X,N2,_,C), needs_status(C,S) }, N != #sup.
 seq(X,N,L,C) :- all(X,N,L,C), resume(X,B), N >= B.
 part_last(X,N) :- seq(X,N,_,_), not seq(X,N+1,_,_).
+has_work(X) :- seq(X,_,_,_).
 
 state(X,B-1,S) :- resume(X,B), init_status(X,S).
 state(X,N,S2) :- seq(X,N,_,C), state(X,N-1,S1), effect(C,S1,S2).
 final(X,S) :- part_last(X,N), state(X,N,S).
-final(X,S) :- involved(X), init_status(X,S), not resume(X,_).
+final(X,S) :- involved(X), init_status(X,S), not has_work(X).
 
 carry(act(X,N),act(X,N+1)) :- seq(X,N,L,C1), seq(X,N+1,L,C2), take(C1), put(C2).
 

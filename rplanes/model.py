@@ -26,6 +26,17 @@ PUTS = frozenset({"stow", "attach", "replace"})  # set the part down (R7)
 UNFIX = frozenset({"detach", "remove"})  # attached -> loose (R5, R8)
 FIX = frozenset({"attach", "replace"})  # loose -> attached (R5, R8)
 ADJUSTS = frozenset({"adjust-in", "adjust-out"})
+# The status each abstract action leaves its part in (domain.md section 2).
+LEAVES_STATUS = {
+    "detach": "loose",
+    "remove": "loose",
+    "stow": "stowed",
+    "unstow": "loose",
+    "attach": "attached",
+    "replace": "attached",
+    "adjust-in": "attached",
+    "adjust-out": "attached",
+}
 ROLES = ("target", "replacement")
 BARE = "bare"  # a tool field naming the acting arm's own bare tool
 HOME = "home"  # the place where the arms start
@@ -141,14 +152,54 @@ class Goal:
 
 
 @dataclass(frozen=True)
+class UnderWay:
+    """A primitive still running when the state is taken: its effects are already in
+    the state, but its arm, its place, its part and (a release) its tool stay busy
+    for `ticks` more ticks (docs/replan.md, "The state at a tick")."""
+
+    arm: str
+    ticks: int
+    kind: str
+    place: str | None = None  # None for a move: the arm is on its way, at no place
+    part: str | None = None  # the part of an act, unplug or plug
+    action: str | None = None  # the abstract action of an act
+    tool: str | None = None  # the tool a release is putting back in the rack
+
+
+@dataclass(frozen=True)
 class StartState:
-    """Where everything is when the plan begins (domain.md section 1 by default)."""
+    """Where everything is when the plan begins (domain.md section 1 by default).
+
+    The fields after `plugged` describe a start in mid-work (docs/replan.md):
+    what was last done to each part, what each arm carries, primitives still
+    under way, and the faults: arms lost and units stuck.
+    """
 
     arm_place: Mapping[str, str]  # arm -> place
     arm_tool: Mapping[str, str | None]  # arm -> tool held (None: between release and acquire)
     status: Mapping[str, str]  # unit or spare -> "attached" | "loose" | "stowed"
     stored_at: Mapping[str, str]  # stowed unit or spare -> its storage place
     plugged: frozenset[tuple[str, str]]  # (cable, connection) pairs plugged in
+    after: Mapping[str, str] = field(default_factory=dict)  # part -> last abstract action done
+    carrying: Mapping[str, str] = field(default_factory=dict)  # arm -> part in its hand (R7)
+    under_way: tuple[UnderWay, ...] = ()
+    lost: frozenset[str] = frozenset()  # arms that do nothing any more
+    stuck: frozenset[str] = frozenset()  # units no act succeeds on any more
+
+    def settle_ticks(self) -> int:
+        """Return the ticks until every primitive under way has ended."""
+        return max((u.ticks for u in self.under_way), default=0)
+
+
+@dataclass(frozen=True)
+class Faults:
+    """What went wrong at the tick of a replan: arms lost and units stuck (docs/replan.md)."""
+
+    lost_arms: tuple[str, ...] = ()  # from the tick on, these arms do nothing
+    stuck: tuple[str, ...] = ()  # from the tick on, no act on these units succeeds
+
+    def __bool__(self) -> bool:
+        return bool(self.lost_arms or self.stuck)
 
 
 SEED_SCRIPTS: Mapping[str, tuple[ScriptStep, ...]] = {

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rplanes.errors import PlanFileError
-from rplanes.model import PRIMITIVE_KINDS, Goal
+from rplanes.model import PRIMITIVE_KINDS, Faults, Goal
 
 # Which optional fields each kind of step carries in the plan file, in print order.
 FIELDS_BY_KIND: Mapping[str, tuple[str, ...]] = {
@@ -46,15 +46,31 @@ class Step:
         return out
 
 
+@dataclass(frozen=True)
+class Dropped:
+    """A goal a replan no longer does, and why (docs/replan.md)."""
+
+    goal: Goal
+    reason: str
+
+
 @dataclass
 class Plan:
-    """A whole plan: the goals it serves, its steps, and what the solver proved."""
+    """A whole plan: the goals it serves, its steps, and what the solver proved.
+
+    A replanned timeline (docs/replan.md) also says the tick it was replanned
+    at, the faults met there, and the goals dropped; its `goals` are the ones
+    the timeline achieves.
+    """
 
     object: str
     goals: list[Goal]
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
+    replanned_at: int | None = None
+    faults: Faults = field(default_factory=Faults)
+    dropped: list[Dropped] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.steps.sort(key=lambda s: (s.start, s.arm, s.end))
@@ -62,17 +78,22 @@ class Plan:
             self.makespan = max((s.end for s in self.steps), default=0)
 
     def to_json(self) -> dict[str, Any]:
-        """Return the plan file object of domain.md section 8."""
-        return {
+        """Return the plan file object of domain.md section 8 (with a replan's fields)."""
+        out: dict[str, Any] = {
             "object": self.object,
-            "goals": [
-                {"script": g.script, "target": g.target, "replacement": g.replacement}
-                for g in self.goals
-            ],
+            "goals": [_goal_json(g) for g in self.goals],
             "makespan": self.makespan,
             "optimal": self.optimal,
-            "steps": [s.to_json() for s in self.steps],
         }
+        if self.replanned_at is not None:
+            out["replanned_at"] = self.replanned_at
+            out["faults"] = {
+                "lost_arms": list(self.faults.lost_arms),
+                "stuck": list(self.faults.stuck),
+            }
+            out["dropped"] = [{**_goal_json(d.goal), "reason": d.reason} for d in self.dropped]
+        out["steps"] = [s.to_json() for s in self.steps]
+        return out
 
     def dumps(self) -> str:
         """Return the plan file text: one JSON object, one step a line."""
@@ -81,6 +102,10 @@ class Plan:
         body = json.dumps(head, ensure_ascii=False)[:-1]
         lines = ",\n  ".join(json.dumps(s, ensure_ascii=False) for s in steps)
         return f'{body}, "steps": [\n  {lines}]}}' if steps else f'{body}, "steps": []}}'
+
+
+def _goal_json(goal: Goal) -> dict[str, Any]:
+    return {"script": goal.script, "target": goal.target, "replacement": goal.replacement}
 
 
 def _field(obj: Mapping[str, Any], key: str, kind: type, where: str) -> Any:
@@ -105,17 +130,9 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
     """Build a Plan from a parsed plan file, with a clear error for any malformed part."""
     if not isinstance(data, dict):
         raise PlanFileError(f"{source}: a plan file holds one JSON object")
-    goals: list[Goal] = []
-    for i, g in enumerate(_field(data, "goals", list, source)):
-        where = f"{source}: goals[{i}]"
-        if not isinstance(g, dict):
-            raise PlanFileError(f"{where}: a goal is an object")
-        replacement = g.get("replacement")
-        if replacement is not None and not isinstance(replacement, str):
-            raise PlanFileError(f"{where}: 'replacement' must be a string or null")
-        goals.append(
-            Goal(_field(g, "script", str, where), _field(g, "target", str, where), replacement)
-        )
+    goals = [
+        _goal(g, f"{source}: goals[{i}]") for i, g in enumerate(_field(data, "goals", list, source))
+    ]
     steps: list[Step] = []
     for i, s in enumerate(_field(data, "steps", list, source)):
         where = f"{source}: steps[{i}]"
@@ -145,7 +162,43 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
         optimal=_optimal(data, source),
         makespan=_field(data, "makespan", int, source),
     )
+    if "replanned_at" in data:
+        _replan_fields(plan, data, source)
     return plan
+
+
+def _goal(g: Any, where: str) -> Goal:
+    if not isinstance(g, dict):
+        raise PlanFileError(f"{where}: a goal is an object")
+    replacement = g.get("replacement")
+    if replacement is not None and not isinstance(replacement, str):
+        raise PlanFileError(f"{where}: 'replacement' must be a string or null")
+    return Goal(_field(g, "script", str, where), _field(g, "target", str, where), replacement)
+
+
+def _names(obj: Mapping[str, Any], key: str, where: str) -> tuple[str, ...]:
+    value = obj.get(key, [])
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise PlanFileError(f"{where}: '{key}' must be a list of names")
+    return tuple(value)
+
+
+def _replan_fields(plan: Plan, data: Mapping[str, Any], source: str) -> None:
+    """Read the fields of a replanned timeline: its tick, its faults, its dropped goals."""
+    plan.replanned_at = _field(data, "replanned_at", int, source)
+    faults = data.get("faults", {})
+    if not isinstance(faults, dict):
+        raise PlanFileError(f"{source}: 'faults' must be an object with lost_arms and stuck")
+    where = f"{source}: faults"
+    plan.faults = Faults(_names(faults, "lost_arms", where), _names(faults, "stuck", where))
+    dropped = data.get("dropped", [])
+    if not isinstance(dropped, list):
+        raise PlanFileError(f"{source}: 'dropped' must be a list of goals with reasons")
+    for i, d in enumerate(dropped):
+        where = f"{source}: dropped[{i}]"
+        if not isinstance(d, dict):
+            raise PlanFileError(f"{where}: a dropped goal is an object")
+        plan.dropped.append(Dropped(_goal(d, where), _field(d, "reason", str, where)))
 
 
 def load_plan(path: str) -> Plan:

@@ -6,7 +6,15 @@ from importlib import resources
 from pathlib import Path
 
 # Stratified rules that turn facts into jobs: one model, computed while grounding.
-TASK_FILES = ("dismantle.lp", "lists.lp", "sites.lp", "access.lp", "resources.lp")
+TASK_FILES = (
+    "dismantle.lp",
+    "restore.lp",
+    "lists.lp",
+    "sites.lp",
+    "access.lp",
+    "resources.lp",
+    "faults.lp",
+)
 # Time-stepped rules over `#program step(t).`: the schedule and its rules.
 SCHEDULE_FILES = (
     "schedule.lp",
@@ -15,6 +23,7 @@ SCHEDULE_FILES = (
     "carrying.lp",
     "crowding.lp",
     "serial.lp",
+    "midwork.lp",
     "endstate.lp",
     "objectives.lp",
     "show.lp",

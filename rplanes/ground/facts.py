@@ -14,7 +14,16 @@ from dataclasses import dataclass
 
 from clingo import Function, Number, String, Symbol
 
-from rplanes.model import BARE, PRIMITIVE_KINDS, Goal, Model, Part, StartState, default_start
+from rplanes.model import (
+    BARE,
+    PRIMITIVE_KINDS,
+    UNFIX,
+    Goal,
+    Model,
+    Part,
+    StartState,
+    default_start,
+)
 
 # Each fact predicate with its meaning; the order is the order of `rplanes facts`.
 SIGNATURES: dict[tuple[str, int], str] = {
@@ -27,6 +36,15 @@ SIGNATURES: dict[tuple[str, int], str] = {
     ("init_status", 2): "init_status(X,S): at the start part X is attached, loose or stowed",
     ("init_stored", 2): "init_stored(X,P): at the start stowed part X is stored at place P",
     ("init_plugged", 2): "init_plugged(X,K): at the start part X is plugged into K",
+    ("init_after", 2): "init_after(X,C): at the start abstract action C is the last one done on X",
+    ("init_carries", 2): "init_carries(A,X): at the start arm A carries part X (R7)",
+    ("busy_until", 2): "busy_until(A,U): arm A finishes a primitive under way at tick U",
+    ("place_until", 2): "place_until(P,U): an arm works at place P until tick U",
+    ("part_until", 2): "part_until(X,U): a primitive under way works on part X until tick U",
+    ("unfix_until", 2): "unfix_until(X,U): a take under way takes unit X off until tick U",
+    ("tool_until", 2): "tool_until(K,U): tool K is back in the rack at tick U",
+    ("lost", 1): "lost(A): arm A is lost: it does nothing any more",
+    ("stuck", 1): "stuck(X): no act on unit X succeeds any more",
     ("unit", 1): "unit(U): U is a component unit of the object",
     ("spare", 1): "spare(X): X is a replacement unit in storage",
     ("family", 2): "family(X,F): part X belongs to family F",
@@ -78,11 +96,12 @@ def _s(text: str) -> Symbol:
     return String(text)
 
 
-def _part_facts(part: Part, model: Model) -> Iterable[Fact]:
+def _part_facts(part: Part, model: Model, lost: frozenset[str]) -> Iterable[Fact]:
     name = _s(part.name)
     yield _f("family", name, _s(part.family))
     for rank, arm in enumerate(part.arms, start=1):
-        yield _f("may_act", name, _s(arm), Number(rank))
+        if arm not in lost:  # a lost arm acts on nothing (asp/faults.lp)
+            yield _f("may_act", name, _s(arm), Number(rank))
     if part.tool == BARE:
         yield _f("part_bare", name)
     else:
@@ -99,7 +118,9 @@ def _part_facts(part: Part, model: Model) -> Iterable[Fact]:
         yield _f("plug_verb", name, _s(part.plug))
 
 
-def _model_facts(model: Model, goals: Sequence[Goal]) -> Iterable[Fact]:
+def _model_facts(
+    model: Model, goals: Sequence[Goal], lost: frozenset[str] = frozenset()
+) -> Iterable[Fact]:
     robot = model.robot
     for rank, arm in enumerate(robot.arms, start=1):
         yield _f("arm", _s(arm), Number(rank))
@@ -113,10 +134,10 @@ def _model_facts(model: Model, goals: Sequence[Goal]) -> Iterable[Fact]:
             yield _f("comes_before", _s(unit.name), _s(after))
         for k in unit.connects:
             yield _f("connects", _s(unit.name), _s(k))
-        yield from _part_facts(unit, model)
+        yield from _part_facts(unit, model, lost)
     for spare in model.spares.values():
         yield _f("spare", _s(spare.name))
-        yield from _part_facts(spare, model)
+        yield from _part_facts(spare, model, lost)
     used = {goal.script for goal in goals}
     for script, steps in model.scripts.items():
         if script not in used:
@@ -158,6 +179,29 @@ def _start_facts(start: StartState) -> Iterable[Fact]:
             yield _f("init_stored", _s(part), _s(place))
     for part, k in start.plugged:
         yield _f("init_plugged", _s(part), _s(k))
+    yield from _midwork_facts(start)
+
+
+def _midwork_facts(start: StartState) -> Iterable[Fact]:
+    for part, action in start.after.items():
+        yield _f("init_after", _s(part), action_symbol(action))
+    for arm, part in start.carrying.items():
+        yield _f("init_carries", _s(arm), _s(part))
+    for way in start.under_way:
+        until = Number(way.ticks)
+        yield _f("busy_until", _s(way.arm), until)
+        if way.place is not None:
+            yield _f("place_until", _s(way.place), until)
+        if way.part is not None:
+            yield _f("part_until", _s(way.part), until)
+        if way.part is not None and way.action in UNFIX:
+            yield _f("unfix_until", _s(way.part), until)
+        if way.kind == "release" and way.tool is not None:
+            yield _f("tool_until", _s(way.tool), until)
+    for arm in start.lost:
+        yield _f("lost", _s(arm))
+    for unit in start.stuck:
+        yield _f("stuck", _s(unit))
 
 
 def build_facts(
@@ -165,7 +209,7 @@ def build_facts(
 ) -> list[Symbol]:
     """Return the facts of `model`, `goals` and `start` (default: section 1), sorted."""
     start = start if start is not None else default_start(model)
-    facts = [*_model_facts(model, goals), *_goal_facts(goals), *_start_facts(start)]
+    facts = [*_model_facts(model, goals, start.lost), *_goal_facts(goals), *_start_facts(start)]
     order = {sig: i for i, sig in enumerate(SIGNATURES)}
     unique = {f.symbol: f for f in facts}
     return [f.symbol for f in sorted(unique.values(), key=lambda f: (order[f.signature], f.symbol))]

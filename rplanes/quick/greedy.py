@@ -15,7 +15,7 @@ from rplanes.bounds.compute import Bounds
 from rplanes.decode.steps import acquire_text, act_text, move_text, release_text, wire_text
 from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
-from rplanes.model import Model, StartState
+from rplanes.model import PUTS, Model, StartState
 from rplanes.plan import Step
 
 
@@ -92,6 +92,12 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
             rank[j],
         )
 
+    # A part already in an arm's hand (a mid-work start) is set down first, by that arm (R7).
+    for arm, part in sorted(start.carrying.items()):
+        put = _first_put(graph, part)
+        if put is not None and all(p in done for p in preds.get(put, [])):
+            world.do(arm, graph.jobs[put])
+            done.add(put)
     while len(done) < len(graph.jobs):
         candidates = [j for j in graph.jobs if ready(j)]
         if not candidates:
@@ -105,4 +111,16 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         if put is not None:
             world.do(arm, graph.jobs[put])
             done.add(put)
+    for arm, held in sorted(world.tool.items()):  # every working arm ends holding a tool (R2)
+        if held is None and arm not in start.lost:
+            world.change(arm, model.robot.bare_of(arm))
     return world.steps
+
+
+def _first_put(graph: TaskGraph, part: str) -> Symbol | None:
+    """Return the first act still to do on `part` when it sets the part down, else None."""
+    acts = [j for j, job in graph.jobs.items() if job.part == part and job.kind == "act"]
+    if not acts:
+        return None
+    first = min(acts, key=lambda j: j.arguments[1].number)
+    return first if graph.jobs[first].action in PUTS else None

@@ -72,6 +72,12 @@ def quick_steps(
     """Return the quick plan: the serial greedy one, or in parallel mode the shorter
     of it and the two-arm list-scheduled one."""
     steps = greedy_plan(model, graph, bounds, start)
+    if start.carrying or start.under_way or start.lost:
+        # a mid-work start: the serial plan, once every primitive under way has ended
+        return [
+            replace(s, start=s.start + start.settle_ticks(), end=s.end + start.settle_ticks())
+            for s in steps
+        ]
     if serial:
         return steps
     parallel = list_plan(model, graph, bounds, start)
