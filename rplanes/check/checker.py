@@ -15,6 +15,8 @@ from collections.abc import Iterator, Sequence
 
 from rplanes.check.core import PART_KINDS, Context, Violation, at
 from rplanes.check.jobs import derive_jobs
+from rplanes.check.midwork import midwork
+from rplanes.check.replanned import check_replanned
 from rplanes.check.rules import (
     access,
     arms,
@@ -48,7 +50,10 @@ def check_plan(
     domain.md section 1 by default); jobs it shows as done are not asked for.
     """
     begin = default_start(model) if start is None else start
-    jobs = derive_jobs(model, plan.goals, begin)
+    replanned = plan.replanned_at is not None
+    # a replanned timeline's steps before the tick serve every goal asked, dropped ones too
+    asked = [*plan.goals, *(d.goal for d in plan.dropped)] if replanned else plan.goals
+    jobs = derive_jobs(model, asked, begin)
     found = [Violation("plan", None, None, problem) for problem in jobs.problems]
     found += _header(model, plan)
     sound: list[Step] = []
@@ -60,9 +65,19 @@ def check_plan(
         else:
             found.append(at("plan", step, broken))
     ctx = Context(model, jobs, begin, tuple(sorted(sound, key=lambda s: (s.start, s.arm, s.end))))
-    found += replay(ctx)
-    found += _over_time(ctx, serial, first_choice)
-    return sorted(found, key=Violation.sort_key)
+    if replanned:
+        lost = begin.lost | frozenset(plan.faults.lost_arms)
+        found += [
+            v
+            for v in replay(ctx)
+            if not (v.arm in lost and v.message == "the plan ends with no tool held")
+        ]
+        found += _over_time(ctx, serial, first_choice, whole=False)
+        found += check_replanned(model, plan, ctx)
+    else:
+        found += replay(ctx)
+        found += _over_time(ctx, serial, first_choice)
+    return sorted(set(found), key=Violation.sort_key)
 
 
 def format_violations(violations: Sequence[Violation]) -> str:
@@ -70,16 +85,21 @@ def format_violations(violations: Sequence[Violation]) -> str:
     return "\n".join(str(v) for v in violations)
 
 
-def _over_time(ctx: Context, serial: bool, first_choice: bool) -> Iterator[Violation]:
+def _over_time(
+    ctx: Context, serial: bool, first_choice: bool, whole: bool = True
+) -> Iterator[Violation]:
+    """Yield the rules that compare steps; `whole`: also those that need one list per part."""
     yield from one_at_a_time(ctx)
     yield from tool_changes(ctx)
     yield from crowding(ctx)
     yield from access(ctx)
-    yield from order(ctx)
-    yield from carrying(ctx)
     yield from connections(ctx)
     yield from arms(ctx, first_choice)
-    yield from jobs_done(ctx)
+    yield from midwork(ctx)
+    if whole:  # a replanned timeline's lists change at the tick (check_replanned)
+        yield from order(ctx)
+        yield from carrying(ctx)
+        yield from jobs_done(ctx)
     if serial:
         yield from one_in_robot(ctx)
 

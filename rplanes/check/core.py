@@ -11,7 +11,7 @@ from rplanes.plan import Step
 
 # The order violations of one tick are listed in.
 RULES: tuple[str, ...] = ("plan", "R1", "R2", "R3", "R4", "R5", "R6", "R7", "R8", "R9", "R10")
-RULES += ("serial", "first-choice")
+RULES += ("serial", "first-choice", "fault")
 PART_KINDS = frozenset({"act", "unplug", "plug"})  # the primitives that work on a part
 
 
@@ -19,7 +19,7 @@ PART_KINDS = frozenset({"act", "unplug", "plug"})  # the primitives that work on
 class Violation:
     """One broken rule: which, when, on which arm, and what happened."""
 
-    rule: str  # "R1".."R10", "serial", "first-choice", or "plan" for a malformed plan
+    rule: str  # "R1".."R10", "serial", "first-choice", "fault" (docs/replan.md), or "plan"
     tick: int | None
     arm: str | None
     message: str

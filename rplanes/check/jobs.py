@@ -142,8 +142,18 @@ def _default_status(part: Part) -> str:
     return STOWED if isinstance(part, Spare) else ATTACHED
 
 
-def _trim(jobs: Sequence[Job], status: str, default: str) -> tuple[Job, ...]:
-    """Drop the jobs a mid-plan start state shows as done (docs/semantics.md, "Work to do")."""
+def _trim(
+    jobs: Sequence[Job], status: str, default: str, after: str | None = None
+) -> tuple[Job, ...]:
+    """Drop the jobs a mid-plan start state shows as done (docs/semantics.md, "Work to do").
+
+    When the state says which action was done last (`after`), the list goes on
+    after its first such action that leaves the part in the status it is in.
+    """
+    if after is not None:
+        for i, job in enumerate(jobs):
+            if job.action == after and LEAVES.get(after) == status:
+                return tuple(jobs[i + 1 :])
     if status == default:
         return tuple(jobs)
     for i, job in enumerate(jobs):
@@ -179,7 +189,9 @@ def _action_lists(
 ) -> tuple[dict[str, tuple[Job, ...]], list[str]]:
     lists = _script_lists(model, goals)
     problems: list[str] = []
-    for name in sorted(dismantled - _taken_out(model, goals, start)):
+    # a unit out of place at a mid-work start goes back, unless a goal takes it out (R10)
+    out_of_place = {n for n in model.units if start.status.get(n, ATTACHED) != ATTACHED}
+    for name in sorted((dismantled | out_of_place) - _taken_out(model, goals, start)):
         unit = model.units[name]
         for segment, actions in (("dismantle", unit.dismantle), ("reassemble", unit.reassemble)):
             for action in actions:
@@ -191,7 +203,7 @@ def _action_lists(
     for name, jobs in lists.items():
         part = model.part(name)
         status = start.status.get(name, _default_status(part))
-        trimmed[name] = _trim(jobs, status, _default_status(part))
+        trimmed[name] = _trim(jobs, status, _default_status(part), start.after.get(name))
     return trimmed, problems
 
 
@@ -215,6 +227,11 @@ def _connection_jobs(
             plugs[name] = frozenset(set(connections.get(name, ())) - keep)
         else:
             plugs[name] = frozenset()
+    # an attached unit that no goal works on is plugged in again where it is not (R10)
+    for name, unit in model.units.items():
+        loose_ends = {k for k in unit.connects if (name, k) not in start.plugged}
+        if name not in lists and start.status.get(name, ATTACHED) == ATTACHED and loose_ends:
+            plugs[name] = frozenset(loose_ends)
     return unplugs, plugs
 
 

@@ -51,6 +51,16 @@ def start_world(ctx: Context) -> World:
 
 def replay(ctx: Context) -> list[Violation]:
     """Replay the steps of `ctx` and return what the world forbade."""
+    world = simulate(ctx)
+    end = max((s.end for s in ctx.steps), default=0)
+    for arm, tool in world.held.items():
+        if tool is None and arm not in ctx.start.lost:  # a lost arm keeps what it has
+            world.found.append(Violation("R2", end, arm, "the plan ends with no tool held"))
+    return world.found
+
+
+def simulate(ctx: Context) -> World:
+    """Replay the steps of `ctx` and return the world after the last one ends."""
     world = start_world(ctx)
     events = [(s.start, 1, i) for i, s in enumerate(ctx.steps)]
     events += [(s.end, 0, i) for i, s in enumerate(ctx.steps)]
@@ -60,11 +70,7 @@ def replay(ctx: Context) -> list[Violation]:
             _finish(ctx, world, step)
         else:
             _begin(ctx, world, step)
-    end = max((s.end for s in ctx.steps), default=0)
-    for arm, tool in world.held.items():
-        if tool is None:
-            world.found.append(Violation("R2", end, arm, "the plan ends with no tool held"))
-    return world.found
+    return world
 
 
 def _begin(ctx: Context, world: World, step: Step) -> None:
