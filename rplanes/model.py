@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-# The abstract actions of domain.md section 2, in the spelling of model files.
+# The abstract actions of docs/reference.md, in the spelling of model files.
 ABSTRACT_ACTIONS = (
     "detach",
     "remove",
@@ -26,7 +26,7 @@ PUTS = frozenset({"stow", "attach", "replace"})  # set the part down (R7)
 UNFIX = frozenset({"detach", "remove"})  # attached -> loose (R5, R8)
 FIX = frozenset({"attach", "replace"})  # loose -> attached (R5, R8)
 ADJUSTS = frozenset({"adjust-in", "adjust-out"})
-# The status each abstract action leaves its part in (domain.md section 2).
+# The status each abstract action leaves its part in (docs/semantics.md).
 LEAVES_STATUS = {
     "detach": "loose",
     "remove": "loose",
@@ -168,7 +168,7 @@ class UnderWay:
 
 @dataclass(frozen=True)
 class StartState:
-    """Where everything is when the plan begins (domain.md section 1 by default).
+    """Where everything is when the plan begins (docs/reference.md, The start state).
 
     The fields after `plugged` describe a start in mid-work (docs/replan.md):
     what was last done to each part, what each arm carries, primitives still
@@ -216,7 +216,7 @@ SEED_SCRIPTS: Mapping[str, tuple[ScriptStep, ...]] = {
 
 
 def default_start(model: Model) -> StartState:
-    """Return the start state of domain.md section 1 for `model`."""
+    """Return the default start state (docs/reference.md) for `model`."""
     status: dict[str, str] = {name: "attached" for name in model.units}
     status.update({name: "stowed" for name in model.spares})
     return StartState(

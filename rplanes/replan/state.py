@@ -82,7 +82,7 @@ def cut_plan(
     faults: Faults | None = None,
     start: StartState | None = None,
 ) -> Cut:
-    """Cut `plan` (which began at `start`, default domain.md section 1) at tick `at`."""
+    """Cut `plan` (which began at `start`, by default the start of docs/reference.md, The start state) at tick `at`."""
     faults = faults or Faults()
     check_faults(model, faults)
     begin = start or default_start(model)
