@@ -15,6 +15,7 @@ from rplanes.cli.common import (
     say,
 )
 from rplanes.load.loader import load_model
+from rplanes.load.state import load_state
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -34,13 +35,21 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     sub.add_argument("model", metavar="MODEL", help="the model file the plan is for")
     sub.add_argument("plan", metavar="PLAN.json", help="the plan file (`-`: read stdin)")
     add_modes(sub)
+    sub.add_argument(
+        "--start",
+        metavar="STATE.yaml",
+        help="the state the plan starts from (a state file; docs/replan.md)",
+    )
 
 
 def _check(args: argparse.Namespace) -> int:
     """Check a plan file and print its violations, or that it is valid."""
     model = load_model(args.model)
     plan = read_plan(args.plan)
-    violations = check_plan(model, plan, serial=args.serial, first_choice=args.first_choice)
+    start = load_state(args.start, model) if args.start else None
+    violations = check_plan(
+        model, plan, serial=args.serial, first_choice=args.first_choice, start=start
+    )
     if violations:
         say(format_violations(violations), sys.stdout)
         say(f"invalid: {len(violations)} violation{'s' * (len(violations) != 1)}", sys.stdout)

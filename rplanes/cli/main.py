@@ -24,9 +24,11 @@ from rplanes.cli import (
     generate,
     pddl,
     render,
+    replan,
     schema,
     show,
     solve,
+    state,
     ui,
 )
 from rplanes.cli.common import (
@@ -103,6 +105,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"rplanes {_version()}")
     commands = parser.add_subparsers(title="commands", metavar="COMMAND")
     solve.add(commands)
+    replan.add(commands)
+    state.add(commands)
     check.add(commands)
     facts.add(commands)
     show.add(commands)

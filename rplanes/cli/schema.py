@@ -1,4 +1,4 @@
-"""`rplanes schema`: the JSON Schema of model files."""
+"""`rplanes schema`: the JSON Schema of model files, or of state files."""
 
 from __future__ import annotations
 
@@ -9,12 +9,12 @@ from rplanes.cli.common import (
     EXIT_OK,
     add_command,
 )
-from rplanes.load.schema import schema_text
+from rplanes.load.schema import schema_text, state_schema_text
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add `rplanes schema`."""
-    add_command(
+    sub = add_command(
         commands,
         "schema",
         "Print the JSON Schema (draft 2020-12) of model files, for editors.",
@@ -24,9 +24,12 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  (see the README for VS Code's yaml.schemas setting).",
         _schema,
     )
+    sub.add_argument(
+        "--state", action="store_true", help="the schema of state files instead (docs/replan.md)"
+    )
 
 
 def _schema(args: argparse.Namespace) -> int:
     """Print the schema of model files."""
-    sys.stdout.write(schema_text())
+    sys.stdout.write(state_schema_text() if args.state else schema_text())
     return EXIT_OK

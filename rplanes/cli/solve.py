@@ -23,6 +23,7 @@ from rplanes.cli.common import (
 )
 from rplanes.errors import NoPlanError
 from rplanes.load.loader import load_model
+from rplanes.load.state import load_state
 from rplanes.render.pictures import path_problem
 from rplanes.render.text import (
     makespan_line,
@@ -93,6 +94,11 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     sub.add_argument("--quiet", action="store_true", help="print no progress on stderr")
     sub.add_argument(
+        "--start",
+        metavar="STATE.yaml",
+        help="plan from this state (a state file, e.g. from `rplanes state`; docs/replan.md)",
+    )
+    sub.add_argument(
         "--gantt",
         metavar="OUT",
         type=picture_arg,
@@ -118,6 +124,7 @@ def _solve(args: argparse.Namespace) -> int:
         ground_limit=args.ground_limit,
         hint=args.hint,
         lns=args.lns,
+        start=load_state(args.start, model) if args.start else None,
     )
     progress = None if args.quiet else say
     result = solve_goals(model, resolved, options, progress)

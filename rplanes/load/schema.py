@@ -26,3 +26,17 @@ def model_schema() -> dict[str, Any]:
     """Return the schema of model files as a JSON object."""
     data: dict[str, Any] = json.loads(schema_text())
     return data
+
+
+STATE_SCHEMA_FILE = "state.schema.json"
+
+
+def state_schema_text() -> str:
+    """Return the schema of state files (rplanes.load.state) as JSON text."""
+    return resources.files("rplanes.load").joinpath(STATE_SCHEMA_FILE).read_text(encoding="utf-8")
+
+
+def state_schema() -> dict[str, Any]:
+    """Return the schema of state files as a JSON object."""
+    data: dict[str, Any] = json.loads(state_schema_text())
+    return data

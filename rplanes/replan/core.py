@@ -71,7 +71,8 @@ def replan(
 ) -> SolveResult:
     """Continue `plan` from tick `at` after `faults`; the result's plan is the whole timeline.
 
-    `options.start` is where `plan` began (by default the start of docs/reference.md, The start state).
+    `options.start` is where `plan` began (by default the start of docs/reference.md,
+    The start state).
     Raises NoPlanError, naming the fault, when no safe end exists.
     """
     options = options or SolveOptions()

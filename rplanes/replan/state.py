@@ -82,7 +82,8 @@ def cut_plan(
     faults: Faults | None = None,
     start: StartState | None = None,
 ) -> Cut:
-    """Cut `plan` (which began at `start`, by default the start of docs/reference.md, The start state) at tick `at`."""
+    """Cut `plan` at tick `at`; `plan` began at `start` (by default docs/reference.md,
+    The start state)."""
     faults = faults or Faults()
     check_faults(model, faults)
     begin = start or default_start(model)
