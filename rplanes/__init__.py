@@ -8,6 +8,11 @@ The Python API the CLI is built on::
     result = plan(model, [Goal("stow", "radar-rt-cable")])
     assert check_plan(model, result.plan) == []
     print(result.plan.makespan, result.plan.optimal)
+
+    # after the unexpected: continue from tick 5 with the left arm lost (docs/replan.md)
+    from rplanes import Faults, replan
+    again = replan(model, result.plan, 5, Faults(lost_arms=("left-arm",)))
+    assert check_plan(model, again.plan) == []
 """
 
 from __future__ import annotations
@@ -18,11 +23,15 @@ from collections.abc import Sequence
 from rplanes.check.checker import Violation, check_plan
 from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem, RplanesError
 from rplanes.load.loader import load_model, model_from_text, resolve_goals
-from rplanes.model import Goal, Model, StartState, default_start
-from rplanes.plan import Plan, Step, load_plan
+from rplanes.model import Faults, Goal, Model, StartState, default_start
+from rplanes.plan import Dropped, Plan, Step, load_plan
+from rplanes.replan.core import replan
+from rplanes.replan.state import state_at
 from rplanes.search.solve import Progress, SolveOptions, SolveResult, Status, solve_goals
 
 __all__ = [
+    "Dropped",
+    "Faults",
     "Goal",
     "Model",
     "ModelError",
@@ -43,7 +52,9 @@ __all__ = [
     "load_plan",
     "model_from_text",
     "plan",
+    "replan",
     "resolve_goals",
+    "state_at",
 ]
 
 

@@ -72,8 +72,10 @@ def quick_steps(
     """Return the quick plan: the serial greedy one, or in parallel mode the shorter
     of it and the two-arm list-scheduled one."""
     steps = greedy_plan(model, graph, bounds, start)
-    if start.carrying or start.under_way or start.lost:
-        # a mid-work start: the serial plan, once every primitive under way has ended
+    empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
+    if start.carrying or start.under_way or start.lost or empty_handed:
+        # a mid-work start: the serial plan (which ends with a tool in every working
+        # hand, and sets down first what is carried), once what is under way has ended
         return [
             replace(s, start=s.start + start.settle_ticks(), end=s.end + start.settle_ticks())
             for s in steps
