@@ -13,8 +13,9 @@ import pytest
 
 from rplanes import Goal, check_plan, load_model, plan, replan, state_at
 from rplanes.errors import NoPlanError
-from rplanes.model import LEAVES_STATUS, Faults, Model
+from rplanes.model import LEAVES_STATUS, Faults, Model, default_start
 from rplanes.plan import Plan, plan_from_json
+from rplanes.replan.triage import triage
 from rplanes.search.options import SolveOptions
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -209,3 +210,25 @@ def test_solving_from_a_state_continues_the_plan(seed_plan: Plan) -> None:
     assert result.plan is not None and result.plan.makespan == 18
     assert check_plan(LASER, result.plan, start=state) == []
     assert check_plan(LASER, result.plan) != []
+
+
+def test_a_parked_lost_arm_does_not_block_its_place(seed_plan: Plan) -> None:
+    # at 14 the right arm waits at the tool rack with its bare tool; the left arm must
+    # then change tools there itself (docs/replan.md: a lost arm blocks no place)
+    lost = Faults(lost_arms=("right-arm",))
+    assert state_at(LASER, seed_plan, 14, lost).arm_place["right-arm"] == "toolbox"
+    out = timeline(LASER, seed_plan, 14, lost)
+    assert [s for s in out.steps if s.arm == "left-arm" and s.start >= 14 and s.place == "toolbox"]
+
+
+def test_a_dropped_swap_whose_spare_is_out_has_no_safe_end() -> None:
+    start = default_start(LASER)
+    state = replace(
+        start,
+        status={**start.status, "new-cable": "loose"},
+        stored_at={k: v for k, v in start.stored_at.items() if k != "new-cable"},
+        after={"new-cable": "unstow"},
+        stuck=frozenset({"radar-rt-cable"}),
+    )
+    with pytest.raises(NoPlanError, match="new-cable"):
+        triage(LASER, [Goal("swap", "radar-rt-cable", "new-cable")], state)

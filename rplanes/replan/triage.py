@@ -106,6 +106,7 @@ def triage(
         graph = _graph(model, kept, state, first_choice)
         found = _first_blocked(graph, state)
         if found is None:
+            _spares_back(model, kept, state)
             return Triage(kept, dropped)
         job, why = found
         owners = _owners(graph, kept, job.part)
@@ -114,3 +115,16 @@ def triage(
         for i in owners:
             dropped.append(Dropped(kept[i], f"goal {goal_words(kept[i])} is dropped: {why}"))
         kept = [g for i, g in enumerate(kept) if i not in owners]
+
+
+def _spares_back(model: Model, kept: Sequence[Goal], state: StartState) -> None:
+    """Raise NoPlanError for a spare out of storage that no goal kept puts in: no list of
+    a spare puts it back in storage, so the object has no safe end (docs/replan.md)."""
+    used = {goal.replacement for goal in kept}
+    for name in model.spares:
+        if state.status.get(name, "stowed") != "stowed" and name not in used:
+            raise NoPlanError(
+                f"no safe end: spare {name} is out of storage ({state.status[name]}) and no "
+                "goal left puts it in place, and a spare has no list that stows it back",
+                proven=True,
+            )
