@@ -102,6 +102,9 @@ def triage(
     """
     kept = list(goals)
     dropped: list[Dropped] = []
+    if not (state.lost or state.stuck):  # no fault blocks a job: nothing to ground
+        _spares_back(model, kept, state)
+        return Triage(kept, dropped)
     while True:
         graph = _graph(model, kept, state, first_choice)
         found = _first_blocked(graph, state)
