@@ -26,7 +26,8 @@ PUTS = frozenset({"stow", "attach", "replace"})  # set the part down (R7)
 UNFIX = frozenset({"detach", "remove"})  # attached -> loose (R5, R8)
 FIX = frozenset({"attach", "replace"})  # loose -> attached (R5, R8)
 ADJUSTS = frozenset({"adjust-in", "adjust-out"})
-# The status each abstract action leaves its part in (docs/semantics.md).
+# The status each abstract action leaves its part in (docs/reference.md, Abstract actions
+# and status).
 LEAVES_STATUS = {
     "detach": "loose",
     "remove": "loose",
