@@ -118,3 +118,16 @@ def test_a_state_file_that_is_no_yaml_exits_2(tmp_path: Path) -> None:
     path.write_text("arms: [\n", encoding="utf-8")
     code, _, err = run_main(["solve", LASER, "stow", "radar-rt-cable", "--start", str(path)])
     assert code == 2 and "YAML" in err
+
+
+def test_the_gantt_chart_of_a_timeline_greys_the_executed_prefix(
+    plan_file: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "timeline.svg"
+    argv = ["replan", LASER, str(plan_file), "--at", "5", "--stuck", "door1", "--quiet"]
+    code, _, _ = run_main([*argv, "--gantt", str(out)])
+    assert code == 0
+    svg = out.read_text(encoding="utf-8")
+    assert 'class="replanned"' in svg and 'data-tick="5"' in svg
+    assert svg.count(' executed"') == 5  # the five steps started before tick 5
+    assert "dropped: goal stow radar-rt-cable" in svg

@@ -15,6 +15,7 @@ in `plan.steps`, with class `box KIND` and `data-start`, `data-end`,
 from __future__ import annotations
 
 import itertools
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +38,9 @@ from rplanes.render.pictures import (
     write_picture,
 )
 
+TITLE_CHARS_PER_INCH = 11  # a replan's title lines are wrapped to the chart's width
+EXECUTED_ALPHA = 0.3  # the steps a replan kept from before its tick, greyed out
+REPLANNED_COLOUR = "#566573"  # the dashed line at the replan's tick
 # (legend name, kinds, fill colour); also the order of the legend.
 KIND_STYLES: tuple[tuple[str, tuple[str, ...], str], ...] = (
     ("move", ("move",), "#c5cfdd"),
@@ -153,9 +157,11 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
         axes.add_patch(Rectangle((0, i - 0.5), span, 1, facecolor=colour, lw=0, gid=gid))
         tags[gid] = {"class": "lane", "data-arm": arm}
     labels: list[tuple[Text, Rectangle, list[tuple[str, float]]]] = []
+    cut = plan.replanned_at
     for index, step in enumerate(plan.steps):
         gid = f"box-{index}"
         y = lane_of[step.arm]
+        executed = cut is not None and step.start < cut  # a replan's prefix, greyed
         box = Rectangle(
             (step.start, y + BOX_TOP),
             step.end - step.start,
@@ -164,10 +170,11 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
             edgecolor="white",
             lw=0.8,
             gid=gid,
+            alpha=EXECUTED_ALPHA if executed else 1.0,
         )
         axes.add_patch(box)
         tags[gid] = {
-            "class": f"box {step.kind}",
+            "class": f"box {step.kind}" + (" executed" if executed else ""),
             "data-start": str(step.start),
             "data-end": str(step.end),
             "data-arm": step.arm,
@@ -218,6 +225,9 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
             gid=f"carry-label-{k}",
         )
         labels.append((text, bar, [(carry.part, 0.0)]))
+    if cut is not None:
+        axes.axvline(cut, color=REPLANNED_COLOUR, lw=1.2, ls="--", gid="replanned")
+        tags["replanned"] = {"class": "replanned", "data-tick": str(cut)}
     makespan = axes.axvline(plan.makespan, color=MAKESPAN_COLOUR, lw=1.6, gid="makespan")
     tags["makespan"] = {"class": "makespan", "data-tick": str(plan.makespan)}
     axes.text(
@@ -257,10 +267,18 @@ def _title(figure: Figure, plan: Plan) -> None:
         " ".join(w for w in (g.script, g.target, g.replacement) if w) for g in plan.goals
     )
     proven = "proven optimal" if plan.optimal else "not proven optimal"
+    title = f"{plan.object}: {goals or 'no goal'}  ·  makespan {plan.makespan}, {proven}"
+    if plan.replanned_at is not None:
+        faults = [f"{a} lost" for a in plan.faults.lost_arms]
+        faults += [f"{u} stuck" for u in plan.faults.stuck]
+        title += f"  ·  replanned at {plan.replanned_at} ({', '.join(faults) or 'no fault'})"
+        title += "".join(f"\ndropped: {d.reason}" for d in plan.dropped)
+        width = max(40, int(figure.get_figwidth() * TITLE_CHARS_PER_INCH))
+        title = "\n".join(textwrap.fill(line, width) for line in title.split("\n"))
     figure.text(
         LEFT / figure.get_figwidth(),
         1 - 0.18 / figure.get_figheight(),
-        f"{plan.object}: {goals or 'no goal'}  ·  makespan {plan.makespan}, {proven}",
+        title,
         ha="left",
         va="top",
         fontsize=10,
