@@ -482,3 +482,41 @@ def test_cli_ui_serves_until_ctrl_c() -> None:
         if child.poll() is None:
             child.kill()
             child.wait()
+
+
+# ---------------------------------------------------------------- replanning
+
+
+def test_replan_a_plan_from_a_tick_after_a_fault(server: UiServer) -> None:
+    job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
+    assert job["state"] == "done" and job["replanned_at"] is None and job["dropped"] == []
+    body = {"at": 5, "stuck": "door1"}
+    status, again, _ = call(server, "POST", f"/api/jobs/{job['id']}/replan", body)
+    assert status == 202, again
+    again = wait(server, again["id"])
+    assert again["state"] == "done", again
+    assert again["replanned_at"] == 5 and again["violations"] == []
+    assert [d["target"] for d in again["dropped"]] == ["radar-rt-cable"]
+    assert "door1" in again["dropped"][0]["reason"] and again["goals"] == []
+    assert " executed" in again["gantt_svg"] and 'class="replanned"' in again["gantt_svg"]
+    status, text, _ = call(server, "GET", f"/api/jobs/{again['id']}/plan.json")
+    assert status == 200 and check_plan(load_model(LASER), plan_from_json(text)) == []
+
+
+def test_replan_with_no_safe_end_shows_the_reason(server: UiServer) -> None:
+    job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
+    body = {"at": 12, "lost_arm": "left-arm"}
+    status, again, _ = call(server, "POST", f"/api/jobs/{job['id']}/replan", body)
+    assert status == 202
+    again = wait(server, again["id"])
+    assert again["state"] == "conflict" and "no safe end" in again["reason"]
+    assert "left-arm" in again["reason"]
+
+
+@pytest.mark.parametrize(
+    "body", [{"at": -1}, {"at": "5"}, {"at": 3, "lost_arm": "arm9"}, {"at": 3, "stuck": "x"}]
+)
+def test_bad_replan_requests_are_400(server: UiServer, body: dict[str, Any]) -> None:
+    job = wait(server, plan_job(server, [{"script": "adjust-in", "target": "screw1"}])["id"])
+    status, data, _ = call(server, "POST", f"/api/jobs/{job['id']}/replan", body)
+    assert status == 400 and "replan" in data["error"]

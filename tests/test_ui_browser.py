@@ -242,3 +242,19 @@ def test_stop_a_long_solve_keeps_the_best_plan(page: Any) -> None:
     assert "not proven optimal" in makespan and "stopped early" in makespan
     assert page.text_content("#status") == "stopped: best plan so far"
     assert page.locator("#gantt svg .lane").count() == 2
+
+
+def test_replan_from_a_tick_of_the_chart_after_a_stuck_unit(page: Any) -> None:
+    pick(page, "laser-station", "radar-rt-cable", "stow")
+    page.click("#plan")
+    page.wait_for_selector("#plan-result:not([hidden])")
+    page.locator("#gantt svg .box[data-start='5']").first.click(force=True)
+    assert page.input_value("#replan-at") == "5"
+    page.select_option("#fault", "stuck")
+    page.select_option("#fault-name", "door1")
+    page.click("#replan")
+    page.wait_for_selector("#replan-note:not([hidden])")
+    assert page.text_content("#replan-note").startswith("Replanned at tick 5")
+    assert "door1" in page.text_content("#replan-dropped")
+    assert page.locator("#gantt svg .box.executed").count() == 5
+    assert page.is_hidden("#violations")

@@ -22,11 +22,12 @@ from rplanes.check.checker import check_plan
 from rplanes.errors import ModelError, NoPlanError, RplanesError
 from rplanes.explain.conflicts import UndecidedError, conflicts, why
 from rplanes.load.validate import dismantle_set, resolve_goals
-from rplanes.model import Goal, Model
+from rplanes.model import Faults, Goal, Model
 from rplanes.plan import Plan
 from rplanes.render.gantt import gantt_svg
 from rplanes.render.graph import structure_svg
 from rplanes.render.text import makespan_line, plan_arms
+from rplanes.replan.core import replan
 from rplanes.search.solve import SolveOptions, SolveResult
 from rplanes.ui.menus import problem_json
 
@@ -85,6 +86,8 @@ class Job:
     outcome: dict[str, Any] = field(default_factory=dict)
     plan_text: str | None = None
     lock: threading.Lock = field(default_factory=threading.Lock)
+    # a replan job: the plan under way, the tick and the faults (docs/replan.md)
+    replan_of: tuple[Plan, int, Faults] | None = None
 
     def say(self, message: str) -> None:
         """Record one progress line (the solver's `progress` callback)."""
@@ -127,7 +130,11 @@ class Job:
     def run(self) -> None:
         """Solve (in the job's thread) and record the outcome; never raises."""
         try:
-            result = solve_plan(self.model, self.goals, self.options, self.say, self.stop)
+            if self.replan_of is not None:
+                base, at, faults = self.replan_of
+                result = replan(self.model, base, at, faults, self.options, self.say, self.stop)
+            else:
+                result = solve_plan(self.model, self.goals, self.options, self.say, self.stop)
         except ModelError as error:
             problems = [problem_json(p) for p in error.problems]
             self.finish(CONFLICT, {"kind": "goals", "problems": problems})
@@ -150,7 +157,9 @@ class Job:
             "stopped": self.stop.is_set(),
             "conflicts": None,
         }
-        if self.stop.is_set():  # stopped before any plan: nothing was proven to explain
+        if self.stop.is_set() or self.replan_of is not None:
+            # stopped before any plan, or a replan (its reason names the fault): no model
+            # statement to explain
             return outcome
         limit = self.options.time_limit or EXPLAIN_SECONDS
         self.say(f"no plan: looking for the conflicting statements (at most {limit:g} s)")
@@ -178,6 +187,8 @@ class Job:
             self.finish(CONFLICT, {"kind": "no-plan", "reason": result.reason, "proven": False})
             return
         model = self.model
+        if self.replan_of is not None:  # the goals the timeline achieves
+            self.goals = list(plan.goals)
         targets = [g.target for g in self.goals]
         stopped = self.stop.is_set() and not plan.optimal
         reason = result.reason
@@ -198,6 +209,8 @@ class Job:
             "arms": arm_lists(plan, model.robot.arms),
             "violations": [str(v) for v in check_plan(model, plan)],
             "gantt_svg": gantt_picture(plan, model.robot.arms),
+            "replanned_at": plan.replanned_at,
+            "dropped": [{**goal_json(d.goal), "reason": d.reason} for d in plan.dropped],
             "structure_svg": structure_picture(model, targets),
             "why": None,
         }
@@ -210,5 +223,5 @@ class Job:
 
 def start(job: Job) -> None:
     """Check the job's goals, then solve them in a daemon thread unless they conflict."""
-    if job.check_goals():
+    if job.replan_of is not None or job.check_goals():
         threading.Thread(target=job.run, name=f"rplanes-job-{job.id}", daemon=True).start()

@@ -22,6 +22,10 @@ error is `{"error": MESSAGE}` with a 4xx status, or 500 for a bug):
   plan (makespan, optimality, primitives per arm, pictures) or the conflicts.
 - ``POST /api/jobs/ID/stop``: end the solve early, keeping the best plan so far.
 - ``GET /api/jobs/ID/plan.json``: the plan file (docs/reference.md), to save.
+- ``POST /api/jobs/ID/replan`` ``{"at": T, "lost_arm"?: ARM, "stuck"?: UNIT}``:
+  start a job that replans the job's plan from tick T after the fault
+  (docs/replan.md); its plan is the whole timeline, with `replanned_at` and
+  `dropped`.
 
 POST bodies must be JSON (`Content-Type: application/json`), so that another
 site's page cannot post a plain form here; a request whose Host is not this
@@ -46,7 +50,8 @@ from typing import Any
 
 from rplanes.errors import ModelError, Problem
 from rplanes.load.loader import load_model, model_from_text
-from rplanes.model import Goal, Model
+from rplanes.model import Faults, Goal, Model
+from rplanes.plan import Plan, plan_from_json
 from rplanes.search.solve import SolveOptions
 from rplanes.ui.jobs import RUNNING, Job, start, structure_picture
 from rplanes.ui.menus import model_menus, problem_json
@@ -199,8 +204,15 @@ class App:
             raise HttpError(HTTPStatus.NOT_FOUND, f"no job {job_id!r} (jobs are kept in memory)")
         return found
 
-    def start(self, model_id: str, goals: list[Goal], options: SolveOptions) -> Job:
-        """Start a job, unless too many solves run already (then a 429)."""
+    def start(
+        self,
+        model_id: str,
+        goals: list[Goal],
+        options: SolveOptions,
+        replan_of: tuple[Plan, int, Faults] | None = None,
+    ) -> Job:
+        """Start a job (a replan of a plan when `replan_of` is given), unless too many
+        solves run already (then a 429)."""
         entry = self.entry(model_id)
         if entry.model is None:
             raise HttpError(
@@ -220,6 +232,7 @@ class App:
                 del self.jobs[old.id]
             self.counter += 1
             job = Job(f"job{self.counter}", model_id, entry.model, goals, options)
+            job.replan_of = replan_of
             self.jobs[job.id] = job
         start(job)
         return job
@@ -287,6 +300,22 @@ def plan_request(body: Any) -> tuple[str, list[Goal], SolveOptions]:
     )
     assert model_id is not None
     return model_id, goals, options
+
+
+def replan_request(body: Any, model: Model) -> tuple[int, Faults]:
+    """Return the tick and the faults of a POST /api/jobs/ID/replan body:
+    ``{"at": T, "lost_arm"?: ARM, "stuck"?: UNIT}``."""
+    obj = _object(body)
+    at = obj.get("at")
+    if isinstance(at, bool) or not isinstance(at, int) or at < 0:
+        raise HttpError(HTTPStatus.BAD_REQUEST, "replan: 'at' must be a tick, 0 or more")
+    lost = _text(obj, "lost_arm", "replan", required=False)
+    stuck = _text(obj, "stuck", "replan", required=False)
+    if lost is not None and lost not in model.robot.arms:
+        raise HttpError(HTTPStatus.BAD_REQUEST, f"replan: {lost!r} is no arm of the robot")
+    if stuck is not None and stuck not in model.units:
+        raise HttpError(HTTPStatus.BAD_REQUEST, f"replan: {stuck!r} is no unit of the model")
+    return at, Faults(() if lost is None else (lost,), () if stuck is None else (stuck,))
 
 
 # ---------------------------------------------------------------- the handler
@@ -388,10 +417,23 @@ class Handler(BaseHTTPRequestHandler):
                 self._allow(method, "POST")
                 job.stop.set()
                 return self._json(job.view(), HTTPStatus.ACCEPTED)
+            if rest[2:] == ["replan"]:
+                self._allow(method, "POST")
+                return self._replan(job)
             if rest[2:] == ["plan.json"]:
                 self._allow(method, "GET")
                 return self._plan_file(job)
         raise HttpError(HTTPStatus.NOT_FOUND, f"no endpoint {method} {path}")
+
+    def _replan(self, job: Job) -> None:
+        """Start a replan of `job`'s plan from the body's tick, after its fault."""
+        if job.plan_text is None:
+            raise HttpError(HTTPStatus.CONFLICT, f"job {job.id} has no plan to replan")
+        at, faults = replan_request(self._body(), job.model)
+        base = plan_from_json(json.loads(job.plan_text), f"job {job.id}")
+        options = SolveOptions(serial=job.options.serial, first_choice=job.options.first_choice)
+        new = self.server.app.start(job.model_id, list(base.goals), options, (base, at, faults))
+        return self._json(new.view(), HTTPStatus.ACCEPTED)
 
     def _allow(self, method: str, allowed: str) -> None:
         if method != allowed:

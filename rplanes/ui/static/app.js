@@ -321,6 +321,7 @@ function showPlan(job) {
     $("violations").hidden = true;
   }
   insertSvg($("gantt"), job.gantt_svg, "(no Gantt chart)");
+  showReplan(job);
   insertSvg($("structure"), job.structure_svg, "(no structure graph)");
   const sets = Object.entries(job.dismantle).map(
     ([target, set]) => `${target}: ${set.length ? set.join(", ") : "nothing to dismantle"}`);
@@ -353,6 +354,51 @@ function showPlan(job) {
   status(job.stopped ? "stopped: best plan so far" : `done in ${job.seconds.toFixed(1)} s`);
 }
 
+// ---------------------------------------------------------------- replanning
+
+function showReplan(job) {
+  const note = $("replan-note");
+  note.hidden = job.replanned_at === null || job.replanned_at === undefined;
+  if (!note.hidden) note.textContent = `Replanned at tick ${job.replanned_at}: the greyed steps were done before it.`;
+  const dropped = $("replan-dropped");
+  dropped.replaceChildren();
+  dropped.hidden = !job.dropped || !job.dropped.length;
+  for (const d of job.dropped || []) dropped.append(element("li", d.reason));
+  $("replan-at").max = String(job.makespan);
+}
+
+function pickTick(event) {
+  // the box under the pointer, through the label drawn over it
+  const hit = document.elementsFromPoint(event.clientX, event.clientY)
+    .map((el) => el.closest(".box")).find(Boolean);
+  if (hit) $("replan-at").value = hit.dataset.start;
+}
+
+function fillFaultNames() {
+  const kind = $("fault").value;
+  const select = $("fault-name");
+  select.replaceChildren();
+  select.hidden = kind === "none" || !state.model;
+  if (select.hidden) return;
+  const names = kind === "lost" ? state.model.arms : state.model.units.map((u) => u.name);
+  for (const name of names) select.append(option(name, name));
+}
+
+async function replanJob() {
+  if (!state.job) return;
+  const body = { at: Number($("replan-at").value) };
+  const kind = $("fault").value;
+  if (kind === "lost") body.lost_arm = $("fault-name").value;
+  if (kind === "stuck") body.stuck = $("fault-name").value;
+  $("progress").textContent = "";
+  const { status: code, data } = await api("POST", `/api/jobs/${state.job}/replan`, body);
+  if (code !== 202) {
+    status(data.error || `the server answered ${code}`);
+    return;
+  }
+  follow(data);
+}
+
 // ---------------------------------------------------------------- wiring
 
 document.addEventListener("DOMContentLoaded", () => {
@@ -366,5 +412,8 @@ document.addEventListener("DOMContentLoaded", () => {
   $("add-goal").addEventListener("click", addGoal);
   $("plan").addEventListener("click", plan);
   $("stop").addEventListener("click", stop);
+  $("fault").addEventListener("change", fillFaultNames);
+  $("replan").addEventListener("click", replanJob);
+  $("gantt").addEventListener("click", pickTick);
   loadModels().catch((e) => status(`cannot reach the server: ${e}`));
 });
