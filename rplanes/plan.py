@@ -48,7 +48,7 @@ class Step:
 
 @dataclass(frozen=True)
 class Dropped:
-    """A goal a replan no longer does, and why (docs/replan.md)."""
+    """A goal asked for that the plan does not do, and why."""
 
     goal: Goal
     reason: str
@@ -56,21 +56,17 @@ class Dropped:
 
 @dataclass
 class Plan:
-    """A whole plan: the goals it serves, its steps, and what the solver proved.
-
-    A replanned timeline (docs/replan.md) also says the tick it was replanned
-    at, the faults met there, and the goals dropped; its `goals` are the ones
-    the timeline achieves.
-    """
+    """A whole plan: the goals it serves, its steps, and what the solver proved."""
 
     object: str
     goals: list[Goal]
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
+    dropped: list[Dropped] = field(default_factory=list)
+    # a replanned timeline (docs/replan.md): the tick it was replanned at, the faults met there
     replanned_at: int | None = None
     faults: Faults = field(default_factory=Faults)
-    dropped: list[Dropped] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.steps.sort(key=lambda s: (s.start, s.arm, s.end))
@@ -78,7 +74,7 @@ class Plan:
             self.makespan = max((s.end for s in self.steps), default=0)
 
     def to_json(self) -> dict[str, Any]:
-        """Return the plan file object (docs/reference.md, The plan file; docs/replan.md)."""
+        """Return the plan file object (docs/reference.md, The plan file)."""
         out: dict[str, Any] = {
             "object": self.object,
             "goals": [_goal_json(g) for g in self.goals],
@@ -91,6 +87,7 @@ class Plan:
                 "lost_arms": list(self.faults.lost_arms),
                 "stuck": list(self.faults.stuck),
             }
+        if self.dropped:  # each as a goal is written, with its reason
             out["dropped"] = [{**_goal_json(d.goal), "reason": d.reason} for d in self.dropped]
         out["steps"] = [s.to_json() for s in self.steps]
         return out
@@ -161,9 +158,9 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
         steps=steps,
         optimal=_optimal(data, source),
         makespan=_field(data, "makespan", int, source),
+        dropped=_dropped(data, source),
+        **_replan_fields(data, source),
     )
-    if "replanned_at" in data:
-        _replan_fields(plan, data, source)
     return plan
 
 
@@ -183,22 +180,32 @@ def _names(obj: Mapping[str, Any], key: str, where: str) -> tuple[str, ...]:
     return tuple(value)
 
 
-def _replan_fields(plan: Plan, data: Mapping[str, Any], source: str) -> None:
-    """Read the fields of a replanned timeline: its tick, its faults, its dropped goals."""
-    plan.replanned_at = _field(data, "replanned_at", int, source)
+def _replan_fields(data: Mapping[str, Any], source: str) -> dict[str, Any]:
+    """Read the optional fields of a replanned timeline: its tick and its faults."""
+    if "replanned_at" not in data:
+        return {}
     faults = data.get("faults", {})
     if not isinstance(faults, dict):
         raise PlanFileError(f"{source}: 'faults' must be an object with lost_arms and stuck")
     where = f"{source}: faults"
-    plan.faults = Faults(_names(faults, "lost_arms", where), _names(faults, "stuck", where))
+    return {
+        "replanned_at": _field(data, "replanned_at", int, source),
+        "faults": Faults(_names(faults, "lost_arms", where), _names(faults, "stuck", where)),
+    }
+
+
+def _dropped(data: Mapping[str, Any], source: str) -> list[Dropped]:
+    """Read the optional `dropped` list: each a goal as in `goals`, with its reason."""
     dropped = data.get("dropped", [])
     if not isinstance(dropped, list):
         raise PlanFileError(f"{source}: 'dropped' must be a list of goals with reasons")
+    out: list[Dropped] = []
     for i, d in enumerate(dropped):
         where = f"{source}: dropped[{i}]"
         if not isinstance(d, dict):
             raise PlanFileError(f"{where}: a dropped goal is an object")
-        plan.dropped.append(Dropped(_goal(d, where), _field(d, "reason", str, where)))
+        out.append(Dropped(_goal(d, where), _field(d, "reason", str, where)))
+    return out
 
 
 def load_plan(path: str) -> Plan:

@@ -232,3 +232,27 @@ def test_a_dropped_swap_whose_spare_is_out_has_no_safe_end() -> None:
     )
     with pytest.raises(NoPlanError, match="new-cable"):
         triage(LASER, [Goal("swap", "radar-rt-cable", "new-cable")], state)
+
+
+# deadlines and optional goals (docs/deadlines.md), counted in the timeline's ticks
+
+
+def test_a_deadline_one_tick_below_the_optimum_names_the_optimum(seed_plan: Plan) -> None:
+    from rplanes.errors import DeadlineError
+
+    with pytest.raises(DeadlineError) as caught:
+        replan(LASER, seed_plan, 10, None, SolveOptions(deadline=29))
+    assert "tick 30" in caught.value.reason and caught.value.lower == 30
+    out = replan(LASER, seed_plan, 10, None, SolveOptions(deadline=30)).plan
+    assert out is not None and out.makespan == 30 and check_plan(LASER, out) == []
+
+
+def test_a_stuck_unit_only_an_optional_goal_needs_drops_it_and_does_the_rest() -> None:
+    base = plan(LASER, [Goal("adjust-in", "screw1")]).plan
+    assert base is not None
+    options = SolveOptions(deadline=40, optional=(Goal("stow", "radar-rt-cable"),))
+    out = replan(LASER, base, 0, Faults(stuck=("door1",)), options).plan
+    assert out is not None and check_plan(LASER, out) == []
+    assert out.goals == [Goal("adjust-in", "screw1")]
+    assert [d.goal for d in out.dropped] == [Goal("stow", "radar-rt-cable")]
+    assert "door1" in out.dropped[0].reason

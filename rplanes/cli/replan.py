@@ -5,8 +5,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rplanes.cli.args import picture_arg, seconds_arg, whole_arg
-from rplanes.cli.common import EXIT_OK, add_command, draw_gantt, read_plan, say, usage_error
+from rplanes.cli.args import GOAL_HELP, goal_arg, picture_arg, seconds_arg, whole_arg
+from rplanes.cli.common import (
+    EXIT_OK,
+    add_command,
+    draw_gantt,
+    read_plan,
+    resolve,
+    say,
+    usage_error,
+)
 from rplanes.load.loader import load_model
 from rplanes.load.state import load_state
 from rplanes.model import Faults
@@ -77,6 +85,21 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         type=seconds_arg,
         help="stop after S seconds with the best continuation so far (then not proven optimal)",
     )
+    sub.add_argument(
+        "--deadline",
+        metavar="D",
+        type=whole_arg,
+        help="the timeline must end by tick D (exit 1, with what the shortest takes, if not)",
+    )
+    sub.add_argument(
+        "--optional",
+        metavar="GOAL",
+        action="append",
+        type=goal_arg,
+        default=[],
+        help=f"one more goal, done only if it fits by the deadline, as {GOAL_HELP}; repeat "
+        "for more, first one first (docs/deadlines.md)",
+    )
     sub.add_argument("--json", action="store_true", help="print the plan file (JSON)")
     sub.add_argument("--quiet", action="store_true", help="print no progress on stderr")
     sub.add_argument(
@@ -99,11 +122,15 @@ def _replan(args: argparse.Namespace) -> int:
     model = load_model(args.model)
     plan = read_plan(args.plan)
     start = load_state(args.start, model) if args.start else None
+    if args.deadline is not None and args.deadline < args.at:
+        return usage_error(args, f"--deadline {args.deadline} is before --at {args.at}")
     options = SolveOptions(
         serial=args.serial,
         first_choice=args.first_choice,
         time_limit=args.time_limit,
         start=start,
+        deadline=args.deadline,
+        optional=tuple(resolve(model, args.optional)) if args.optional else (),
     )
     result = replan(model, plan, args.at, faults_of(args), options, None if args.quiet else say)
     timeline = result.plan

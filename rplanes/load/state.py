@@ -18,7 +18,8 @@ from typing import Any
 import yaml
 
 from rplanes.errors import ModelError, Problem
-from rplanes.load.loader import _compose, _Reader, _reading_order, read_model_file
+from rplanes.load.loader import _reading_order, read_model_file
+from rplanes.load.reader import _compose, _Reader
 from rplanes.load.validate import Key, Report, brief, suggest
 from rplanes.model import (
     ABSTRACT_ACTIONS,

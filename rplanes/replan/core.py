@@ -10,7 +10,7 @@ from __future__ import annotations
 import threading
 from dataclasses import replace
 
-from rplanes.errors import NoPlanError
+from rplanes.errors import DeadlineError, NoPlanError
 from rplanes.model import Faults, Goal, Model
 from rplanes.plan import Plan
 from rplanes.replan.state import Cut, cut_plan
@@ -36,23 +36,44 @@ def continue_cut(
 ) -> SolveResult:
     """Plan the rest of `goals` from `cut`'s state and return the whole timeline."""
     where = f"from tick {cut.at} ({_faults_words(faults)})"
+    optional = list(options.optional)
+    if options.deadline is not None and options.deadline < cut.at:
+        raise ValueError(f"the deadline {options.deadline} is before the replan tick {cut.at}")
     try:
-        sorted_out = triage(model, goals, cut.state, options.first_choice)
-        result = solve_goals(
-            model, sorted_out.kept, replace(options, start=cut.state), progress, stop
+        sorted_out = triage(model, [*goals, *optional], cut.state, options.first_choice)
+        kept = [g for g in sorted_out.kept if g in goals]
+        asked = replace(
+            options,
+            start=cut.state,
+            # the deadline counts timeline ticks; the continuation's start at the tick
+            deadline=None if options.deadline is None else options.deadline - cut.at,
+            optional=tuple(g for g in sorted_out.kept if g not in kept),
         )
+        result = solve_goals(model, kept, asked, progress, stop)
+    except DeadlineError as exc:
+        best = None if exc.best is None else exc.best + cut.at
+        shortest = f"the shortest ends at tick {exc.lower + cut.at}"
+        if best != exc.lower + cut.at:
+            shortest += f" or later (the best one known at tick {best})"
+        raise DeadlineError(
+            f"no timeline ends by tick {options.deadline}: {shortest} {where}",
+            exc.proven,
+            exc.deadline + cut.at,
+            exc.lower + cut.at,
+            best,
+        ) from exc
     except NoPlanError as exc:
         raise NoPlanError(f"{exc.reason} {where}", exc.proven) from exc
     assert result.plan is not None
     shifted = [replace(s, start=s.start + cut.at, end=s.end + cut.at) for s in result.plan.steps]
     result.plan = Plan(
         model.name,
-        list(sorted_out.kept),
+        list(result.plan.goals),
         [*cut.prefix, *shifted],
         optimal=result.plan.optimal,
         replanned_at=cut.at,
         faults=faults,
-        dropped=list(sorted_out.dropped),
+        dropped=[*sorted_out.dropped, *result.plan.dropped],
     )
     ends = max((s.end for s in cut.prefix), default=0)
     result.lower_bound = max(ends, result.lower_bound + cut.at)
@@ -71,8 +92,9 @@ def replan(
 ) -> SolveResult:
     """Continue `plan` from tick `at` after `faults`; the result's plan is the whole timeline.
 
-    `options.start` is where `plan` began (by default the start of docs/reference.md,
-    The start state).
+    `options.deadline` counts the timeline's ticks and `options.optional` are goals
+    done only if they fit by it (docs/deadlines.md); `options.start` is where `plan`
+    began (by default the start of docs/reference.md, The start state).
     Raises NoPlanError, naming the fault, when no safe end exists.
     """
     options = options or SolveOptions()
