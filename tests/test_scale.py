@@ -35,7 +35,7 @@ def test_a_task_over_the_ground_limit_gets_the_checked_quick_plan_and_why() -> N
     options = SolveOptions(ground_limit=100, time_limit=3)
     result = plan(LASER, [Goal("swap", "radar-antenna")], options)
     assert result.status is Status.FEASIBLE
-    assert result.plan is not None and not result.plan.optimal
+    assert not result.plan.optimal
     assert result.lower_bound <= result.plan.makespan <= result.quick_makespan
     assert check_plan(LASER, result.plan) == []
     assert "over the limit of 100" in result.reason and "--ground-limit" in result.reason
@@ -77,7 +77,6 @@ def test_the_bisecting_search_finds_the_optimum() -> None:
 def test_a_small_generated_satellite_is_planned_and_checked() -> None:
     generated = generate_model(10, seed=1)
     result = plan(generated.model, generated.goals()[:1], SolveOptions(time_limit=10))
-    assert result.plan is not None
     assert check_plan(generated.model, result.plan) == []
     assert result.plan.makespan <= result.quick_makespan
 
@@ -87,7 +86,7 @@ def test_a_big_generated_satellite_gets_a_valid_quick_plan_at_once(units: int) -
     generated = generate_model(units, seed=1)
     model = generated.model
     result = plan(model, generated.goals()[:1], SolveOptions(time_limit=5))
-    assert result.plan is not None and check_plan(model, result.plan) == []
+    assert check_plan(model, result.plan) == []
     assert result.lower_bound <= result.plan.makespan
     assert "start atoms" in result.reason  # over the default ground limit: not grounded
 
@@ -118,7 +117,7 @@ def test_a_small_task_far_from_its_bound_is_proven_from_the_top_down(
     monkeypatch.setattr("rplanes.search.strategy.TOP_DOWN_GAP", 8)
     said.clear()
     again = plan(LASER, [Goal("stow", "blanket")], progress=said.append)
-    assert again.plan is not None and again.plan.makespan == 21
+    assert again.plan.makespan == 21
     assert any(m.startswith("strategy: incremental") for m in said)
     assert result.costs == again.costs  # the lower levels too
 
@@ -134,5 +133,5 @@ def test_the_top_down_search_proves_the_serial_seed_task_alike(
     top_down = plan(LASER, goals, serial, progress=said.append)
     assert any(m.startswith("strategy: fixed after LNS 1 s windows") for m in said)
     assert top_down.status is incremental.status is Status.OPTIMAL
-    assert top_down.costs == incremental.costs and top_down.plan is not None
+    assert top_down.costs == incremental.costs
     assert top_down.plan.makespan == 37 and check_plan(LASER, top_down.plan) == []

@@ -262,7 +262,7 @@ def solved(
     spy = Spy(monkeypatch)
     said: list[str] = []
     result = plan(model, goals, options, progress=said.append)
-    assert result.plan is not None and check_plan(model, result.plan, serial=options.serial) == []
+    assert check_plan(model, result.plan, serial=options.serial) == []
     assert result.strategy is not None
     assert f"strategy: {result.strategy.describe()}, about" in "\n".join(said)
     return spy, result.strategy, said
