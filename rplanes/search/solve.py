@@ -25,6 +25,9 @@ between the quick plan and the lower bound; this module measures those two
 and runs the `Strategy` it returns (over the ground limit, the best
 list-scheduled plan found in the time left, with ``lns`` also searched in
 bands around it: rplanes.search.banded).
+
+A deadline (``SolveOptions.deadline``) bounds the horizon searched, and optional
+goals are planned around it: rplanes.search.deadline.
 """
 
 from __future__ import annotations
@@ -33,11 +36,13 @@ import functools
 import threading
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.decode.replay import decode_starts, plan_starts
+from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
@@ -46,6 +51,7 @@ from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
 from rplanes.quick.list_search import improve_list_plan
 from rplanes.search.banded import Banded, banded_search
+from rplanes.search.deadline import deadline_upper, refuted, solve_within
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
@@ -179,9 +185,24 @@ def solve_goals(
     """Plan `goals` (already resolved against `model`) and return the best plan found.
 
     Setting `stop` from another thread ends the search as the time limit would:
-    the result holds the best plan found so far, not proven optimal.
+    the result holds the best plan found so far, not proven optimal. With a
+    deadline or optional goals, rplanes.search.deadline runs the solves.
     """
     options = options or SolveOptions()
+    if options.deadline is None and not options.optional:
+        return _solve(model, goals, options, progress, stop)
+    return solve_within(_solve, model, goals, options, progress, stop)
+
+
+def _solve(
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions,
+    progress: Progress | None,
+    stop: threading.Event | None,
+) -> SolveResult:
+    """Plan `goals` with no horizon past `options.deadline` searched (`optional` unread);
+    raise DeadlineError when the search proves that no plan ends by it."""
     report: Progress = progress or (lambda _message: None)
     began = time.perf_counter()
     start = options.start or default_start(model)
@@ -193,11 +214,17 @@ def solve_goals(
     if not graph.jobs:
         quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
-    size = ground_estimate(graph, bounds, quick.makespan)
-    strategy = plan_strategy(size, quick.makespan - bounds.lower, options)
-    over = f" (over the limit {options.ground_limit})" if strategy.formulation == LIST else ""
-    report(f"strategy: {strategy.describe()}, about {size} start atoms{over}")
+    # a deadline below the quick plan's end is the highest horizon searched
+    upper = quick.makespan
+    if options.deadline is not None:
+        upper = deadline_upper(bounds.lower, quick.makespan, options.deadline)
+    size = ground_estimate(graph, bounds, upper)
+    strategy = plan_strategy(size, upper - bounds.lower, options)
     if strategy.formulation == LIST:
+        report(
+            f"strategy: {strategy.describe()}, about {size} start atoms (over the limit "
+            f"{options.ground_limit})"
+        )
         return _too_big(
             model,
             goals,
@@ -219,11 +246,15 @@ def solve_goals(
         share = strategy.list_share(time.perf_counter() - began)
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
+    upper = min(upper, quick.makespan)
+    if quick.makespan > upper:  # no plan is known within the horizon: none to start from
+        strategy = replace(strategy, lns_seconds=0.0, lns_rounds=None)
+    report(f"strategy: {strategy.describe()}, about {size} start atoms")
     until = strategy.search_until
     deadline = None if until is None else began + until
     known = facts + bound_facts(bounds)
-    if strategy.top_down:  # grounds every tick up to the quick plan's end
-        known.append(ceiling(quick.makespan))
+    if strategy.top_down:  # grounds every tick up to `upper` at once
+        known.append(ceiling(upper))
     ctl = control(options, strategy, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
     if strategy.lns_seconds > 0:
@@ -231,9 +262,11 @@ def solve_goals(
         run.lns_call = strategy.lns_seconds
         run.lns_rounds = strategy.lns_rounds
     run.ground([("base", [])])
-    makespan, exhausted, lower = FORMULATIONS[strategy.formulation](
-        run, bounds.lower, quick.makespan
-    )
+    makespan, exhausted, lower = FORMULATIONS[strategy.formulation](run, bounds.lower, upper)
+    if lower > upper:  # proven: no plan within upper, so upper is a deadline below the quick plan
+        if options.deadline is None:
+            raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
+        raise refuted(options.deadline, quick.makespan)
     reason = ""
     if run.best_atoms is None:
         # the quick plan, or on a big grounding the list scheduler's better one
