@@ -54,7 +54,6 @@ def solved(
     """Solve with a deadline; assert the plan is valid, ends by it and does its goals."""
     options = SolveOptions(deadline=deadline, time_limit=LIMIT, **more)  # type: ignore[arg-type]
     result = plan(model, goals, options)
-    assert result.plan is not None
     assert check_plan(model, result.plan) == []
     if deadline is not None:
         assert result.plan.makespan <= deadline
@@ -73,13 +72,13 @@ def test_one_tick_below_the_optimum_names_the_optimum() -> None:
 def test_at_the_optimum_the_optimal_plan_is_found() -> None:
     result = solved(LASER, [SEED], 30)
     assert result.status is Status.OPTIMAL
-    assert result.plan is not None and result.plan.optimal and result.plan.makespan == 30
+    assert result.plan.optimal and result.plan.makespan == 30
 
 
 def test_a_deadline_past_the_optimum_still_minimises_the_makespan() -> None:
     result = solved(LASER, [SEED], 40)
     assert result.status is Status.OPTIMAL
-    assert result.plan is not None and result.plan.makespan == 30
+    assert result.plan.makespan == 30
 
 
 @pytest.mark.parametrize("formulation", ["incremental", "fixed", "bisect"])
@@ -90,7 +89,7 @@ def test_every_formulation_searches_up_to_a_deadline_below_the_quick_plan(
     result = solved(SATELLITE, [DATA_CABLE], 31, formulation=formulation)
     assert result.status is Status.OPTIMAL
     assert result.quick_makespan == 32
-    assert result.plan is not None and result.plan.makespan == 31
+    assert result.plan.makespan == 31
     with pytest.raises(DeadlineError, match=r"^no plan ends by tick 30: .* 31 ticks \(proven\)$"):
         plan(SATELLITE, [DATA_CABLE], SolveOptions(deadline=30, formulation=formulation))
 
@@ -119,7 +118,6 @@ def test_an_optional_goal_that_fits_is_done_and_one_that_does_not_is_dropped() -
     result = solved(SATELLITE, [DOOR_A], 12, optional=(DOOR_B, SCREW))
     assert result.done == [SCREW]
     assert result.dropped == [Dropped(DOOR_B, "does not fit by tick 12")]
-    assert result.plan is not None
     assert result.plan.goals == [DOOR_A, SCREW]
     assert result.plan.dropped == result.dropped
     assert result.status is Status.OPTIMAL and result.plan.makespan == 10
@@ -135,14 +133,14 @@ def test_the_first_optional_goal_outranks_the_later_ones(
     why = "does not fit by tick 12 together with the optional goals done before it"
     why += f" (stow {first.target})"
     assert result.dropped == [Dropped(second, why)]
-    assert result.plan is not None and result.plan.goals == [DOOR_A, first]
+    assert result.plan.goals == [DOOR_A, first]
     assert result.plan.makespan == makespan
 
 
 def test_optional_goals_that_all_fit_are_all_done() -> None:
     result = solved(SATELLITE, [DOOR_A], 14, optional=(POWER, SCREW))
     assert result.done == [POWER, SCREW] and result.dropped == []
-    assert result.plan is not None and result.plan.makespan == 14
+    assert result.plan.makespan == 14
 
 
 def test_with_no_deadline_every_optional_goal_is_done_and_resolved() -> None:
@@ -150,7 +148,7 @@ def test_with_no_deadline_every_optional_goal_is_done_and_resolved() -> None:
     result = solved(SATELLITE, [DOOR_A], None, optional=(POWER, Goal("swap", "latch-a1")))
     swap = Goal("swap", "latch-a1", "new-latch")
     assert result.done == [POWER, swap] and result.dropped == []
-    assert result.plan is not None and result.plan.goals == [DOOR_A, POWER, swap]
+    assert result.plan.goals == [DOOR_A, POWER, swap]
 
 
 def test_a_deadline_the_goals_miss_fails_even_with_optional_goals() -> None:
@@ -160,7 +158,6 @@ def test_a_deadline_the_goals_miss_fails_even_with_optional_goals() -> None:
 
 def test_the_plan_file_lists_the_dropped_goals_and_reads_them_back() -> None:
     result = solved(SATELLITE, [DOOR_A], 12, optional=(DOOR_B, SCREW))
-    assert result.plan is not None
     data = json.loads(result.plan.dumps())
     assert data["dropped"] == [
         {

@@ -90,7 +90,7 @@ def test_stowing_the_blockers_too_makes_a_deadline_the_goal_alone_misses() -> No
     options = SolveOptions(deadline=25, optional=screws, time_limit=60)
     result = plan(model, [Goal("stow", "radar-rt-cable")], options)
     assert result.done == list(screws) and result.dropped == []
-    assert result.plan is not None and result.plan.makespan == 22
+    assert result.plan.makespan == 22
     assert check_plan(model, result.plan) == []
 
 

@@ -110,8 +110,7 @@ def solve_within(
         raise _shortest(bounded, model, goals, options, error, clock, progress, stop) from error
     result = choice.result
     result.done, result.dropped = list(choice.goals[len(goals) :]), choice.dropped
-    if result.plan is not None:
-        result.plan.dropped = list(choice.dropped)
+    result.plan.dropped = list(choice.dropped)
     return result
 
 
@@ -149,11 +148,11 @@ def _fit(
     assert options.deadline is not None
     asked = replace(options, optional=(), time_limit=clock.left())
     result = bounded(model, goals, asked, progress, stop)
-    if result.plan is not None and result.plan.makespan <= options.deadline:
+    if result.plan.makespan <= options.deadline:
         return result
     # the time ran out, or the task was too big to search, before a plan ending by D
-    best = None if result.plan is None else result.plan.makespan
-    known = "" if best is None else f"; the best plan found takes {best} ticks"
+    best = result.plan.makespan
+    known = f"; the best plan found takes {best} ticks"
     raise DeadlineError(
         f"no plan ending by tick {options.deadline} found in the time given (not proven "
         f"impossible): every plan takes at least "
@@ -188,10 +187,9 @@ def _shortest(
             return DeadlineError(
                 f"{error.reason}: {other.reason}", other.proven, error.deadline, lower, None
             )
-        if result.plan is not None:
-            best = result.plan.makespan
-            lower = max(lower, result.lower_bound)
-            proven = result.status is Status.OPTIMAL
+        best = result.plan.makespan
+        lower = max(lower, result.lower_bound)
+        proven = result.status is Status.OPTIMAL
     if proven:
         takes = f"the shortest plan takes {best} ticks (proven)"
         lower = best if best is not None else lower
