@@ -55,6 +55,9 @@ class Plan:
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
+    # the largest makespan proven a lower bound (the makespan itself when optimal);
+    # None: not known (a plan file written before the field)
+    lower_bound: int | None = None
 
     def __post_init__(self) -> None:
         self.steps.sort(key=lambda s: (s.start, s.arm, s.end))
@@ -71,6 +74,7 @@ class Plan:
             ],
             "makespan": self.makespan,
             "optimal": self.optimal,
+            **({} if self.lower_bound is None else {"lower_bound": self.lower_bound}),
             "steps": [s.to_json() for s in self.steps],
         }
 
@@ -99,6 +103,36 @@ def _optimal(data: Mapping[str, Any], source: str) -> bool:
     if not isinstance(value, bool):
         raise PlanFileError(f"{source}: 'optimal' must be true or false, not {value!r}")
     return value
+
+
+def _lower_bound(data: Mapping[str, Any], makespan: int, optimal: bool, source: str) -> int | None:
+    """Return the plan file's `lower_bound` (None when absent), checked against the makespan."""
+    if "lower_bound" not in data or data["lower_bound"] is None:
+        return None
+    value = _field(data, "lower_bound", int, source)
+    if value < 0:
+        raise PlanFileError(
+            f"{source}: 'lower_bound' is {value}: a makespan is 0 or more; "
+            "give the bound the solver proved, or leave the key out"
+        )
+    if value > makespan:
+        raise PlanFileError(
+            f"{source}: 'lower_bound' is {value}, above the plan's own 'makespan' {makespan}: "
+            "the plan itself shows that makespan can be reached; "
+            f"set 'lower_bound' to at most {makespan}, or leave the key out"
+        )
+    if optimal and value != makespan:
+        raise PlanFileError(
+            f"{source}: 'lower_bound' is {value}, but the plan claims 'optimal': true with "
+            f"'makespan' {makespan}: a proven optimum is its own lower bound; set "
+            f"'lower_bound' to {makespan}, or 'optimal' to false"
+        )
+    return int(value)
+
+
+def gap_ratio(makespan: int, lower_bound: int) -> float:
+    """Return makespan / lower bound (1.0 for an empty plan, whose bound is 0)."""
+    return makespan / lower_bound if lower_bound > 0 else 1.0
 
 
 def plan_from_json(data: Any, source: str = "plan") -> Plan:
@@ -138,14 +172,16 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
                 **extra,
             )
         )
-    plan = Plan(
+    makespan = _field(data, "makespan", int, source)
+    optimal = _optimal(data, source)
+    return Plan(
         object=_field(data, "object", str, source),
         goals=goals,
         steps=steps,
-        optimal=_optimal(data, source),
-        makespan=_field(data, "makespan", int, source),
+        optimal=optimal,
+        makespan=makespan,
+        lower_bound=_lower_bound(data, makespan, optimal, source),
     )
-    return plan
 
 
 def load_plan(path: str) -> Plan:

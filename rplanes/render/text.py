@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from rplanes.model import Model, Part, ScriptStep
-from rplanes.plan import Plan
+from rplanes.plan import Plan, gap_ratio
 
 
 @dataclass(frozen=True)
@@ -87,11 +87,6 @@ def makespan_line(plan: Plan, lower_bound: int) -> str:
             f"the makespan is minimal, the lower objectives are not proven; {ratio})"
         )
     return f"makespan {plan.makespan}, not proven optimal (lower bound {lower_bound}; {ratio})"
-
-
-def gap_ratio(makespan: int, lower_bound: int) -> float:
-    """Return makespan / lower bound (1.0 for an empty plan, whose bound is 0)."""
-    return makespan / lower_bound if lower_bound > 0 else 1.0
 
 
 def render_plan(plan: Plan, arms: Sequence[str], lower_bound: int) -> str:
