@@ -6,7 +6,8 @@ connections) and one or two goals (stow, swap, adjust-in, adjust-out), writes it
 as YAML and reads it with `rplanes.model_from_text`, so the loader validates
 every drawn model. On each the planner must give plans the checker accepts in
 two-arm and serial mode, the two-arm optimum never exceeds the serial one, and
-quick plan >= optimum >= lower bound.
+quick plan >= optimum >= lower bound: the plan file's, and every bound the
+progress says while the search refutes horizons (bisecting as well).
 
 The default run is derandomized (the same examples every run, so a failure
 reproduces); `--slow` adds a randomized run with more examples.
@@ -14,6 +15,7 @@ reproduces); `--slow` adds a randomized run with more examples.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,6 +41,7 @@ SCRIPTS = ("stow", "swap", "adjust-in", "adjust-out")
 STOW_PLACES = ("tool-box", "rack")
 SPARE_PLACES = ("rack", "toolbox", "tool-box")  # toolbox is the tool rack
 LIMIT = 60.0  # seconds per solve
+RISE = re.compile(r"lower bound (\d+) at ")  # a progress line: the bound rose
 
 
 @dataclass(frozen=True)
@@ -131,8 +134,13 @@ def _solve(
 
     `proven`: insist that the solve end proven optimal within its time limit.
     """
-    result = plan(model, goals, options)
+    said: list[str] = []
+    result = plan(model, goals, options, progress=said.append)
     assert result.plan is not None
+    # the plan file carries the bound; every bound said while it rose is at most it
+    assert result.plan.lower_bound == result.lower_bound
+    rises = [int(m.group(1)) for m in map(RISE.match, said) if m]
+    assert all(bound <= result.lower_bound for bound in rises), said
     found = check_plan(model, result.plan, serial=options.serial, first_choice=options.first_choice)
     assert found == [], format_violations(found)
     assert result.quick_makespan >= result.plan.makespan >= result.lower_bound
@@ -166,6 +174,14 @@ def _check_properties(drawn: Drawn, proven: bool = True) -> None:
     assert two_arm.plan is not None and serial.plan is not None
     # A serial plan is a two-arm plan too.
     assert two_arm.lower_bound <= serial.plan.makespan
+    # Bisecting refutes horizons on the way: its bound, said at each, is never above
+    # the optimum proven by the others (nor is any formulation's).
+    options = SolveOptions(first_choice=fc, formulation="bisect", lns=0.0, time_limit=LIMIT)
+    bisect = _solve(model, drawn.goals, options, proven)
+    assert bisect.plan is not None
+    for best in (two_arm, bisect):
+        if best.status is Status.OPTIMAL:
+            assert max(two_arm.lower_bound, bisect.lower_bound) <= best.plan.makespan
     if two_arm.status is Status.OPTIMAL:
         assert two_arm.plan.makespan <= serial.plan.makespan
     # Branch and bound from the quick plan proves the same optimum, every level.
@@ -173,6 +189,8 @@ def _check_properties(drawn: Drawn, proven: bool = True) -> None:
     fixed = _solve(model, drawn.goals, options, proven)
     if fixed.status is Status.OPTIMAL and two_arm.status is Status.OPTIMAL:
         assert objective(model, fixed) == objective(model, two_arm)
+    if two_arm.status is Status.OPTIMAL:
+        assert fixed.lower_bound <= two_arm.plan.makespan
 
 
 @settings(

@@ -88,6 +88,7 @@ def banded_search(
         known = [*facts, *bound_facts(narrowed), ceiling(makespan)]
         run = Run(control(settings, known), deadline, began, report, measure, stop)
         run.best_makespan = makespan
+        run.lower = bounds.lower  # a band's refutations prove nothing of the whole
         run.ground([("base", [])])
         run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
         run.horizon = makespan

@@ -63,6 +63,7 @@ def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
             raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
         run.ctl.release_external(query(h))
         h += 1
+        run.raise_lower(h)
         run.ground([("step", [Number(h)])])
 
 
@@ -117,6 +118,7 @@ def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
             stride *= 2
         else:
             lo, refuted = mid + 1, True
+            run.raise_lower(lo)
     sat, exhausted = ask(run, hi, "opt")
     return hi, bool(sat and exhausted), hi
 

@@ -62,3 +62,22 @@ class SolveResult:
     rules: int = 0
     reason: str = ""
     costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (domain.md 6)
+
+    def certify(self) -> SolveResult:
+        """Write the proven lower bound into the plan file, and return the result.
+
+        The bound is the largest horizon the search refuted plus one (or the
+        bounds' own), the makespan itself when that is proven optimal; one above
+        a plan's makespan would be an invalid bound, a defect, not a user error.
+        """
+        plan = self.plan
+        if plan is None:
+            return self
+        if plan.optimal:
+            self.lower_bound = max(self.lower_bound, plan.makespan)
+        if self.lower_bound > plan.makespan:
+            raise AssertionError(
+                f"lower bound {self.lower_bound} above a found plan's makespan {plan.makespan}"
+            )
+        plan.lower_bound = plan.makespan if plan.optimal else self.lower_bound
+        return self

@@ -26,6 +26,7 @@ from rplanes.ground.encodings import (
     encoding_paths,
 )
 from rplanes.ground.tasks import TaskGraph
+from rplanes.plan import gap_ratio
 from rplanes.search.options import Progress, SolveOptions
 
 
@@ -50,6 +51,21 @@ class Run:
     quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
     lns_call: float = 0.0  # seconds per neighbourhood of the large-neighbourhood search; 0: off
     lns_rounds: int | None = None  # at most this many rounds of windows (rplanes.search.lns)
+    lower: int = 0  # the largest makespan proven a lower bound so far
+    upper: int | None = None  # the makespan of the plan the search started from
+
+    def ratio(self, makespan: int) -> str:
+        return f"makespan / lower bound = {gap_ratio(makespan, self.lower):.2f}"
+
+    def raise_lower(self, bound: int) -> None:
+        """Record that every horizon below `bound` is refuted, and say so when that is news."""
+        if bound <= self.lower:
+            return
+        self.lower = bound
+        elapsed = time.perf_counter() - self.began
+        best = self.best_makespan if self.best_makespan is not None else self.upper
+        rest = "" if best is None else f"; best makespan {best}, {self.ratio(best)}"
+        self.progress(f"lower bound {bound} at {elapsed:.2f} s (horizon {bound - 1} refuted{rest})")
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())
@@ -66,7 +82,7 @@ class Run:
         if self.best_makespan is None or makespan < self.best_makespan:
             self.best_makespan = makespan
             elapsed = time.perf_counter() - self.began
-            self.progress(f"makespan {makespan} at {elapsed:.2f} s")
+            self.progress(f"makespan {makespan} at {elapsed:.2f} s ({self.ratio(makespan)})")
 
     def stopped(self) -> bool:
         return self.stop is not None and self.stop.is_set()

@@ -45,7 +45,7 @@ from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
-from rplanes.plan import Plan, Step
+from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import improve_list_plan, list_plan
 from rplanes.search.banded import Banded, banded_search
@@ -159,7 +159,10 @@ def _improve(
         quick.steps,
         max(0.0, seconds),
         stop=lambda: stop is not None and stop.is_set(),
-        progress=lambda m: report(f"makespan {m} at {time.perf_counter() - began:.2f} s"),
+        progress=lambda m: report(
+            f"makespan {m} at {time.perf_counter() - began:.2f} s "
+            f"(makespan / lower bound = {gap_ratio(m, bounds.lower):.2f})"
+        ),
     )
 
 
@@ -215,8 +218,19 @@ def solve_goals(
     """Plan `goals` (already resolved against `model`) and return the best plan found.
 
     Setting `stop` from another thread ends the search as the time limit would:
-    the result holds the best plan found so far, not proven optimal.
+    the result holds the best plan found so far, not proven optimal. The plan
+    carries the lower bound proven (`Plan.lower_bound`).
     """
+    return _solve_goals(model, goals, options, progress, stop).certify()
+
+
+def _solve_goals(
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions | None,
+    progress: Progress | None,
+    stop: threading.Event | None,
+) -> SolveResult:
     options = options or SolveOptions()
     report: Progress = progress or (lambda _message: None)
     began = time.perf_counter()
@@ -225,7 +239,10 @@ def solve_goals(
     graph: TaskGraph = build_task_graph(facts, options.first_choice)
     bounds = compute_bounds(graph, start, options.serial)
     quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
-    report(f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower}")
+    report(
+        f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
+        f"(makespan / lower bound = {gap_ratio(quick.makespan, bounds.lower):.2f})"
+    )
     if not graph.jobs:
         quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
@@ -262,6 +279,7 @@ def solve_goals(
         known.append(ceiling(quick.makespan))
     ctl = control(options, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
+    run.lower, run.upper = bounds.lower, quick.makespan
     if hinted(options):  # only the bisecting search reads the hints
         run.hints = plan_starts(quick, graph)
         run.hint_level = options.hint == "level"
