@@ -11,7 +11,7 @@ One line per task::
 
     {"id": "3f2a...", "task": "tasks[0]", "model": "facts/laser-station.yaml",
      "object": "laser-station", "goals": [...], "options": {...},
-     "status": "optimal", "makespan": 30, "lower_bound": 30, "seconds": 0.71,
+     "status": "optimal", "makespan": 30, "lower_bound": 30, "ratio": 1.0, "seconds": 0.71,
      "valid": true, "plan": {...the plan file...}, "error": null}
 
 `status` is optimal, feasible (a plan not proven optimal in the time limit),
@@ -40,6 +40,7 @@ from rplanes.batch.tasks import Task, goals_json, options_json
 from rplanes.check.checker import check_plan, format_violations
 from rplanes.errors import ModelError, NoPlanError, RplanesError
 from rplanes.load.loader import model_from_text
+from rplanes.plan import gap_ratio
 from rplanes.search.solve import solve_goals
 
 OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT, ERROR = (
@@ -75,6 +76,7 @@ def _record(task: Task) -> Record:
         "status": BAD_INPUT,
         "makespan": None,
         "lower_bound": None,
+        "ratio": None,
         "seconds": 0.0,
         "valid": None,
         "plan": None,
@@ -127,6 +129,7 @@ def _solve_into(task: Task, out: Record) -> None:
     out["status"] = result.status.value  # optimal or feasible
     out["makespan"] = plan.makespan
     out["lower_bound"] = result.lower_bound
+    out["ratio"] = round(gap_ratio(plan.makespan, result.lower_bound), 4)
     out["plan"] = plan.to_json()
     opts = task.options
     violations = check_plan(model, plan, serial=opts.serial, first_choice=opts.first_choice)
