@@ -159,6 +159,7 @@ def test_plan_a_goal(server: UiServer) -> None:
     assert job["state"] == "done", job
     assert job["makespan"] == 30 and job["optimal"] and job["status"] == "optimal"
     assert job["makespan_line"] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
+    assert job["lower_bound"] == 30 and job["ratio"] == 1.0
     assert not job["stopped"] and job["violations"] == []
     assert any(line.startswith("quick plan: makespan") for line in job["progress"])
     assert [a["arm"] for a in job["arms"]] == ["right-arm", "left-arm"]
@@ -172,7 +173,7 @@ def test_plan_a_goal(server: UiServer) -> None:
     assert status == 200
     assert head["Content-Disposition"] == 'attachment; filename="laser-station-plan.json"'
     plan = plan_from_json(text)
-    assert plan.makespan == 30 and plan.optimal
+    assert plan.makespan == 30 and plan.optimal and plan.lower_bound == 30
     assert check_plan(load_model(LASER), plan) == []
 
 
@@ -274,8 +275,13 @@ def test_stop_a_running_solve_keeps_the_best_plan(server: UiServer) -> None:
     assert done["stopped"] and not done["optimal"] and done["status"] == "feasible"
     assert "not proven optimal" in done["makespan_line"]
     assert done["violations"] == []
+    # the deepest swap's proven optimum is 70 (docs/benchmarks.md): a bound never above it
+    assert 0 < done["lower_bound"] <= min(70, done["makespan"])
+    assert done["ratio"] == done["makespan"] / done["lower_bound"]
     _, text, _ = call(server, "GET", f"/api/jobs/{job['id']}/plan.json")
-    assert check_plan(load_model(LASER), plan_from_json(text)) == []
+    stopped = plan_from_json(text)
+    assert stopped.lower_bound == done["lower_bound"]
+    assert check_plan(load_model(LASER), stopped) == []
 
 
 # ---------------------------------------------------------------- uploads

@@ -133,6 +133,9 @@ def test_plan_stow_radar_rt_cable_shows_the_chart(page: Any) -> None:
         page.text_content("#makespan")
         == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
     )
+    assert page.text_content("#figure-makespan") == "30 (proven optimal)"
+    assert page.text_content("#figure-lower-bound") == "30"
+    assert page.text_content("#figure-ratio") == "1.00"
     lanes = page.eval_on_selector_all("#gantt svg .lane", "ls => ls.map(l => l.dataset.arm)")
     assert lanes == ["right-arm", "left-arm"]
     assert page.locator("#gantt svg .box").count() == 44
@@ -240,5 +243,9 @@ def test_stop_a_long_solve_keeps_the_best_plan(page: Any) -> None:
     page.wait_for_selector("#plan-result:not([hidden])", timeout=30_000)
     makespan = page.text_content("#makespan")
     assert "not proven optimal" in makespan and "stopped early" in makespan
+    shown = int(page.text_content("#figure-makespan"))
+    bound = int(page.text_content("#figure-lower-bound"))
+    assert 0 < bound <= min(70, shown)  # 70: the proven optimum of this swap
+    assert page.text_content("#figure-ratio") == f"{shown / bound:.2f}"
     assert page.text_content("#status") == "stopped: best plan so far"
     assert page.locator("#gantt svg .lane").count() == 2

@@ -23,7 +23,7 @@ from rplanes.errors import ModelError, NoPlanError, RplanesError
 from rplanes.explain.conflicts import UndecidedError, conflicts, why
 from rplanes.load.validate import dismantle_set, resolve_goals
 from rplanes.model import Goal, Model
-from rplanes.plan import Plan
+from rplanes.plan import Plan, gap_ratio
 from rplanes.render.gantt import gantt_svg
 from rplanes.render.graph import structure_svg
 from rplanes.render.text import makespan_line, plan_arms
@@ -189,6 +189,7 @@ class Job:
             "stopped": stopped,
             "makespan": plan.makespan,
             "lower_bound": result.lower_bound,
+            "ratio": gap_ratio(plan.makespan, result.lower_bound),
             "quick_makespan": result.quick_makespan,
             "makespan_line": makespan_line(plan, result.lower_bound),
             "reason": reason,

@@ -312,6 +312,9 @@ function showPlan(job) {
   if (job.stopped) line += " - stopped early, the best plan so far";
   $("makespan").textContent = line;
   if (job.reason) $("makespan").textContent += ` (${job.reason})`;
+  $("figure-makespan").textContent = `${job.makespan}${job.optimal ? " (proven optimal)" : ""}`;
+  $("figure-lower-bound").textContent = `${job.lower_bound}`;
+  $("figure-ratio").textContent = job.ratio.toFixed(2);
   const download = $("download");
   download.href = `/api/jobs/${job.id}/plan.json`;
   download.setAttribute("download", `${state.model ? state.model.object : "plan"}-plan.json`);
