@@ -1,15 +1,17 @@
 """Benchmark rplanes as structures grow: generated satellites, variants side by side.
 
 Usage: python bench/scale.py [--sizes 10,25,50,100,200] [--seeds 1,2,3]
-       [--variants incremental,bisect,bisect+level] [--time-limit 60]
-       [--memory-gib 2] [--laser] [--markdown FILE]
+       [--styles standard,deep,...] [--variants incremental,bisect,bisect+level]
+       [--time-limit 60] [--memory-gib 2] [--laser] [--markdown FILE]
 
 Each instance is the swap of the deep target of `rplanes generate --units N
---seed S` (its dismantle set has N units); `--laser` adds the deepest goals of
-the bundled laser-station. Each (instance, variant) runs in its own process
-with the time limit and an address-space cap of `--memory-gib`, so its peak
-memory is its own and a run that would need more fails as "out of memory"
-instead of taking the machine down. Every plan is checked with rplanes.check.checker.
+--seed S --style STYLE` (its dismantle set has N units), named `gen:N/S` for
+the standard style and `gen:STYLE:N/S` for the others (docs/generator.md);
+`--laser` adds the deepest goals of the bundled laser-station. Each (instance,
+variant) runs in its own process with the time limit and an address-space cap
+of `--memory-gib`, so its peak memory is its own and a run that would need
+more fails as "out of memory" instead of taking the machine down. Every plan
+is checked with rplanes.check.checker.
 
 Columns: jobs (acts, unplugs and plugs), *bound* (rplanes.bounds.compute, before
 solving), *lower bound* (what is proven at the end: the optimum when proven,
@@ -84,8 +86,9 @@ def instance(name: str) -> tuple[Model, list[Goal], int]:
         script, target = name.split(":", 1)[1].split()
         goals = resolve_goals(model, [Goal(script, target)])
         return model, goals, len(dismantle_set(model, target))
-    units, seed = (int(x) for x in name.removeprefix("gen:").split("/"))
-    generated = generate_model(units, seed)
+    *style, size = name.removeprefix("gen:").split(":")
+    units, seed = (int(x) for x in size.split("/"))
+    generated = generate_model(units, seed, style=style[0] if style else "standard")
     goals = resolve_goals(generated.model, generated.goals()[:1])
     return generated.model, goals, generated.dismantle_size
 
@@ -196,6 +199,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="10,25,50,100,200")
     parser.add_argument("--seeds", default="1,2,3")
+    parser.add_argument("--styles", default="standard", help="generator styles, comma-separated")
     parser.add_argument("--variants", default="incremental,bisect,bisect+level")
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--memory-gib", type=float, default=2.0)
@@ -203,8 +207,14 @@ def main() -> int:
     parser.add_argument("--markdown", metavar="FILE", help="also write the table here")
     args = parser.parse_args()
     names = [f"laser:{g}" for g in LASER_GOALS] if args.laser else []
+    styles = [f"{style}:" if style != "standard" else "" for style in args.styles.split(",")]
     names += [
-        f"gen:{n}/{s}" for n in args.sizes.split(",") if n for s in args.seeds.split(",") if s
+        f"gen:{style}{n}/{s}"
+        for style in styles
+        for n in args.sizes.split(",")
+        if n
+        for s in args.seeds.split(",")
+        if s
     ]
     lines = [
         f"`python bench/scale.py {' '.join(sys.argv[1:])}`",

@@ -16,11 +16,13 @@ Layers are counted from the outside: the screws are layer 1, the doors 2, the
 blankets 3, the inner layers 4 .. `depth`, and the deep target lies behind them.
 The same arguments give the same text, byte for byte: every choice comes from
 one `random.Random(seed)` and every iteration is over lists in a fixed order.
+A style (rplanes.load.styles) changes the depth, the bays, the tools or the
+durations; the tools a style draws per unit come from a second generator, so
+that the structure stays the standard one.
 """
 
 from __future__ import annotations
 
-import math
 import random
 from dataclasses import dataclass, field
 from typing import Any
@@ -29,13 +31,34 @@ import yaml
 
 from rplanes.errors import RplanesError
 from rplanes.load.loader import dismantle_set, model_from_text
+from rplanes.load.styles import (
+    MAX_DEPTH,
+    MIN_DEPTH,
+    STANDARD,
+    STYLES,
+    TOOLS,
+    Style,
+    default_depth,
+    style_bays,
+    style_depth,
+)
 from rplanes.model import Goal, Model
+
+__all__ = [
+    "MAX_DEPTH",
+    "MIN_DEPTH",
+    "STYLES",
+    "GenerateError",
+    "GeneratedModel",
+    "check_arguments",
+    "default_depth",
+    "generate_model",
+    "generate_yaml",
+    "min_units",
+]
 
 MIN_UNITS = 10  # two bays of two screws, a door, a blanket and one cable each
 MAX_UNITS = 2000
-MIN_DEPTH = 4
-MAX_DEPTH = 8
-MAX_BAYS = 12
 
 RIGHT, LEFT = "right-arm", "left-arm"
 BOX_WORDS = (
@@ -119,7 +142,7 @@ FAMILIES: dict[str, dict[str, Any]] = {
             "replace": ["clip", "satellite"],
         },
     },
-    "box": {  # bolted on: the second tool, and slow (see DURATIONS)
+    "box": {  # bolted on: the second tool, and slow (styles.DURATIONS)
         "tool": "hex-key",
         "arms": [RIGHT, LEFT],
         "actions": {
@@ -137,7 +160,7 @@ FAMILIES: dict[str, dict[str, Any]] = {
 ROBOT: dict[str, Any] = {
     "arms": [RIGHT, LEFT],
     "bare": {RIGHT: "right-gripper", LEFT: "left-gripper"},
-    "tools": ["screwdriver", "hex-key"],
+    "tools": list(TOOLS),
     "tool-rack": "tool-caddy",
 }
 SPARES: dict[str, dict[str, str]] = {
@@ -149,7 +172,6 @@ SPARES: dict[str, dict[str, str]] = {
     "new-box-1": {"family": "box", "location": "storage-bin"},
     "new-box-2": {"family": "box", "location": "storage-bin"},
 }
-DURATIONS = {"unbolt": 2, "bolt": 2}  # bolts take longer than anything else
 
 
 class GenerateError(RplanesError):
@@ -168,6 +190,7 @@ class GeneratedModel:
     seed: int
     depth: int  # the inner layers end at this layer; the target lies behind it
     others: tuple[str, ...] = ()  # a unit of each bay right in front of the target
+    style: str = STANDARD.name  # a name of rplanes.load.styles.STYLES
 
     def goals(self) -> list[Goal]:
         """Return goals a benchmark may plan: swap and stow the deep target (one at a time)."""
@@ -183,15 +206,8 @@ class _Unit:
     before: list[str] = field(default_factory=list)  # comes-before, in file order
     connects: list[str] = field(default_factory=list)
     arms: list[str] | None = None  # an override of the family's arms
+    tool: str | None = None  # an override of the family's tool (the many-tools style)
     comment: str = ""
-
-
-def default_depth(units: int) -> int:
-    """Return the depth `generate_model` uses for `units` when none is given."""
-    for depth, most in ((4, 14), (5, 34), (6, 69), (7, 139)):
-        if units <= most:
-            return depth
-    return MAX_DEPTH
 
 
 def min_units(depth: int) -> int:
@@ -199,15 +215,24 @@ def min_units(depth: int) -> int:
     return 2 * (depth + 1)
 
 
-def check_arguments(units: int, seed: int, depth: int | None) -> int:
+def _style(name: str) -> Style:
+    if name not in STYLES:
+        raise GenerateError(f"no style {name!r}: the styles are {', '.join(STYLES)}")
+    return STYLES[name]
+
+
+def check_arguments(units: int, seed: int, depth: int | None, style: str = STANDARD.name) -> int:
     """Return the depth to use, or raise GenerateError saying what is wrong."""
+    drawn = _style(style)
     if seed < 0:
         raise GenerateError(f"the seed must be 0 or more, not {seed}")
-    if depth is not None and not MIN_DEPTH <= depth <= MAX_DEPTH:
-        raise GenerateError(f"the depth must be {MIN_DEPTH} to {MAX_DEPTH}, not {depth}")
+    deepest = drawn.max_depth()
+    if depth is not None and not MIN_DEPTH <= depth <= deepest:
+        styled = "" if drawn is STANDARD else f" in style {style}"
+        raise GenerateError(f"the depth must be {MIN_DEPTH} to {deepest}{styled}, not {depth}")
     if not MIN_UNITS <= units <= MAX_UNITS:
         raise GenerateError(f"the units must be {MIN_UNITS} to {MAX_UNITS}, not {units}")
-    chosen = default_depth(units) if depth is None else depth
+    chosen = style_depth(drawn, units) if depth is None else depth
     if units < min_units(chosen):
         raise GenerateError(
             f"{units} units are too few for depth {chosen}: "
@@ -216,36 +241,44 @@ def check_arguments(units: int, seed: int, depth: int | None) -> int:
     return chosen
 
 
-def generate_yaml(units: int, seed: int, depth: int | None = None) -> str:
-    """Return the YAML text of the model `generate_model(units, seed, depth)` loads."""
-    return _Builder(units, seed, check_arguments(units, seed, depth)).text()
+def generate_yaml(
+    units: int, seed: int, depth: int | None = None, style: str = STANDARD.name
+) -> str:
+    """Return the YAML text of the model `generate_model(units, seed, depth, style)` loads."""
+    chosen = check_arguments(units, seed, depth, style)
+    return _Builder(units, seed, chosen, STYLES[style]).text()
 
 
-def generate_model(units: int, seed: int, depth: int | None = None) -> GeneratedModel:
+def generate_model(
+    units: int, seed: int, depth: int | None = None, style: str = STANDARD.name
+) -> GeneratedModel:
     """Generate a model whose deep target's dismantle set has `units` units.
 
     Raises GenerateError for arguments it cannot use: `units` below MIN_UNITS (or
-    below `min_units(depth)`), a depth outside 4-8, a negative seed.
+    below `min_units(depth)`), a depth outside 4-8 (4-12 in the deep style), a
+    negative seed, a style not in STYLES.
     """
-    chosen = check_arguments(units, seed, depth)
-    builder = _Builder(units, seed, chosen)
+    chosen = check_arguments(units, seed, depth, style)
+    builder = _Builder(units, seed, chosen, STYLES[style])
     text = builder.text()
-    model = model_from_text(text, f"<generated --units {units} --seed {seed}>")
+    styled = "" if style == STANDARD.name else f" --style {style}"
+    model = model_from_text(text, f"<generated --units {units} --seed {seed}{styled}>")
     size = len(dismantle_set(model, builder.target))
     return GeneratedModel(
-        text, model, builder.target, size, units, seed, chosen, tuple(builder.others)
+        text, model, builder.target, size, units, seed, chosen, tuple(builder.others), style
     )
 
 
 class _Builder:
     """Draws one model; `text()` writes it."""
 
-    def __init__(self, units: int, seed: int, depth: int) -> None:
+    def __init__(self, units: int, seed: int, depth: int, style: Style = STANDARD) -> None:
         self.size = units
         self.seed = seed
         self.depth = depth
+        self.style = style
         self.rng = random.Random(seed)
-        self.bays = max(2, min(MAX_BAYS, round(math.sqrt(units) / 1.6), units // (depth + 1)))
+        self.bays = style_bays(style, units, depth)
         self.units: dict[str, _Unit] = {}
         self.layers: list[list[list[_Unit]]] = [
             [[] for _ in range(depth + 1)] for _ in range(self.bays)
@@ -312,6 +345,21 @@ class _Builder:
         for bay, letter in enumerate(letters):
             self.others.append(self.layers[bay][self.depth][-1].name)
             self._side(bay, letter)
+        self._draw_tools()
+
+    def _draw_tools(self) -> None:
+        """Give each unit of the style's `unit_tools` families one of their tools.
+
+        From a generator of its own, so that the structure is the one the seed
+        gives in every style.
+        """
+        if not self.style.unit_tools:
+            return
+        rng = random.Random(f"{self.seed}:{self.style.name}:tools")
+        for unit in self._order():
+            choices = self.style.unit_tools.get(unit.family)
+            if choices:
+                unit.tool = rng.choice(choices)
 
     def _inner_unit(self, letter: str, bay: int, layer: int, index: int) -> _Unit:
         """Return unit `index` of an inner layer: cables on even layers, boxes on odd."""
@@ -385,9 +433,14 @@ class _Builder:
         order = self._order()
         place = {u.name: i for i, u in enumerate(order)}
         lines = self._header()
-        lines.append(f"object: generated-satellite-{self.size}-{self.seed}\n")
-        lines.append(_dump({"robot": ROBOT}))
-        lines.append(_dump({"families": FAMILIES}))
+        styled = "" if self.style is STANDARD else f"{self.style.name}-"
+        lines.append(f"object: generated-satellite-{styled}{self.size}-{self.seed}\n")
+        lines.append(_dump({"robot": {**ROBOT, "tools": list(self.style.tools)}}))
+        families = {
+            name: {**family, "tool": self.style.family_tools.get(name, family["tool"])}
+            for name, family in FAMILIES.items()
+        }
+        lines.append(_dump({"families": families}))
         lines.append("units:")
         bay = -1
         for unit in order:
@@ -397,6 +450,8 @@ class _Builder:
             elif unit.name == self.target:
                 lines.append("  # the core")
             fields: dict[str, Any] = {"family": unit.family}
+            if unit.tool is not None:
+                fields["tool"] = unit.tool
             if unit.arms is not None:
                 fields["arms"] = unit.arms
             if unit.connects:
@@ -408,15 +463,16 @@ class _Builder:
             lines.append(f"  {unit.name}: {flow.strip()}{comment}")
         lines.append("")
         lines.append(_dump({"spares": SPARES}))
-        lines.append(_dump({"durations": DURATIONS}))
+        lines.append(_dump({"durations": dict(self.style.durations)}))
         return "\n".join(lines)
 
     def _header(self) -> list[str]:
         size = len(self._ancestors())
         bays = ", ".join(chr(ord("a") + b) for b in range(self.bays))
-        return [
+        styled = "" if self.style is STANDARD else f" --style {self.style.name}"
+        lines = [
             f"# Generated by `rplanes generate --units {self.size} --seed {self.seed}"
-            f" --depth {self.depth}`",
+            f" --depth {self.depth}{styled}`",
             "# (rplanes.load.generate, see docs/generator.md): an INVENTED satellite; the same",
             "# arguments give the same file.",
             f"# {self.bays} bays ({bays}), each an access door held by 2-4 screws with a thermal",
@@ -425,8 +481,10 @@ class _Builder:
             f"# Deep target: {self.target}, behind layer {self.depth} of every bay;"
             f" dismantle set {size} units.",
             f"# Each bay's deepest unit on that path: {', '.join(self.others)}.",
-            "",
         ]
+        if self.style is not STANDARD:
+            lines.append(f"# Style {self.style.name}: {self.style.summary}.")
+        return [*lines, ""]
 
     def _ancestors(self) -> set[str]:
         """Return every unit that comes before the deep target, transitively."""
