@@ -111,7 +111,11 @@ def test_check_accepts_the_solved_plan(plan_text: str, tmp_path: Path) -> None:
     steps = len(json.loads(plan_text)["steps"])
     code, out, err = run_main(["check", LASER, str(path)])
     assert (code, err) == (0, "")
-    assert out == f"valid: {steps} steps, makespan 30\n"
+    assert out == (
+        f"valid: {steps} steps, makespan 30\n"
+        "lower bound 30: not disproved by the quick plan (makespan 32); "
+        "only a solve proves a bound\n"
+    )
 
 
 def test_solve_text_has_one_column_per_arm_and_the_makespan_line() -> None:
@@ -401,7 +405,7 @@ def test_process_solve_json_then_check_on_stdin() -> None:
     assert "makespan 30 at" in solved.stderr
     checked = run_process(["check", LASER, "-"], stdin=solved.stdout)
     assert checked.returncode == 0, checked.stdout
-    assert checked.stdout.endswith("makespan 30\n")
+    assert checked.stdout.startswith("valid: 44 steps, makespan 30\nlower bound 30: ")
 
 
 @pytest.mark.parametrize(

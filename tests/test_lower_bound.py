@@ -7,13 +7,16 @@ must stay at or below them.
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
 import pytest
+from test_cli import run_main
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan, resolve_goals
 from rplanes.check.bound import disprove_bound
+from rplanes.load.generate import generate_yaml
 from rplanes.plan import Plan, gap_ratio
 from rplanes.quick.whole import quick_plan
 
@@ -124,3 +127,63 @@ def test_nothing_is_said_without_a_claim_or_of_a_witness_for_other_goals() -> No
     assert disprove_bound(LASER, serial, quick_plan(LASER, other)) is None
     broken = Plan(witness.object, witness.goals, list(witness.steps[:-1]))
     assert disprove_bound(LASER, serial, broken) is None  # a witness must be valid
+
+
+# ---------------------------------------------------------------- on the command line
+
+LASER_FILE = str(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")
+
+
+def test_solve_json_carries_the_bound_and_the_progress_says_the_ratio() -> None:
+    code, out, err = run_main(["solve", LASER_FILE, "stow", "radar-rt-cable", "--json"])
+    assert code == 0
+    data = json.loads(out)
+    assert data["optimal"] is True and data["lower_bound"] == data["makespan"] == 30
+    lines = err.splitlines()
+    assert re.fullmatch(
+        r"quick plan: makespan \d+, lower bound \d+ \(makespan / lower bound = \d\.\d\d\)",
+        lines[0],
+    )
+    assert any(RISE.match(line) for line in lines), err
+    assert lines[-1] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
+
+
+def test_check_says_a_bound_is_false_only_in_the_modes_a_shorter_plan_is_valid_in(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "serial.json"
+    path.write_text(_serial_seed_plan().dumps(), encoding="utf-8")
+    code, out, err = run_main(["check", LASER_FILE, str(path)])
+    assert (code, err) == (1, "")
+    valid, false = out.splitlines()
+    assert valid == "valid: 44 steps, makespan 44"
+    assert false.startswith(
+        "false bound: the claimed lower bound (and its claim of optimality) 44 does not hold "
+        "for two-arm plans: the quick plan for its goals, of makespan "
+    )
+    code, out, _ = run_main(["check", LASER_FILE, str(path), "--serial", "--first-choice"])
+    assert code == 0
+    assert out.splitlines()[1].startswith("lower bound 44: not disproved by the quick plan")
+
+
+def test_check_refuses_a_plan_file_whose_bound_contradicts_its_claims(tmp_path: Path) -> None:
+    data = json.loads(_serial_seed_plan().dumps())
+    data["lower_bound"] = 40  # and still "optimal": true
+    path = tmp_path / "claims.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    code, out, err = run_main(["check", LASER_FILE, str(path), "--serial", "--first-choice"])
+    assert (code, out) == (2, "")
+    assert "'lower_bound' is 40, but the plan claims 'optimal': true" in err
+    assert "set 'lower_bound' to 44, or 'optimal' to false" in err
+    assert "Traceback" not in err
+
+
+def test_generate_writes_each_style(tmp_path: Path) -> None:
+    out = tmp_path / "deep.yaml"
+    argv = ["generate", "--units", "25", "--seed", "1", "--style", "deep", "--out", str(out)]
+    code, stdout, stderr = run_main(argv)
+    assert code == 0 and stdout == ""
+    assert out.read_text(encoding="utf-8") == generate_yaml(25, 1, style="deep")
+    assert stderr.rstrip().endswith("depth 8, 32 units in all, style deep)")
+    code, _, stderr = run_main(["generate", "--units", "25", "--seed", "1", "--style", "tall"])
+    assert code == 2 and "invalid choice: 'tall'" in stderr and "Traceback" not in stderr

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rplanes.check.bound import disprove_bound
 from rplanes.check.checker import check_plan, format_violations
 from rplanes.cli.common import (
     EXIT_NO,
@@ -15,6 +16,7 @@ from rplanes.cli.common import (
     say,
 )
 from rplanes.load.loader import load_model
+from rplanes.quick.whole import quick_plan
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -28,7 +30,11 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --json --quiet \\\n"
         "    | rplanes check facts/laser-station.yaml -\n\n"
         "Prints every violation (rule, tick, arm, message) and exits 1 if there is any;\n"
-        "else prints `valid: N steps, makespan M` and exits 0. Exit 2: bad input.",
+        "else prints `valid: N steps, makespan M` and exits 0. A plan file's claimed\n"
+        "lower_bound is tested against the quick plan for the same goals in the modes\n"
+        "given: if that plan is valid and ends before the bound, the bound is false\n"
+        "(exit 1). Give the modes the plan was solved in: a serial bound says nothing\n"
+        "of two-arm plans. Exit 2: bad input.",
         _check,
     )
     sub.add_argument("model", metavar="MODEL", help="the model file the plan is for")
@@ -46,4 +52,17 @@ def _check(args: argparse.Namespace) -> int:
         say(f"invalid: {len(violations)} violation{'s' * (len(violations) != 1)}", sys.stdout)
         return EXIT_NO
     say(f"valid: {len(plan.steps)} steps, makespan {plan.makespan}", sys.stdout)
+    if plan.lower_bound is None or plan.lower_bound == 0:
+        return EXIT_OK
+    modes = {"serial": args.serial, "first_choice": args.first_choice}
+    witness = quick_plan(model, plan.goals, **modes)
+    disproof = disprove_bound(model, plan, witness, how="the quick plan for its goals", **modes)
+    if disproof is not None:
+        say(f"false bound: {disproof}", sys.stdout)
+        return EXIT_NO
+    say(
+        f"lower bound {plan.lower_bound}: not disproved by the quick plan (makespan "
+        f"{witness.makespan}); only a solve proves a bound",
+        sys.stdout,
+    )
     return EXIT_OK

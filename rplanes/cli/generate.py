@@ -15,6 +15,7 @@ from rplanes.cli.common import (
     usage_error,
 )
 from rplanes.load.generate import GenerateError, generate_model
+from rplanes.load.styles import STANDARD, STYLES
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -25,10 +26,13 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "Write a generated satellite model whose deep target's dismantle set has N units.",
         "examples:\n"
         "  rplanes generate --units 25 --seed 1 --out sat25.yaml\n"
-        "  rplanes generate --units 100 --seed 7 --depth 6 > sat100.yaml\n\n"
+        "  rplanes generate --units 100 --seed 7 --depth 6 > sat100.yaml\n"
+        "  rplanes generate --units 25 --seed 1 --style deep --out deep25.yaml\n\n"
         "The model (docs/reference.md) goes to FILE, or to stdout without --out; the\n"
         "deep target and its dismantle set's size go to stderr. The same arguments give\n"
-        "the same file, byte for byte. See docs/generator.md.\n"
+        "the same file, byte for byte. Styles:\n"
+        + "".join(f"  {s.name:<11} {s.summary}\n" for s in STYLES.values())
+        + "See docs/generator.md.\n"
         "exit codes: 0 written, 2 bad arguments.",
         _generate,
     )
@@ -44,7 +48,14 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--depth",
         metavar="D",
         type=whole_arg,
-        help="layers in front of the deep target, 4 to 8 (default: from N)",
+        help="layers in front of the deep target, 4 to 8, 4 to 12 in the deep style "
+        "(default: from N and the style)",
+    )
+    sub.add_argument(
+        "--style",
+        choices=list(STYLES),
+        default=STANDARD.name,
+        help="what kind of satellite (default: standard; listed below)",
     )
     sub.add_argument("--out", metavar="FILE", help="write the model here instead of stdout")
 
@@ -52,7 +63,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 def _generate(args: argparse.Namespace) -> int:
     """Write a generated model, and say which unit is its deep target."""
     try:
-        made = generate_model(args.units, args.seed, args.depth)
+        made = generate_model(args.units, args.seed, args.depth, args.style)
     except GenerateError as error:
         return usage_error(args, str(error))
     if args.out is None:
@@ -62,6 +73,8 @@ def _generate(args: argparse.Namespace) -> int:
             out.write(made.text)
     say(
         f"deep target: {made.target} (dismantle set {made.dismantle_size} units, "
-        f"depth {made.depth}, {len(made.model.units)} units in all)"
+        f"depth {made.depth}, {len(made.model.units)} units in all"
+        + ("" if made.style == STANDARD.name else f", style {made.style}")
+        + ")"
     )
     return EXIT_OK
