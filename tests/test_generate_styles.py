@@ -97,7 +97,7 @@ def test_few_tools_has_one_tool_and_many_tools_five_in_use() -> None:
     ]
 
 
-def test_long_makes_every_arm_primitive_slower() -> None:
+def test_long_makes_moves_screws_plugs_clips_and_bolts_slower() -> None:
     durations = generate_model(25, 1, style="long").model.durations
     assert durations["move"] == 2 and durations["unbolt"] == 4
     assert all(ticks >= 2 for ticks in durations.values())

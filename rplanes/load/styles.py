@@ -109,7 +109,7 @@ STYLES: dict[str, Style] = {
         ),
         Style(
             "long",
-            "every arm primitive slower: moves 2 ticks, screws 2, clips 3, bolts 4",
+            "slower primitives: moves, screws and plugs 2 ticks, clips 3, bolts 4",
             durations={
                 "move": 2,
                 "unscrew": 2,
