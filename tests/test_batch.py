@@ -195,6 +195,8 @@ def test_batch_records_every_outcome_and_goes_on(tmp_path: Path) -> None:
     ]
     assert by_task["tasks[0]"]["status"] == "optimal"
     assert by_task["tasks[0]"]["makespan"] == by_task["tasks[0]"]["lower_bound"]
+    assert by_task["tasks[0]"]["ratio"] == 1.0
+    assert by_task["tasks[0]"]["plan"]["lower_bound"] == by_task["tasks[0]"]["makespan"]
     assert by_task["tasks[1]"]["goals"][0] == {
         "script": "swap",
         "target": "door1",
@@ -204,11 +206,14 @@ def test_batch_records_every_outcome_and_goes_on(tmp_path: Path) -> None:
     assert by_task["tasks[2]"]["options"]["time-limit"] == 20
     knob = by_task["tasks[3] adjust-in knob1"]
     assert (knob["status"], knob["plan"], knob["valid"]) == ("no-plan", None, None)
+    assert (knob["lower_bound"], knob["ratio"]) == (None, None)
     assert knob["error"].startswith("proven impossible")
     bad = by_task["tasks[4]"]
     assert bad["status"] == "bad-input" and "cycle" in bad["error"]
     for record in records:
         assert set(record) >= {"id", "model", "goals", "status", "makespan", "lower_bound"}
+        if record["plan"] is not None:  # the plan is at most `ratio` times the optimum
+            assert record["ratio"] == round(record["makespan"] / record["lower_bound"], 4)
         assert set(record) >= {"seconds", "valid", "plan", "error"}
         assert record["seconds"] >= 0
     assert_plans_pass_the_checker(records, DATA)  # model paths are relative to it

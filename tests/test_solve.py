@@ -402,8 +402,12 @@ def test_every_goal_plans_optimally_two_arm_and_serial(name: str, script: str, u
     assert two_arm.plan is not None and two_arm.plan.goals == [goal]
     for result in (two_arm, serial):
         assert result.quick_makespan >= makespan(result) >= result.lower_bound
+        assert result.plan is not None and result.plan.lower_bound == result.lower_bound
     assert makespan(two_arm) <= makespan(serial)
     want_two_arm, want_serial = OPTIMA.get((name, script, unit), (None, None))
+    # the plan file's bound is never above the proven optimum, proven or not here
+    assert want_two_arm is None or two_arm.lower_bound <= want_two_arm
+    assert want_serial is None or serial.lower_bound <= want_serial
     if want_two_arm is not None:
         assert makespan(two_arm) == want_two_arm
     if (name, script, unit) in FAST:
