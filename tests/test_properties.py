@@ -158,7 +158,6 @@ def objective(model: Model, result: SolveResult) -> tuple[int, int, int]:
     (makespan, acts, unplugs and plugs by an arm other than the part's first
     choice, primitives).
     """
-    assert result.plan is not None
     steps = result.plan.steps
     off = sum(1 for s in steps if s.unit is not None and s.arm != model.part(s.unit).arms[0])
     return (result.plan.makespan, off, len(steps))
@@ -171,7 +170,6 @@ def _check_properties(drawn: Drawn, proven: bool = True) -> None:
     serial = _solve(
         model, drawn.goals, SolveOptions(serial=True, first_choice=fc, time_limit=LIMIT), proven
     )
-    assert two_arm.plan is not None and serial.plan is not None
     # A serial plan is a two-arm plan too.
     assert two_arm.lower_bound <= serial.plan.makespan
     # Bisecting refutes horizons on the way: its bound, said at each, is never above

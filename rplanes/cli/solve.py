@@ -6,10 +6,13 @@ import argparse
 import sys
 
 from rplanes.cli.args import (
+    GOAL_HELP,
     count_arg,
+    goal_arg,
     picture_arg,
     seconds_arg,
     seconds_or_off_arg,
+    whole_arg,
 )
 from rplanes.cli.common import (
     EXIT_OK,
@@ -21,14 +24,15 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
-from rplanes.errors import NoPlanError
 from rplanes.load.loader import load_model
 from rplanes.render.pictures import path_problem
 from rplanes.render.text import (
     makespan_line,
     render_plan,
 )
-from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, solve_goals
+from rplanes.search.optional import goal_text
+from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, SolveResult, solve_goals
+from rplanes.search.strategy import BIG_DIVISOR, LNS_SECONDS, TOP_DOWN_GAP
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -42,8 +46,14 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  rplanes solve facts/laser-station.yaml swap door1 --replacement new-door --json\n"
         "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --gantt plan.svg\n"
         '  rplanes solve facts/laser-station.yaml --goal "adjust-in screw1" '
-        '--goal "adjust-out screw2"\n\n'
+        '--goal "adjust-out screw2"\n'
+        "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --deadline 36 "
+        '--optional "stow blanket"\n\n'
         "Progress (each better makespan found) goes to stderr, the plan alone to stdout.\n"
+        "With --deadline D the plan ends by tick D, or the command says what the shortest\n"
+        "plan takes and exits 1. Optional goals are done only if they fit by the deadline,\n"
+        "the first given first: it outranks all later ones together, and all of them\n"
+        "outrank the makespan. With no deadline every goal fits, so all are done.\n"
         "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
         "1 no plan, 2 bad input.",
         _solve,
@@ -56,10 +66,34 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="stop after S seconds with the best plan so far (then not proven optimal)",
     )
     sub.add_argument(
+        "--deadline",
+        metavar="D",
+        type=whole_arg,
+        help="the plan must end by tick D (exit 1, with the shortest plan's makespan, if none can)",
+    )
+    sub.add_argument(
+        "--optional",
+        metavar="GOAL",
+        action="append",
+        type=goal_arg,
+        default=[],
+        help=f"a goal done only if it fits by the deadline, as {GOAL_HELP}; repeat for more, "
+        "first one first (without --deadline every optional goal is done)",
+    )
+    sub.add_argument(
         "--formulation",
         choices=sorted(FORMULATION_NAMES),
         default=SolveOptions.formulation,
-        help="how the makespan is searched (default: %(default)s; see docs/benchmarks.md)",
+        help="how the makespan is searched: incremental grounds one tick at a time from "
+        "the lower bound up and proves the first horizon that fits; fixed (branch and "
+        "bound) and bisect (satisfiability calls, stepping down, then bisecting) ground "
+        "every tick up to the quick plan's makespan and search down from it; auto picks "
+        f"by the task (incremental within {TOP_DOWN_GAP - 1} ticks of the lower bound, "
+        "fixed after a "
+        "neighbourhood search farther from it, list scheduling then bisect after one on "
+        f"groundings over 1/{BIG_DIVISOR} of --ground-limit, list scheduling only over "
+        "it; the progress line "
+        "says which; default: %(default)s; see docs/lns.md)",
     )
     sub.add_argument(
         "--threads", metavar="N", type=count_arg, default=1, help="solver threads (default: 1)"
@@ -74,19 +108,15 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "about 400 MB; see docs/lns.md)",
     )
     sub.add_argument(
-        "--hint",
-        choices=("sign", "level", "none"),
-        default=SolveOptions.hint,
-        help="how the bisecting search starts from the quick plan (default: %(default)s)",
-    )
-    sub.add_argument(
         "--lns",
         metavar="S",
         type=seconds_or_off_arg,
         help="seconds per neighbourhood of the large-neighbourhood search that shortens "
-        "the quick plan before the bisecting search, and over the ground limit searches "
-        "bands around it; 0: off (default: 1 on big groundings, off on small ones and "
-        "over the limit; see docs/lns.md)",
+        "the quick plan before the fixed or bisecting search, and over the ground limit "
+        "searches bands around the list-scheduled plan; 0: off; never with incremental "
+        f"(default: {LNS_SECONDS:g} where auto picks fixed or bisect, off with "
+        "--formulation fixed or "
+        "bisect and over the limit; see docs/lns.md)",
     )
     sub.add_argument(
         "--json", action="store_true", help="print the plan file (JSON) instead of the table"
@@ -107,8 +137,10 @@ def _solve(args: argparse.Namespace) -> int:
         return usage_error(args, goals)
     if args.gantt is not None and (problem := path_problem(args.gantt)) is not None:
         return usage_error(args, f"--gantt {problem}")  # before a solve that may be long
+    if args.deadline is not None and args.deadline < 0:
+        return usage_error(args, f"--deadline must be a tick, 0 or more, not {args.deadline}")
     model = load_model(args.model)
-    resolved = resolve(model, goals)
+    resolved = resolve(model, [*goals, *args.optional])  # goals[i] in the order given
     options = SolveOptions(
         serial=args.serial,
         first_choice=args.first_choice,
@@ -116,13 +148,12 @@ def _solve(args: argparse.Namespace) -> int:
         formulation=args.formulation,
         threads=args.threads,
         ground_limit=args.ground_limit,
-        hint=args.hint,
         lns=args.lns,
+        deadline=args.deadline,
+        optional=tuple(resolved[len(goals) :]),
     )
     progress = None if args.quiet else say
-    result = solve_goals(model, resolved, options, progress)
-    if result.plan is None:
-        raise NoPlanError(result.reason or result.status.value, proven=False)
+    result = solve_goals(model, resolved[: len(goals)], options, progress)
     if not args.quiet and result.reason:
         say(result.reason)
     if args.json:
@@ -131,6 +162,16 @@ def _solve(args: argparse.Namespace) -> int:
             say(makespan_line(result.plan, result.lower_bound))
     else:
         say(render_plan(result.plan, model.robot.arms, result.lower_bound), sys.stdout)
+        for line in optional_lines(result):
+            say(line, sys.stdout)
     if args.gantt is not None:
         draw_gantt(result.plan, args.gantt, model.robot.arms, args.quiet)
     return EXIT_OK
+
+
+def optional_lines(result: SolveResult) -> list[str]:
+    """Return one line per optional goal: done, or dropped and why (the plan file's
+    `dropped`)."""
+    lines = [f"optional goal done: {goal_text(goal)}" for goal in result.done]
+    lines += [f"optional goal dropped: {goal_text(d.goal)}: {d.reason}" for d in result.dropped]
+    return lines
