@@ -65,3 +65,20 @@ class SolveResult:
     strategy: Strategy | None = None  # what the search ran; None: nothing to search (no jobs)
     done: list[Goal] = field(default_factory=list)  # the optional goals the plan does
     dropped: list[Dropped] = field(default_factory=list)  # the optional goals it does not
+
+    def certify(self) -> SolveResult:
+        """Write the proven lower bound into the plan file, and return the result.
+
+        The bound is the largest horizon the search refuted plus one (or the
+        bounds' own), the makespan itself when that is proven optimal; one above
+        a plan's makespan would be an invalid bound, a defect, not a user error.
+        """
+        plan = self.plan
+        if plan.optimal:
+            self.lower_bound = max(self.lower_bound, plan.makespan)
+        if self.lower_bound > plan.makespan:
+            raise AssertionError(
+                f"lower bound {self.lower_bound} above a found plan's makespan {plan.makespan}"
+            )
+        plan.lower_bound = plan.makespan if plan.optimal else self.lower_bound
+        return self

@@ -46,7 +46,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
-from rplanes.plan import Plan, Step
+from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
 from rplanes.quick.list_search import improve_list_plan
@@ -154,7 +154,10 @@ def _improve(
         quick.steps,
         max(0.0, seconds),
         stop=lambda: stop is not None and stop.is_set(),
-        progress=lambda m: report(f"makespan {m} at {time.perf_counter() - began:.2f} s"),
+        progress=lambda m: report(
+            f"makespan {m} at {time.perf_counter() - began:.2f} s "
+            f"(makespan / lower bound = {gap_ratio(m, bounds.lower):.2f})"
+        ),
     )
 
 
@@ -186,12 +189,13 @@ def solve_goals(
 
     Setting `stop` from another thread ends the search as the time limit would:
     the result holds the best plan found so far, not proven optimal. With a
-    deadline or optional goals, rplanes.search.deadline runs the solves.
+    deadline or optional goals, rplanes.search.deadline runs the solves. The
+    plan carries the lower bound proven (`Plan.lower_bound`).
     """
     options = options or SolveOptions()
     if options.deadline is None and not options.optional:
-        return _solve(model, goals, options, progress, stop)
-    return solve_within(_solve, model, goals, options, progress, stop)
+        return _solve(model, goals, options, progress, stop).certify()
+    return solve_within(_solve, model, goals, options, progress, stop).certify()
 
 
 def _solve(
@@ -210,7 +214,10 @@ def _solve(
     graph: TaskGraph = build_task_graph(facts, options.first_choice)
     bounds = compute_bounds(graph, start, options.serial)
     quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
-    report(f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower}")
+    report(
+        f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
+        f"(makespan / lower bound = {gap_ratio(quick.makespan, bounds.lower):.2f})"
+    )
     if not graph.jobs:
         quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
@@ -257,6 +264,7 @@ def _solve(
         known.append(ceiling(upper))
     ctl = control(options, strategy, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
+    run.lower, run.upper = bounds.lower, quick.makespan
     if strategy.lns_seconds > 0:
         run.quick_starts = plan_starts(quick, graph)
         run.lns_call = strategy.lns_seconds
