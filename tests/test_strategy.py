@@ -200,6 +200,14 @@ def test_the_strategy_says_what_runs(strategy: Strategy, text: str) -> None:
     assert strategy.describe() == text
 
 
+def test_with_no_plan_to_start_from_no_neighbourhood_search_runs() -> None:
+    far = plan_strategy(SMALL, 40, opts(time_limit=30.0))
+    assert far.without_a_plan() == Strategy("fixed", search_until=30.0)
+    assert not far.without_a_plan().many_horizons  # one horizon, one call
+    big = plan_strategy(BIG, 0, opts())
+    assert big.without_a_plan() == Strategy("bisect", list_seconds=2.0)
+
+
 @pytest.mark.parametrize(
     ("strategy", "elapsed", "seconds"),
     [

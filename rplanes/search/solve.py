@@ -36,7 +36,6 @@ import functools
 import threading
 import time
 from collections.abc import Sequence
-from dataclasses import replace
 
 from clingo import Symbol
 
@@ -248,7 +247,7 @@ def _solve(
         quick = Plan(model.name, list(goals), steps)
     upper = min(upper, quick.makespan)
     if quick.makespan > upper:  # no plan is known within the horizon: none to start from
-        strategy = replace(strategy, lns_seconds=0.0, lns_rounds=None)
+        strategy = strategy.without_a_plan()
     report(f"strategy: {strategy.describe()}, about {size} start atoms")
     until = strategy.search_until
     deadline = None if until is None else began + until

@@ -26,7 +26,7 @@ neighbourhood search unless `lns` asks for one.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Protocol
 
 AUTO = "auto"
@@ -117,6 +117,11 @@ class Strategy:
     def many_horizons(self) -> bool:
         """Whether one grounding is asked several horizons (asp/deadline.lp)."""
         return self.formulation == BISECT or (self.formulation == FIXED and self.lns_seconds > 0)
+
+    def without_a_plan(self) -> Strategy:
+        """Return this strategy for a horizon below every plan known (a deadline
+        under the quick plan): no plan to shorten, so no neighbourhood search."""
+        return replace(self, lns_seconds=0.0, lns_rounds=None)
 
     def describe(self) -> str:
         """Say what runs, e.g. ``fixed after LNS 1 s windows (1 round)``."""
