@@ -101,7 +101,8 @@ def test_a_lower_bound_past_the_deadline_refuses_at_once() -> None:
     error = caught.value
     assert error.proven and error.lower > 10 and error.best == 32
     assert f"every plan takes at least {error.lower} ticks (the lower bound" in error.reason
-    assert messages == [f"quick plan: makespan 32, lower bound {error.lower}"]  # no search
+    ratio = f"makespan / lower bound = {32 / error.lower:.2f}"
+    assert messages == [f"quick plan: makespan 32, lower bound {error.lower} ({ratio})"]  # no search
 
 
 def test_a_search_out_of_time_says_what_it_knows_unproven() -> None:
