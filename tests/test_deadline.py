@@ -102,7 +102,8 @@ def test_a_lower_bound_past_the_deadline_refuses_at_once() -> None:
     assert error.proven and error.lower > 10 and error.best == 32
     assert f"every plan takes at least {error.lower} ticks (the lower bound" in error.reason
     ratio = f"makespan / lower bound = {32 / error.lower:.2f}"
-    assert messages == [f"quick plan: makespan 32, lower bound {error.lower} ({ratio})"]  # no search
+    line = f"quick plan: makespan 32, lower bound {error.lower} ({ratio})"
+    assert messages == [line]  # no search
 
 
 def test_a_search_out_of_time_says_what_it_knows_unproven() -> None:
