@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from rplanes.check.bound import disprove_bound
 from rplanes.check.checker import check_plan, format_violations
 from rplanes.cli.common import (
     EXIT_NO,
@@ -15,6 +16,8 @@ from rplanes.cli.common import (
     say,
 )
 from rplanes.load.loader import load_model
+from rplanes.load.state import load_state
+from rplanes.quick.whole import quick_plan
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -28,22 +31,47 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  rplanes solve facts/laser-station.yaml stow radar-rt-cable --json --quiet \\\n"
         "    | rplanes check facts/laser-station.yaml -\n\n"
         "Prints every violation (rule, tick, arm, message) and exits 1 if there is any;\n"
-        "else prints `valid: N steps, makespan M` and exits 0. Exit 2: bad input.",
+        "else prints `valid: N steps, makespan M` and exits 0. A plan file's claimed\n"
+        "lower_bound is tested against the quick plan for the same goals in the modes\n"
+        "given: if that plan is valid and ends before the bound, the bound is false\n"
+        "(exit 1). Give the modes the plan was solved in: a serial bound says nothing\n"
+        "of two-arm plans. Exit 2: bad input.",
         _check,
     )
     sub.add_argument("model", metavar="MODEL", help="the model file the plan is for")
     sub.add_argument("plan", metavar="PLAN.json", help="the plan file (`-`: read stdin)")
     add_modes(sub)
+    sub.add_argument(
+        "--start",
+        metavar="STATE.yaml",
+        help="the state the plan starts from (a state file; docs/replan.md)",
+    )
 
 
 def _check(args: argparse.Namespace) -> int:
     """Check a plan file and print its violations, or that it is valid."""
     model = load_model(args.model)
     plan = read_plan(args.plan)
-    violations = check_plan(model, plan, serial=args.serial, first_choice=args.first_choice)
+    start = load_state(args.start, model) if args.start else None
+    violations = check_plan(
+        model, plan, serial=args.serial, first_choice=args.first_choice, start=start
+    )
     if violations:
         say(format_violations(violations), sys.stdout)
         say(f"invalid: {len(violations)} violation{'s' * (len(violations) != 1)}", sys.stdout)
         return EXIT_NO
     say(f"valid: {len(plan.steps)} steps, makespan {plan.makespan}", sys.stdout)
+    if plan.lower_bound is None or plan.lower_bound == 0:
+        return EXIT_OK
+    modes = {"serial": args.serial, "first_choice": args.first_choice}
+    witness = quick_plan(model, plan.goals, **modes)
+    disproof = disprove_bound(model, plan, witness, how="the quick plan for its goals", **modes)
+    if disproof is not None:
+        say(f"false bound: {disproof}", sys.stdout)
+        return EXIT_NO
+    say(
+        f"lower bound {plan.lower_bound}: not disproved by the quick plan (makespan "
+        f"{witness.makespan}); only a solve proves a bound",
+        sys.stdout,
+    )
     return EXIT_OK

@@ -66,6 +66,7 @@ def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
             return upper, True, upper + 1
         run.ctl.release_external(query(h))
         h += 1
+        run.raise_lower(h)
         run.ground([("step", [Number(h)])])
 
 
@@ -119,6 +120,7 @@ def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
             stride *= 2
         else:
             lo, refuted = mid + 1, True
+            run.raise_lower(lo)
     sat, exhausted = ask(run, hi, "opt")
     if sat is False:  # refuted: hi was a deadline with no plan known there
         return hi, True, hi + 1
