@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from rplanes.errors import PlanFileError
+from rplanes.inputs import InputError, load_json, read_text
 from rplanes.model import PRIMITIVE_KINDS, Goal
 
 # Which optional fields each kind of step carries in the plan file, in print order.
@@ -149,12 +150,9 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
 
 
 def load_plan(path: str) -> Plan:
-    """Read a plan file from `path`."""
+    """Read a plan file from `path`, through the input guard of rplanes.inputs."""
     try:
-        with open(path, encoding="utf-8") as handle:
-            data = json.load(handle)
-    except OSError as exc:
-        raise PlanFileError(f"{path}: cannot read: {exc.strerror}") from exc
-    except json.JSONDecodeError as exc:
-        raise PlanFileError(f"{path}:{exc.lineno}:{exc.colno}: not JSON: {exc.msg}") from exc
+        data = load_json(read_text(path, "plan file"), path, "plan file")
+    except InputError as error:
+        raise PlanFileError(str(error.problem)) from None
     return plan_from_json(data, path)

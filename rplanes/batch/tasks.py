@@ -40,6 +40,7 @@ from typing import Any
 import yaml
 
 from rplanes.errors import ModelError, Problem
+from rplanes.inputs import InputError, compose_yaml, read_text
 from rplanes.load.loader import model_from_text, resolve_goals
 from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import Goal, Model
@@ -302,13 +303,9 @@ class _Reader:
 def _compose(path: str) -> yaml.Node | None:
     """Return the node tree of the tasks file at `path`; raise TasksFileError if unreadable."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as error:
-        raise TasksFileError(
-            [Problem(path, "", f"cannot read the tasks file: {error}", "check the path")]
-        ) from error
-    try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = compose_yaml(read_text(path, "tasks file"), path, "tasks file")
+    except InputError as error:
+        raise TasksFileError([error.problem]) from None
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         line = None if mark is None else mark.line + 1
@@ -339,10 +336,9 @@ class _Models:
         if written not in self.cache:
             path = self.base / os.path.expanduser(written)
             try:
-                text: str | None = path.read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as exc:
-                why = getattr(exc, "strerror", None) or str(exc)
-                self.cache[written] = (None, None, f"{written}: cannot read the model file: {why}")
+                text: str | None = read_text(path, "model file")
+            except InputError as exc:
+                self.cache[written] = (None, None, f"{written}: {exc.problem.message}")
                 return self.cache[written]
             assert text is not None
             try:

@@ -15,12 +15,12 @@ import os
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
-from pathlib import Path
 from typing import Any, TypeVar
 
 import yaml
 
 from rplanes.errors import ModelError, Problem
+from rplanes.inputs import InputError, check_text, compose_yaml, read_text
 from rplanes.load.validate import (
     Key,
     Report,
@@ -66,11 +66,9 @@ def read_model_file(path: str | os.PathLike[str]) -> tuple[str, str]:
     """Return the text and name of the model file at `path`; ModelError if unreadable."""
     name = os.fspath(path)
     try:
-        return Path(name).read_text(encoding="utf-8"), name
-    except (OSError, UnicodeDecodeError) as error:
-        raise ModelError(
-            [Problem(name, "", f"cannot read the model file: {error}", "check the path")]
-        ) from error
+        return read_text(name, "model file"), name
+    except InputError as error:
+        raise ModelError([error.problem]) from None
 
 
 def load_model(path: str | os.PathLike[str]) -> Model:
@@ -104,7 +102,9 @@ def _reading_order(problem: Problem) -> tuple[float, int]:
 def _compose(report: Report, text: str) -> yaml.Node | None:
     """Return the YAML node tree of `text`, or None after reporting a syntax error."""
     try:
-        return yaml.compose(text, Loader=yaml.SafeLoader)
+        return compose_yaml(check_text(text, report.file, "model file"), report.file, "model file")
+    except InputError as error:
+        report.problems.append(error.problem)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         message = f"YAML syntax error: {error.problem or error.context}"

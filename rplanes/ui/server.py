@@ -45,6 +45,7 @@ from pathlib import Path
 from typing import Any
 
 from rplanes.errors import ModelError, Problem
+from rplanes.inputs import InputError, load_json
 from rplanes.load.loader import load_model, model_from_text
 from rplanes.model import Goal, Model
 from rplanes.search.solve import SolveOptions
@@ -347,7 +348,8 @@ class Handler(BaseHTTPRequestHandler):
         if host is None:
             return
         name = host.rsplit(":", 1)[0] if not host.endswith("]") else host
-        if name not in ("127.0.0.1", "localhost", "[::1]"):
+        # Host names are case-insensitive (RFC 9110 section 4.2.3): LOCALHOST is localhost.
+        if name.lower() not in ("127.0.0.1", "localhost", "[::1]"):
             raise HttpError(
                 HTTPStatus.FORBIDDEN, f"this server answers only on localhost, not {host}"
             )
@@ -409,7 +411,13 @@ class Handler(BaseHTTPRequestHandler):
             length = int(length_text)
         except ValueError:
             raise HttpError(HTTPStatus.BAD_REQUEST, "bad Content-Length") from None
-        if length < 0 or length > MAX_BODY:
+        if length < 0:
+            self.close_connection = True
+            raise HttpError(
+                HTTPStatus.BAD_REQUEST,
+                f"bad Content-Length {length}: a body's length is 0 or more bytes",
+            )
+        if length > MAX_BODY:
             self.close_connection = True
             raise HttpError(
                 HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
@@ -421,13 +429,13 @@ class Handler(BaseHTTPRequestHandler):
                 HTTPStatus.UNSUPPORTED_MEDIA_TYPE, "send JSON, with Content-Type: application/json"
             )
         try:
-            return json.loads(raw.decode("utf-8"))
+            text = raw.decode("utf-8")
         except UnicodeDecodeError:
             raise HttpError(HTTPStatus.BAD_REQUEST, "the body is not UTF-8") from None
-        except json.JSONDecodeError as error:
-            raise HttpError(
-                HTTPStatus.BAD_REQUEST, f"the body is not JSON: {error.msg} at {error.pos}"
-            ) from None
+        try:
+            return load_json(text, "the body", "request body", expect=object)
+        except InputError as error:
+            raise HttpError(HTTPStatus.BAD_REQUEST, error.problem.message) from None
 
     def _upload(self) -> None:
         obj = _object(self._body())
