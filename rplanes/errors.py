@@ -42,6 +42,10 @@ class PlanFileError(RplanesError):
     """A plan file that cannot be read as the plan format of domain.md section 8."""
 
 
+class PictureLimitError(RplanesError):
+    """A plan or model too large to draw as a readable picture within seconds."""
+
+
 class NoPlanError(RplanesError):
     """The solver proved there is no plan, or found none within its limits."""
 

@@ -24,7 +24,9 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 from matplotlib.text import Text
+from matplotlib.ticker import MaxNLocator
 
+from rplanes.errors import PictureLimitError
 from rplanes.model import PUTS, TAKES
 from rplanes.plan import Plan, Step
 from rplanes.render.pictures import (
@@ -53,6 +55,11 @@ LANE_COLOURS = ("#f4f6f9", "#e9edf3")
 
 TICK_INCHES = 0.42  # width of one tick, shrunk for long plans so the chart stays readable
 MAX_WIDTH_INCHES = 40.0
+MAX_TICK_MARKS = 40  # marks on the tick axis, at most
+# The outer limits of a chart: the 100-unit generated satellite's plan has under 1000
+# steps on two arms, and 5000 boxes already take matplotlib several seconds.
+MAX_BOXES = 5000
+MAX_LANES = 16
 LANE_INCHES = 1.5
 LEFT, RIGHT, TOP, BOTTOM = 1.1, 0.4, 0.55, 0.95  # margins, inches
 BOX_TOP, BOX_BOTTOM = -0.42, 0.22  # box edges relative to the lane's centre (y grows down)
@@ -134,8 +141,22 @@ def write_gantt(plan: Plan, path: str | Path, arms: Sequence[str] = ()) -> None:
 
 
 def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
-    """Return the chart's figure and the SVG attributes of its tagged elements."""
+    """Return the chart's figure and the SVG attributes of its tagged elements.
+
+    Raises PictureLimitError for a plan of more than MAX_BOXES steps or MAX_LANES arms:
+    its chart would take minutes and be unreadable; the width and the axis are bounded
+    for any ticks.
+    """
+    if len(plan.steps) > MAX_BOXES:
+        raise PictureLimitError(
+            f"the plan has {len(plan.steps)} steps; a Gantt chart draws at most {MAX_BOXES} "
+            "(one box each, unreadable and slow beyond): read the plan as text instead"
+        )
     names = lane_arms(plan, arms)
+    if len(names) > MAX_LANES:
+        raise PictureLimitError(
+            f"the plan names {len(names)} arms; a Gantt chart draws at most {MAX_LANES} lanes"
+        )
     span = max(plan.makespan, max((s.end for s in plan.steps), default=0), 1)
     tick = min(TICK_INCHES, MAX_WIDTH_INCHES / span)
     width, height = (span + 0.6) * tick, max(len(names), 1) * LANE_INCHES
@@ -241,8 +262,9 @@ def _axes_dressing(axes: Axes, names: Sequence[str], span: int) -> None:
     """Put the arm names on the lanes and the ticks on the x axis."""
     axes.set_yticks(range(len(names)), list(names))
     axes.tick_params(axis="y", length=0)
-    step = 1 if span <= 40 else 5
-    axes.set_xticks(range(0, span + 1, step))
+    # At most MAX_TICK_MARKS marks on integer ticks, whatever the span: a plan with one
+    # step at tick 10**9 gets an axis of a few dozen marks, not 2*10**8 of them.
+    axes.xaxis.set_major_locator(MaxNLocator(nbins=MAX_TICK_MARKS, integer=True, min_n_ticks=1))
     axes.tick_params(axis="x", labelsize=7)
     axes.set_xlabel("tick")
     axes.grid(axis="x", color="white", lw=0.6)

@@ -13,6 +13,7 @@ In the SVG, every artist a test or the web UI needs has an `id` (matplotlib's
 from __future__ import annotations
 
 import io
+import math
 import os
 import re
 from collections.abc import Iterator, Mapping
@@ -25,7 +26,7 @@ import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from rplanes.errors import RplanesError
+from rplanes.errors import PictureLimitError, RplanesError
 
 FORMATS: Mapping[str, str] = {".svg": "svg", ".png": "png"}  # file suffix -> format
 PNG_DPI = 120  # pixels per inch of a PNG; SVG coordinates are points, 72 per inch
@@ -84,8 +85,22 @@ def picture_style() -> Iterator[None]:
         yield
 
 
+# The largest side of a picture, inches: 12000 pixels at PNG_DPI, under 600 MB of
+# RGBA at most; the charts of the 100-unit generated satellite are well within it.
+MAX_INCHES = 100.0
+
+
 def new_figure(width: float, height: float) -> Figure:
-    """Return an empty figure of `width` x `height` inches on its own Agg canvas (no pyplot)."""
+    """Return an empty figure of `width` x `height` inches on its own Agg canvas (no pyplot).
+
+    Raises PictureLimitError beyond MAX_INCHES a side: such a picture is unreadable and
+    its PNG would take gigabytes of memory.
+    """
+    if max(width, height) > MAX_INCHES or not math.isfinite(width * height):
+        raise PictureLimitError(
+            f"the picture would be {width:.0f} x {height:.0f} inches, over {MAX_INCHES:.0f} a "
+            "side (too many units side by side, or names too long to read)"
+        )
     figure = Figure(figsize=(width, height), dpi=PNG_DPI)
     FigureCanvasAgg(figure)
     return figure
