@@ -35,6 +35,7 @@ from rplanes import (
     resolve_goals,
 )
 from rplanes.check.checker import format_violations
+from rplanes.errors import NoPlanError
 from rplanes.load.loader import dismantle_set
 from rplanes.model import HOME, PRIMITIVE_KINDS
 from rplanes.plan import Plan, Step
@@ -718,8 +719,26 @@ def test_a_stop_from_another_thread_ends_the_solve_with_the_best_plan_so_far() -
 
     model = LASER
     stop = threading.Event()
-    stop.set()  # stopped before it starts: the quick plan comes back, not proven
-    result = plan(model, [Goal("swap", "radar-antenna")], stop=stop)
-    assert result.status is Status.FEASIBLE
+
+    def stop_after_the_quick_plan(message: str) -> None:
+        if message.startswith("quick plan:"):
+            stop.set()
+
+    # stopped once the quick plan exists: it comes back, not proven, the stop named
+    result = plan(
+        model, [Goal("swap", "radar-antenna")], stop=stop, progress=stop_after_the_quick_plan
+    )
+    assert result.status is Status.FEASIBLE and result.stopped
     assert result.plan is not None and not result.plan.optimal
+    assert "before the stop" in result.reason and "time limit" not in result.reason
     assert check_plan(model, result.plan) == []
+
+
+def test_a_stop_before_the_first_plan_is_no_plan_and_not_a_proof() -> None:
+    import threading
+
+    stop = threading.Event()
+    stop.set()  # stopped before it starts: the bounds give up, no plan exists yet
+    with pytest.raises(NoPlanError) as caught:
+        plan(LASER, [Goal("swap", "radar-antenna")], stop=stop)
+    assert not caught.value.proven and "stopped" in caught.value.reason

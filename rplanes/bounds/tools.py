@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 from graphlib import CycleError, TopologicalSorter
 
 from rplanes.bounds.graph import JobGraph
+from rplanes.stopping import checkpoint
 
 OPEN_EXACT = 8  # open pairs up to which span() tries every cut
 
@@ -307,6 +308,7 @@ def sequence(
     best: int | None = None
     for size in range(1, len(units) + 1):
         for key in by_size.get(size, []):
+            checkpoint()  # a caller's stop (rplanes.stopping): this search can take seconds
             done, last = key
             labels = states.pop(key)
             if done == full:

@@ -38,6 +38,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import Model, StartState
 from rplanes.plan import Step
+from rplanes.stopping import checkpoint, watching
 
 
 @dataclass
@@ -411,6 +412,7 @@ class ListScheduler:
         end = self.state.end
         left = [] if among is None else list(among)
         while len(end) < len(self.jobs) if among is None else any(j not in end for j in left):
+            checkpoint()  # a caller's stop (rplanes.stopping), once per job placed
             self._place_one(rule, among)
             if limit is not None and self.makespan() > limit:
                 return False
@@ -575,7 +577,10 @@ def improve_list_plan(
             return done < passes
         return clock() - began < seconds
 
-    return IMPROVERS[method](Task(model, graph, bounds, start), best, more, progress, seed)
+    # A pass is not cut short (that would lose the best plan): `stop()` ends the search
+    # between passes, each a fraction of a second, so the checkpoints are off here.
+    with watching(None):
+        return IMPROVERS[method](Task(model, graph, bounds, start), best, more, progress, seed)
 
 
 def _makespan(steps: list[Step]) -> int:

@@ -30,6 +30,7 @@ from rplanes.search import lns
 from rplanes.search.formulations import neighbourhoods
 from rplanes.search.options import Progress, SolveOptions
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
+from rplanes.stopping import Stopped
 
 
 @dataclass
@@ -88,8 +89,11 @@ def banded_search(
         known = [*facts, *bound_facts(narrowed), ceiling(makespan)]
         run = Run(control(settings, known), deadline, began, report, measure, stop)
         run.best_makespan = makespan
-        run.ground([("base", [])])
-        run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+        try:
+            run.ground([("base", [])])
+            run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+        except Stopped:  # keep the best plan of the bands before
+            break
         run.horizon = makespan
         found = neighbourhoods(run, starts, makespan, bounds.lower, options.lns or 1.0)
         result.bands += 1

@@ -81,6 +81,7 @@ def neighbourhoods(
         seconds,
         functools.partial(grounded, run),
         run.lns_rounds,
+        run.stopped,
     )
 
 

@@ -83,6 +83,7 @@ def shorten(
     call_seconds: float,
     exists: Callable[[Symbol], bool] = lambda _atom: True,
     rounds: int | None = None,
+    stopped: Callable[[], bool] = lambda: False,
 ) -> Found:
     """Save ticks window by window until the lower bound, the time or the windows run out.
 
@@ -107,7 +108,7 @@ def shorten(
             begin = (phase * width) // 3
             while begin < makespan and makespan > lower:
                 left = deadline - time.perf_counter()
-                if left <= 0:
+                if left <= 0 or stopped():  # the time is up, or the caller's stop
                     return Found(starts, makespan, asked)
                 fixed = fixed_around(starts, begin, width, 1, exists)
                 answer = ask(makespan - 1, fixed, min(seconds, left))

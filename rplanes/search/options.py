@@ -62,3 +62,4 @@ class SolveResult:
     rules: int = 0
     reason: str = ""
     costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (domain.md 6)
+    stopped: bool = False  # the caller's stop ended the search before its proof

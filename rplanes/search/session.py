@@ -27,6 +27,7 @@ from rplanes.ground.encodings import (
 )
 from rplanes.ground.tasks import TaskGraph
 from rplanes.search.options import Progress, SolveOptions
+from rplanes.stopping import interruptible
 
 
 @dataclass
@@ -56,7 +57,7 @@ class Run:
 
     def ground(self, parts: Sequence[tuple[str, Sequence[Symbol]]]) -> None:
         began = time.perf_counter()
-        self.ctl.ground(parts)
+        interruptible(lambda: self.ctl.ground(parts), self.stop)  # Stopped on a stop
         self.ground_seconds += time.perf_counter() - began
 
     def on_model(self, model: clingo.Model) -> None:
@@ -74,10 +75,12 @@ class Run:
     def _wait(self, handle: clingo.SolveHandle) -> bool:
         """Wait for the search to end, the deadline or the caller's stop; True if it ended."""
         while True:
+            if self.stopped():  # also before the first poll: a stop set before this call
+                return bool(handle.wait(0))
             limit = self.remaining()
-            if self.stop is None:
-                return handle.wait(limit) if limit is not None else handle.wait()
-            # Poll so that a stop from another thread ends the wait within a tenth.
+            # Poll so that a stop from another thread (or a signal handler, which runs
+            # between polls) ends the wait within a tenth; short waits also keep a huge
+            # time limit from overflowing clingo's timer.
             if handle.wait(0.1 if limit is None else min(0.1, limit)):
                 return True
             if self.stopped() or (limit is not None and limit <= 0.1):

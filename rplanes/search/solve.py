@@ -42,6 +42,7 @@ from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.decode.replay import decode_starts, plan_starts
+from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
@@ -52,6 +53,7 @@ from rplanes.search.banded import Banded, banded_search
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, hinted, makespan_of_starts
+from rplanes.stopping import Stopped, interruptible, stop_requested, watching
 
 __all__ = [
     "FORMULATION_NAMES",
@@ -201,6 +203,22 @@ def ground_estimate(graph: TaskGraph, bounds: Bounds, horizon: int) -> int:
     )
 
 
+def _unimproved(quick: Plan, lower: int, first_makespan: int, stopped: bool) -> SolveResult:
+    """Return the best plan found before the schedule's search (the quick plan, or the
+    list scheduler's better one), with the reason the search did not improve on it."""
+    quick.makespan = max((s.end for s in quick.steps), default=0)
+    before = "the quick plan" if quick.makespan == first_makespan else "the list scheduler's"
+    why = "before the stop" if stopped else "within the time limit"
+    return SolveResult(
+        Status.FEASIBLE,
+        quick,
+        lower,
+        first_makespan,
+        reason=f"the solver found no plan shorter than {before} ({quick.makespan} ticks) {why}",
+        stopped=stopped,
+    )
+
+
 # What SolveOptions.formulation may name.
 FORMULATION_NAMES = (AUTO, *FORMULATIONS)
 
@@ -214,15 +232,31 @@ def solve_goals(
 ) -> SolveResult:
     """Plan `goals` (already resolved against `model`) and return the best plan found.
 
-    Setting `stop` from another thread ends the search as the time limit would:
-    the result holds the best plan found so far, not proven optimal.
+    Setting `stop` from another thread ends the search as the time limit would,
+    within half a second in any phase (rplanes.stopping): the result holds the best
+    plan found so far, not proven optimal; NoPlanError when there is none yet.
     """
-    options = options or SolveOptions()
+    with watching(stop):
+        try:
+            return _solve_goals(model, goals, options or SolveOptions(), progress, stop)
+        except Stopped:
+            raise NoPlanError("stopped before the first plan was found", proven=False) from None
+
+
+def _solve_goals(
+    model: Model,
+    goals: Sequence[Goal],
+    options: SolveOptions,
+    progress: Progress | None,
+    stop: threading.Event | None,
+) -> SolveResult:
+    """Do what `solve_goals` says; Stopped before the quick plan exists."""
     report: Progress = progress or (lambda _message: None)
     began = time.perf_counter()
     start = options.start or default_start(model)
     facts = build_facts(model, goals, start)
-    graph: TaskGraph = build_task_graph(facts, options.first_choice)
+    first_choice = options.first_choice
+    graph: TaskGraph = interruptible(lambda: build_task_graph(facts, first_choice), stop)
     bounds = compute_bounds(graph, start, options.serial)
     quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
     report(f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower}")
@@ -256,6 +290,8 @@ def solve_goals(
         share = (LIST_SECONDS if options.time_limit is None else options.time_limit) / 5
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
+    if stop_requested():
+        return _unimproved(quick, bounds.lower, first_makespan, stopped=True)
     deadline = None if options.time_limit is None else began + options.time_limit
     known = facts + bound_facts(bounds)
     if options.formulation != "incremental":  # grounds every tick up to the quick plan's end
@@ -271,13 +307,20 @@ def solve_goals(
         # A small grounding refutes a whole horizon affordably: after one sweep
         # of windows the search hands over to that proof.
         run.lns_rounds = None if big else 1
-    run.ground([("base", [])])
+    try:
+        run.ground([("base", [])])
+    except Stopped:
+        return _unimproved(quick, bounds.lower, first_makespan, stopped=True)
     search = f"formulation {options.formulation}, hint {options.hint}"
     search += f", neighbourhoods {options.lns:g} s" if options.lns else ""
     report(f"{search}, about {size} start atoms")
-    makespan, exhausted, lower = FORMULATIONS[options.formulation](
-        run, bounds.lower, quick.makespan
-    )
+    try:
+        makespan, exhausted, lower = FORMULATIONS[options.formulation](
+            run, bounds.lower, quick.makespan
+        )
+    except Stopped:  # while grounding a horizon: keep the best answer so far
+        lower, exhausted = bounds.lower, False
+        makespan = quick.makespan if run.best_atoms is None else run.measure(run.best_atoms)
     stats = ctl.statistics.get("problem", {}).get("lp", {})
     result = SolveResult(
         status=Status.OPTIMAL if exhausted else Status.FEASIBLE,
@@ -291,14 +334,15 @@ def solve_goals(
         costs=run.best_cost,
     )
     if run.best_atoms is None:
-        quick.makespan = max((s.end for s in quick.steps), default=0)
-        result.plan = quick
         # the quick plan, or on a big grounding the list scheduler's better one
-        result.reason = (
-            f"the solver found no plan shorter than the best one before it "
-            f"({quick.makespan} ticks) within the time limit"
+        unimproved = _unimproved(quick, lower, first_makespan, stopped=run.stopped())
+        result.plan, result.reason, result.stopped = (
+            unimproved.plan,
+            unimproved.reason,
+            unimproved.stopped,
         )
         return result
+    result.stopped = run.stopped() and not exhausted
     steps = decode_starts(run.best_atoms, graph, start)
     result.plan = Plan(model.name, list(goals), steps, optimal=exhausted)
     if result.plan.makespan != makespan:

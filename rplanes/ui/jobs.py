@@ -179,10 +179,8 @@ class Job:
             return
         model = self.model
         targets = [g.target for g in self.goals]
-        stopped = self.stop.is_set() and not plan.optimal
-        reason = result.reason
-        if stopped and reason:  # the solver's reason names the time limit; here it was a stop
-            reason = "the solver found no better plan than the quick one before the stop"
+        stopped = result.stopped or (self.stop.is_set() and not plan.optimal)
+        reason = result.reason  # the solver's own: it names the stop or the time limit
         outcome: dict[str, Any] = {
             "status": result.status.value,
             "optimal": plan.optimal,
