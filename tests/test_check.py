@@ -119,7 +119,8 @@ def test_violations_are_sorted_by_tick_and_formatted_one_a_line() -> None:
     assert format_violations([]) == ""
 
 
-# Malformed plans: violations under "plan", never an exception.
+# Malformed plans: violations under "plan" for a step that cannot be replayed, under the
+# rule whose part of the model a step misstates otherwise; never an exception.
 
 
 def _replace_step(plan: Plan, index: int, **fields: object) -> Plan:
@@ -146,10 +147,10 @@ def test_unknown_unit_is_a_plan_violation() -> None:
     assert any(v.rule == "plan" and "unknown unit 'screw9'" in v.message for v in found)
 
 
-def test_unknown_tool_is_a_plan_violation() -> None:
+def test_unknown_tool_is_an_r2_violation() -> None:
     plan = _replace_step(stow_screw(), 2, tool="hammer")
     found = check_plan(PANEL, plan)
-    assert any(v.rule == "plan" and "unknown tool 'hammer'" in v.message for v in found)
+    assert any(v.rule == "R2" and "unknown tool 'hammer'" in v.message for v in found)
     assert any(v.rule == "R2" and "hammer, which is not in the rack" in v.message for v in found)
 
 
@@ -168,10 +169,10 @@ def test_unreadable_step_is_a_plan_violation(fields: dict[str, object], says: st
     assert any(v.rule == "plan" and v.tick == 4 and says in v.message for v in found)
 
 
-def test_wrong_duration_is_a_plan_violation() -> None:
+def test_wrong_duration_is_an_r1_violation() -> None:
     plan = _replace_step(stow_screw(), 6, end=8)
     assert check_plan(PANEL, plan) == [
-        Violation("plan", 6, RIGHT, "(SLIDE-IN SCREW1 IN TOOL-BOX) lasts 2 ticks, not 1")
+        Violation("R1", 6, RIGHT, "(SLIDE-IN SCREW1 IN TOOL-BOX) lasts 2 ticks, not the model's 1")
     ]
 
 
@@ -182,8 +183,8 @@ def test_durations_come_from_the_verb_first() -> None:
     assert b.act(RIGHT, 0, "screw1", "stow").end == 3
     assert check_plan(slow, stow_screw(slow)) == []
     assert [str(v) for v in check_plan(slow, stow_screw())] == [
-        "plan tick 4 right-arm: (UNSCREW SCREW1) lasts 1 tick, not 2",
-        "plan tick 6 right-arm: (SLIDE-IN SCREW1 IN TOOL-BOX) lasts 1 tick, not 3",
+        "R1 tick 4 right-arm: (UNSCREW SCREW1) lasts 1 tick, not the model's 2",
+        "R1 tick 6 right-arm: (SLIDE-IN SCREW1 IN TOOL-BOX) lasts 1 tick, not the model's 3",
     ]
 
 
@@ -195,17 +196,17 @@ def test_wrong_makespan_field_is_a_plan_violation() -> None:
     ]
 
 
-def test_wrong_verb_is_a_plan_violation() -> None:
+def test_wrong_verb_is_an_r6_violation() -> None:
     plan = _replace_step(stow_screw(), 4, verb="twist")
     assert check_plan(PANEL, plan) == [
-        Violation("plan", 4, RIGHT, "(UNSCREW SCREW1) has verb 'twist', but screw1's is 'unscrew'")
+        Violation("R6", 4, RIGHT, "(UNSCREW SCREW1) has verb 'twist', but screw1's is 'unscrew'")
     ]
 
 
-def test_unknown_move_place_is_a_plan_violation() -> None:
+def test_unknown_move_place_is_an_r3_violation() -> None:
     plan = _replace_step(stow_screw(), 0, place="mars")
     found = check_plan(PANEL, plan)
-    assert any(v.rule == "plan" and "unknown place 'mars'" in v.message for v in found)
+    assert any(v.rule == "R3" and "unknown place 'mars'" in v.message for v in found)
     assert any(v.rule == "R3" for v in found)
 
 
@@ -368,11 +369,11 @@ def test_swap_plugging_the_old_cable_back_is_rejected() -> None:
     )
 
 
-def test_swap_plug_with_the_targets_verb_is_a_plan_violation() -> None:
+def test_swap_plug_with_the_targets_verb_is_an_r6_violation() -> None:
     good = swap_cable()
     index = next(i for i, s in enumerate(good.steps) if s.kind == "plug")
     found = check_plan(BAY, _replace_step(good, index, verb="plug-in"))
-    assert [(v.rule, v.tick) for v in found] == [("plan", 14)]
+    assert [(v.rule, v.tick) for v in found] == [("R6", 14)]
 
 
 def test_replacement_is_put_at_its_targets_place() -> None:
@@ -456,3 +457,21 @@ def test_a_replacement_put_in_before_the_start_is_still_plugged() -> None:
     jobs = derive_jobs(BAY, goals, start)
     assert jobs.plugs["new-cable"] == frozenset({"sensor", "radio"})
     assert jobs.unplugs["cable1"] == frozenset()
+
+
+def test_an_unplug_of_a_part_without_an_unplug_verb_names_what_is_missing() -> None:
+    # Regression: this read "door1's is None".
+    plan = _replace_step(stow_screw(), 4, kind="unplug", unit="door1", verb="yank", action=None)
+    found = [str(v) for v in check_plan(PANEL, plan)]
+    assert not any("None" in line for line in found)
+    assert any(
+        line.startswith("R6 tick 4") and "door1, which has no unplug verb" in line for line in found
+    )
+
+
+def test_a_step_that_misstates_the_model_names_its_rule_number() -> None:
+    # Regression: the step-field checks came under "plan" with no rule number.
+    for fields in ({"verb": "twist"}, {"end": 9}, {"tool": "hammer"}):
+        index = 2 if "tool" in fields else 4
+        found = check_plan(PANEL, _replace_step(stow_screw(), index, **fields))
+        assert found and all(v.rule.startswith("R") for v in found), found

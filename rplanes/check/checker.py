@@ -124,17 +124,24 @@ def _fields(model: Model, step: Step) -> list[Violation]:
     """Check the fields the step repeats from the model: verb, tool, place name, duration."""
     found: list[Violation] = []
     verb = _table_verb(model, step)
+    # Each under the rule whose part of the model it misstates: the unit's action
+    # (R6), the tools (R2), the places (R3), the ticks an arm is busy (R1).
     if step.kind in PART_KINDS and step.verb != verb:
-        found.append(at("plan", step, f"has verb {step.verb!r}, but {step.unit}'s is {verb!r}"))
+        if verb is None:  # an unplug or plug of a part with no such verb
+            found.append(at("R6", step, f"{step.kind}s {step.unit}, which has no {step.kind} verb"))
+        else:
+            found.append(at("R6", step, f"has verb {step.verb!r}, but {step.unit}'s is {verb!r}"))
     known_tools = set(model.robot.tools) | set(model.robot.bare.values())
     if step.kind in ("release", "acquire") and step.tool not in known_tools:
-        found.append(at("plan", step, f"names an unknown tool {step.tool!r}"))
+        found.append(at("R2", step, f"names an unknown tool {step.tool!r}"))
     if step.kind == "move" and step.place not in _places(model):
-        found.append(at("plan", step, f"moves to an unknown place {step.place!r}"))
+        found.append(at("R3", step, f"moves to an unknown place {step.place!r}"))
     ticks = model.duration(step.kind, verb)
     if step.end - step.start != ticks:
         span = step.end - step.start
-        found.append(at("plan", step, f"lasts {span} tick{'s' * (span != 1)}, not {ticks}"))
+        found.append(
+            at("R1", step, f"lasts {span} tick{'s' * (span != 1)}, not the model's {ticks}")
+        )
     return found
 
 
