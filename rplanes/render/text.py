@@ -26,11 +26,24 @@ class ScriptVerdict:
     problems: tuple[str, ...]
 
 
+def one_line(text: str) -> str:
+    """Return `text` with its control characters (a newline in a name) written as escapes.
+
+    Names stay the strings written, so a model may name a unit "a\\nb"; a table cell
+    must still be one line.
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
 def columns(rows: Sequence[Sequence[str]], sep: str = "  ", right: int = 0) -> list[str]:
     """Return `rows` as lines with every column padded to its widest cell.
 
-    The first `right` columns are right-aligned; trailing blanks are cut.
+    The first `right` columns are right-aligned; trailing blanks are cut; a cell's
+    control characters are escaped (`one_line`), so each row stays one line.
     """
+    rows = [[one_line(cell) for cell in row] for row in rows]
     widths = column_widths(rows)
     lines = []
     for row in rows:
