@@ -121,7 +121,7 @@ def _too_deep(name: str, what: str, line: int, column: int) -> InputError:
             name,
             "",
             f"lists and mappings nest more than {MAX_DEPTH} deep, deeper than any {what}",
-            f"a {what} nests a few levels: remove the extra brackets",
+            f"a {what} nests a few levels: remove the extra levels",
             line,
             column,
         )
@@ -153,6 +153,7 @@ def compose_yaml(text: str, name: str, what: str) -> yaml.Node | None:
 
     YAML syntax errors pass through as `yaml.YAMLError`, for each reader to place.
     """
+    _check_brackets(text, _YAML_TOKENS, name, what)
     loader = _DepthLoader(text, name, what)
     try:
         return loader.get_single_node()
@@ -162,21 +163,33 @@ def compose_yaml(text: str, name: str, what: str) -> yaml.Node | None:
 
 # A JSON string (with its escapes) or one bracket: the tokens that decide nesting.
 _JSON_TOKENS = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+# The same for YAML's flow collections, quoted scalars and comments skipped. PyYAML's
+# scanner looks ahead over a whole flow collection for a possible key, which costs the
+# square of its nesting (seconds at 1000 levels), so deep brackets are refused by this
+# linear scan first; the composer's own bound (_DepthLoader) covers every other nesting.
+_YAML_TOKENS = re.compile(
+    r""""(?:[^"\\]|\\.)*"|'(?:[^']|'')*'|(?:^|(?<=\s))#[^\n]*|[\[\]{}]""", re.MULTILINE
+)
 
 
-def load_json(text: str, name: str, what: str, expect: type = dict) -> Any:
-    """Return the JSON value of `text`, which must be of type `expect`; InputError if not."""
+def _check_brackets(text: str, tokens: re.Pattern[str], name: str, what: str) -> None:
+    """Raise InputError at the first bracket that opens past MAX_DEPTH."""
     depth = 0
-    for match in _JSON_TOKENS.finditer(text):
+    for match in tokens.finditer(text):
         token = match.group()
-        if token in "[{":
+        if token in ("[", "{"):
             depth += 1
             if depth > MAX_DEPTH:
                 start = match.start()
                 line = text.count("\n", 0, start) + 1
                 raise _too_deep(name, what, line, start - (text.rfind("\n", 0, start) + 1) + 1)
-        elif token in "]}":
-            depth -= 1
+        elif token in ("]", "}"):
+            depth = max(0, depth - 1)
+
+
+def load_json(text: str, name: str, what: str, expect: type = dict) -> Any:
+    """Return the JSON value of `text`, which must be of type `expect`; InputError if not."""
+    _check_brackets(text, _JSON_TOKENS, name, what)
     try:
         value = json.loads(text)
     except json.JSONDecodeError as error:

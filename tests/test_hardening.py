@@ -67,7 +67,9 @@ def test_deep_yaml_is_refused_at_the_first_level_too_deep() -> None:
     with pytest.raises(InputError) as caught:
         compose_yaml(DEEP_YAML, "deep.yaml", "model file")
     problem = caught.value.problem
-    assert problem.line == 2 and problem.column == len("units: ") + MAX_DEPTH
+    assert (
+        problem.line == 2 and problem.column == len("units: ") + MAX_DEPTH + 1
+    )  # the bracket one too deep
     assert f"more than {MAX_DEPTH} deep" in problem.message
     # as deep as allowed still composes
     assert compose_yaml("[" * MAX_DEPTH + "]" * MAX_DEPTH, "ok.yaml", "model file") is not None
