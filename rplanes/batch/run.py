@@ -28,11 +28,13 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import time
 import traceback
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
@@ -290,6 +292,23 @@ class Summary:
 
 Stream = Callable[[list[Task]], Iterator[tuple[Task, Record]]]
 
+_HELD = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back inside the block (main thread, POSIX), then deliver them."""
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not (
+        threading.main_thread()
+    ):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
 
 def _crash(task: Task, exc: BaseException) -> Record:
     out = _record(task)
@@ -298,9 +317,25 @@ def _crash(task: Task, exc: BaseException) -> Record:
     return out
 
 
-def _ignore_interrupts() -> None:
-    """Let only the parent handle Ctrl-C: it stops the workers itself (see local_stream)."""
+# Seconds between a worker's looks at its parent: an orphaned worker ends this soon after.
+PARENT_POLL_SECONDS = 0.5
+
+
+def _worker_start(parent: int) -> None:
+    """Start a worker: only the parent handles Ctrl-C, and the worker dies with its parent.
+
+    The parent stops its workers itself (see local_stream) unless it is killed outright
+    (`kill -9`); then each worker sees that its parent changed and exits, instead of
+    running on for ever with its 130 MB.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL_SECONDS)
+        os._exit(1)  # no clean-up to run: the parent that wanted the result is gone
+
+    threading.Thread(target=watch, name="rplanes-parent-watch", daemon=True).start()
 
 
 def _stop_workers(pool: ProcessPoolExecutor) -> None:
@@ -323,7 +358,10 @@ def local_stream(workers: int | None) -> Stream:
         # copies a process mid-thread; each worker imports rplanes once.
         context = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(
-            max_workers=count, mp_context=context, initializer=_ignore_interrupts
+            max_workers=count,
+            mp_context=context,
+            initializer=_worker_start,
+            initargs=(os.getpid(),),
         )
         finished = False
         try:
@@ -437,8 +475,10 @@ def run_batch(
     counts: Counter[str] = Counter()
 
     def write(record: Record) -> None:
-        handle.write(results_line(record))
-        handle.flush()
+        line = results_line(record)
+        with _signals_held():  # a Ctrl-C or SIGTERM lands after the whole line
+            handle.write(line)
+            handle.flush()
         records[record["id"]] = record
         counts[record["status"]] += 1
         bar.set_postfix_str(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))

@@ -19,15 +19,66 @@ def goal_arg(text: str) -> Goal:
     return Goal(words[0], words[1], words[2] if len(words) == 3 else None)
 
 
+# The longest time limit, in seconds: 30 days. No solve is worth a longer wait, and
+# a wait of 1e10 s overflowed clingo's timer (the solve then returned at once).
+MAX_SECONDS = 30 * 24 * 3600
+# clingo runs at most 64 solver threads (its --parallel-mode); each takes a core.
+MAX_THREADS = 64
+# The most start atoms a grounding may hold: the default 30000 takes about 400 MB,
+# so 10 million would take over 100 GB, more than any machine rplanes runs on.
+MAX_GROUND_LIMIT = 10_000_000
+# The most local worker processes of a batch: each takes about 130 MB and a core.
+MAX_WORKERS = 256
+
+
+def _number(value: float) -> str:
+    """Return `value` as written in a message: 2592000, not 2.592e+06."""
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"
+
+
+def _ranged(kind: type, text: str, low: float, high: float, what: str, why: str) -> float:
+    """Parse `text` as a `kind` from `low` to `high`; say the range and why when it is not."""
+    try:
+        value = kind(text)
+    except (ValueError, OverflowError):
+        raise argparse.ArgumentTypeError(f"not {what}: {text!r}") from None
+    if not low <= value <= high:  # also false for nan
+        raise argparse.ArgumentTypeError(
+            f"give {what} from {_number(low)} to {_number(high)}, not {text!r} ({why})"
+        )
+    return float(value)
+
+
 def seconds_arg(text: str) -> float:
-    """Parse a positive number of seconds (an argparse type)."""
+    """Parse a positive number of seconds, at most MAX_SECONDS (an argparse type)."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number of seconds: {text!r}") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"give a positive number of seconds, not {text!r}")
+    if not 0 < value <= MAX_SECONDS:  # also false for nan
+        raise argparse.ArgumentTypeError(
+            f"give a positive number of seconds, at most {MAX_SECONDS} (30 days: no solve "
+            f"needs longer, and longer waits overflowed clingo's timer), not {text!r}"
+        )
     return value
+
+
+def threads_arg(text: str) -> int:
+    """Parse a number of solver threads, 1 to MAX_THREADS (an argparse type)."""
+    why = f"clingo runs at most {MAX_THREADS} solver threads"
+    return int(_ranged(int, text, 1, MAX_THREADS, "a number of threads", why))
+
+
+def ground_limit_arg(text: str) -> int:
+    """Parse a ground limit, 1 to MAX_GROUND_LIMIT start atoms (an argparse type)."""
+    why = "30000 atoms take about 400 MB; more than 10 million fits no machine"
+    return int(_ranged(int, text, 1, MAX_GROUND_LIMIT, "a number of start atoms", why))
+
+
+def workers_arg(text: str) -> int:
+    """Parse a number of local worker processes, 1 to MAX_WORKERS (an argparse type)."""
+    why = "each worker takes a core and about 130 MB"
+    return int(_ranged(int, text, 1, MAX_WORKERS, "a number of workers", why))
 
 
 def seconds_or_off_arg(text: str) -> float:

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from types import FrameType
 
 from rplanes.cli.args import (
-    count_arg,
     seconds_arg,
+    workers_arg,
 )
 from rplanes.cli.common import (
     EXIT_OK,
@@ -43,7 +48,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     where.add_argument(
         "--workers",
         metavar="N",
-        type=count_arg,
+        type=workers_arg,
         help="local worker processes (default: the CPU count)",
     )
     where.add_argument(
@@ -72,6 +77,24 @@ def default_results_path(tasks: str) -> str:
     return (root if ext in (".yaml", ".yml") else tasks) + ".jsonl"
 
 
+@contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """Inside the block SIGTERM interrupts as Ctrl-C does: the line being written is
+    finished, the workers are stopped, and the command exits 130 (rplanes.cli.main)."""
+
+    def interrupt(signum: int, _frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def _batch(args: argparse.Namespace) -> int:
     """Plan the tasks of a tasks file and stream the results into a JSON Lines file."""
     from rplanes.batch.run import read_results, run_batch
@@ -92,13 +115,14 @@ def _batch(args: argparse.Namespace) -> int:
             what = goals or f"each {task.each}"
             say(f"{task.id}  {state:9}  {task.model}  {what}", sys.stdout)
         return EXIT_OK
-    summary = run_batch(
-        listing.tasks,
-        out,
-        workers=args.workers,
-        scheduler=args.scheduler,
-        progress=not args.quiet,
-    )
+    with _sigterm_interrupts():
+        summary = run_batch(
+            listing.tasks,
+            out,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            progress=not args.quiet,
+        )
     if not args.quiet:
         if summary.duplicates:
             say(f"batch: {summary.duplicates} tasks written twice were planned once")

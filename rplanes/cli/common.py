@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections.abc import Callable, Sequence
 from typing import TextIO
 
 from rplanes.cli.args import GOAL_HELP, goal_arg
 from rplanes.errors import ModelError, NoPlanError, PlanFileError, Problem
+from rplanes.inputs import MAX_BYTES, InputError, check_text, decode, load_json
 from rplanes.load.loader import resolve_goals
 from rplanes.model import Goal, Model
 from rplanes.plan import Plan, load_plan, plan_from_json
@@ -81,6 +81,12 @@ def command_goals(args: argparse.Namespace) -> list[Goal] | str:
     goals: list[Goal] = []
     if args.script is not None and args.target is None:
         return f"SCRIPT {args.script} needs a TARGET"
+    if args.spare is not None:  # `solve M swap door1 new-door`: the spare written third
+        if args.replacement is not None and args.replacement != args.spare:
+            return (
+                f"two spares for the first goal: {args.spare} and --replacement {args.replacement}"
+            )
+        args.replacement = args.spare
     if args.script is not None:
         goals.append(Goal(args.script, args.target, args.replacement))
     elif args.replacement is not None:
@@ -106,7 +112,7 @@ def add_command(
         epilog=epilog,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    sub.set_defaults(run=run, command_name=name)
+    sub.set_defaults(run=run, command_name=name, command_parser=sub)
     return sub
 
 
@@ -115,6 +121,9 @@ def add_goals(sub: argparse.ArgumentParser) -> None:
     sub.add_argument("model", metavar="MODEL", help="the model file (YAML, see facts/*.yaml)")
     sub.add_argument("script", metavar="SCRIPT", nargs="?", help="the first goal's script")
     sub.add_argument("target", metavar="TARGET", nargs="?", help="the first goal's target unit")
+    sub.add_argument(
+        "spare", metavar="SPARE", nargs="?", help="the first goal's spare, as --replacement"
+    )
     sub.add_argument(
         "--replacement",
         metavar="SPARE",
@@ -159,7 +168,13 @@ def read_plan(path: str) -> Plan:
     if path != "-":
         return load_plan(path)
     try:
-        data = json.load(sys.stdin)
-    except json.JSONDecodeError as exc:
-        raise PlanFileError(f"<stdin>:{exc.lineno}:{exc.colno}: not JSON: {exc.msg}") from exc
+        stream = getattr(sys.stdin, "buffer", None)  # a text stream (a test's) has none
+        text = (
+            decode(stream.read(MAX_BYTES + 1), "<stdin>", "plan file")
+            if stream is not None
+            else check_text(sys.stdin.read(MAX_BYTES + 1), "<stdin>", "plan file")
+        )
+        data = load_json(text, "<stdin>", "plan file")
+    except InputError as error:
+        raise PlanFileError(str(error.problem)) from None
     return plan_from_json(data, "<stdin>")

@@ -46,7 +46,11 @@ def main(argv: list[str] | None = None) -> int:
     """Run the `rplanes` command on `argv` (default: sys.argv[1:]) and return its exit code."""
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # with the command's own usage, not the top level's
+            getattr(args, "command_parser", parser).error(
+                f"unrecognized arguments: {' '.join(extra)}"
+            )
     except SystemExit as stop:  # --help, --version or a usage error
         return _exit_code(stop)
     command: Command | None = getattr(args, "run", None)

@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+from types import FrameType
 
 from rplanes.cli.args import (
-    count_arg,
+    ground_limit_arg,
     picture_arg,
     seconds_arg,
     seconds_or_off_arg,
+    threads_arg,
 )
 from rplanes.cli.common import (
     EXIT_OK,
@@ -62,12 +68,16 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="how the makespan is searched (default: %(default)s; see docs/benchmarks.md)",
     )
     sub.add_argument(
-        "--threads", metavar="N", type=count_arg, default=1, help="solver threads (default: 1)"
+        "--threads",
+        metavar="N",
+        type=threads_arg,
+        default=1,
+        help="solver threads, 1 to 64 (default: 1)",
     )
     sub.add_argument(
         "--ground-limit",
         metavar="N",
-        type=count_arg,
+        type=ground_limit_arg,
         default=SolveOptions.ground_limit,
         help="the most start atoms the schedule encoding may ground; a bigger task gets "
         "list-scheduled plans (or, with --lns, bands around them; default: %(default)s, "
@@ -100,6 +110,33 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
 
 
+@contextmanager
+def stop_on_signals(stop: threading.Event) -> Iterator[None]:
+    """Inside the block, SIGINT and SIGTERM set `stop` (a second one ends at once).
+
+    The solver looks at `stop` within half a second in every phase (rplanes.stopping)
+    and returns the best plan so far; without one it raises NoPlanError (exit 1).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield  # signals reach only the main thread
+        return
+    signals = (signal.SIGINT, signal.SIGTERM)
+
+    def handler(signum: int, _frame: FrameType | None) -> None:
+        stop.set()
+        for number in previous:  # the second signal acts as it would without this block
+            signal.signal(number, previous[number])
+
+    # A signal ignored on the way in (a shell's background job, nohup) stays ignored.
+    ignored = [n for n in signals if signal.getsignal(n) == signal.SIG_IGN]
+    previous = {n: signal.signal(n, handler) for n in signals if n not in ignored}
+    try:
+        yield
+    finally:
+        for number, old in previous.items():
+            signal.signal(number, old)
+
+
 def _solve(args: argparse.Namespace) -> int:
     """Solve the goals and print the plan on stdout, progress on stderr."""
     goals = command_goals(args)
@@ -120,11 +157,15 @@ def _solve(args: argparse.Namespace) -> int:
         lns=args.lns,
     )
     progress = None if args.quiet else say
-    result = solve_goals(model, resolved, options, progress)
+    stop = threading.Event()
+    with stop_on_signals(stop):  # Ctrl-C or SIGTERM: the best plan so far, as a time limit
+        result = solve_goals(model, resolved, options, progress, stop)
     if result.plan is None:
         raise NoPlanError(result.reason or result.status.value, proven=False)
     if not args.quiet and result.reason:
         say(result.reason)
+    if result.stopped and not args.quiet:
+        say("stopped by a signal: the best plan found so far, not proven optimal")
     if args.json:
         say(result.plan.dumps(), sys.stdout)
         if not args.quiet:
