@@ -1,0 +1,128 @@
+"""The stop event ends a solve within half a second in every phase (issue 14).
+
+On a 25-unit generated satellite, a stop is set from another thread at several
+moments: while the bounds are computed, while the list scheduler searches, while the
+neighbourhoods and the bisecting search run; clingo's grounding is stopped through
+`rplanes.stopping.interruptible`. The tests allow 1.5 s (the machine they run on may
+be shared); bench/probes.py measures the real figure (docs/hardening.md).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+
+import clingo
+import pytest
+
+from rplanes import check_plan
+from rplanes.errors import NoPlanError
+from rplanes.load.generate import generate_model
+from rplanes.model import Goal
+from rplanes.search.solve import SolveOptions, solve_goals
+from rplanes.stopping import Stopped, interruptible
+
+ALLOWED = 1.5  # seconds from the stop to the return, on a loaded 2-core machine
+
+SATELLITE = generate_model(25, 1)
+GOALS = [Goal("stow", SATELLITE.target, None)]
+
+
+def _stopped_solve(arm: Callable[[threading.Event, str], None]) -> tuple[float, object]:
+    """Solve with `arm(stop, message)` called on each progress line; return the seconds
+    from the stop to the return, and the result (or the NoPlanError)."""
+    stop = threading.Event()
+    when: list[float] = []
+    original_set = stop.set
+
+    def timed_set() -> None:
+        if not when:
+            when.append(time.perf_counter())
+        original_set()
+
+    stop.set = timed_set  # type: ignore[method-assign]
+    arm(stop, "")
+    outcome: object
+    try:
+        outcome = solve_goals(SATELLITE.model, GOALS, SolveOptions(), lambda m: arm(stop, m), stop)
+    except NoPlanError as error:
+        outcome = error
+    ended = time.perf_counter()
+    assert when, "the stop was never set: the solve ended first"
+    return ended - when[0], outcome
+
+
+def _after(seconds: float) -> Callable[[threading.Event, str], None]:
+    started: list[bool] = []
+
+    def arm(stop: threading.Event, message: str) -> None:
+        if not started:
+            started.append(True)
+            threading.Timer(seconds, stop.set).start()
+
+    return arm
+
+
+def _on(prefix: str, delay: float) -> Callable[[threading.Event, str], None]:
+    def arm(stop: threading.Event, message: str) -> None:
+        if message.startswith(prefix):
+            threading.Timer(delay, stop.set).start()
+
+    return arm
+
+
+def _assert_best_so_far(outcome: object) -> None:
+    if isinstance(outcome, NoPlanError):
+        assert not outcome.proven and "stopped" in outcome.reason
+        return
+    plan = getattr(outcome, "plan", None)
+    assert plan is not None and not plan.optimal
+    assert check_plan(SATELLITE.model, plan) == []
+    reason = getattr(outcome, "reason", "")
+    assert "time limit" not in reason  # was "no better plan than the quick one"
+
+
+def test_a_stop_while_bounding_ends_the_solve_at_once() -> None:
+    latency, outcome = _stopped_solve(_after(1.5))
+    assert latency < ALLOWED  # was about 10 s: the bounds never looked at the stop
+    assert isinstance(outcome, NoPlanError) and not outcome.proven
+
+
+def test_a_stop_while_searching_keeps_the_best_plan() -> None:
+    latency, outcome = _stopped_solve(_on("formulation", 1.0))
+    assert latency < ALLOWED
+    _assert_best_so_far(outcome)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seconds", [0.2, 0.8, 3.0, 6.0, 12.0])
+def test_a_stop_at_any_moment_ends_the_solve_at_once(seconds: float) -> None:
+    latency, outcome = _stopped_solve(_after(seconds))
+    assert latency < ALLOWED
+    _assert_best_so_far(outcome)
+
+
+@pytest.mark.slow
+def test_a_stop_while_list_scheduling_keeps_the_best_plan() -> None:
+    latency, outcome = _stopped_solve(_on("quick plan:", 0.3))
+    assert latency < ALLOWED
+    _assert_best_so_far(outcome)
+
+
+def test_a_stop_while_clingo_grounds_returns_at_once() -> None:
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], "p(X,Y) :- X=1..1500, Y=1..1500.")
+    stop = threading.Event()
+    threading.Timer(0.3, stop.set).start()
+    began = time.perf_counter()
+    with pytest.raises(Stopped):
+        interruptible(lambda: ctl.ground([("base", [])]), stop)
+    assert time.perf_counter() - began < 0.3 + ALLOWED
+
+
+def test_interruptible_returns_the_result_and_passes_on_errors() -> None:
+    stop = threading.Event()
+    assert interruptible(lambda: 41 + 1, stop) == 42
+    with pytest.raises(ZeroDivisionError):
+        interruptible(lambda: 1 // 0, stop)
