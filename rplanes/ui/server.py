@@ -59,6 +59,7 @@ MAX_RUNNING = 2  # solves at once: each takes a core
 MAX_JOBS = 100  # jobs remembered; the oldest finished ones are forgotten first
 MAX_UPLOADS = 50  # uploaded models remembered; the oldest are forgotten first
 MAX_TIME_LIMIT = 24 * 3600.0
+REQUEST_SECONDS = 30  # the longest pause while a client sends one request
 # The page runs only its own script: no inline script, no event handler attributes
 # (a second guard after the page's SVG clean-up); the pictures' inline styles may stay.
 CSP = (
@@ -299,6 +300,9 @@ class Handler(BaseHTTPRequestHandler):
     server: UiServer
     server_version = "rplanes-ui"
     protocol_version = "HTTP/1.1"
+    # Seconds a client may pause while sending: a body shorter than its Content-Length
+    # would otherwise hold its thread for ever.
+    timeout = REQUEST_SECONDS
 
     def log_message(self, format: str, *args: Any) -> None:
         if self.server.verbose:
@@ -423,7 +427,19 @@ class Handler(BaseHTTPRequestHandler):
                 HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
                 f"a request body holds at most {MAX_BODY} bytes",
             )
-        raw = self.rfile.read(length)
+        try:
+            raw = self.rfile.read(length)
+        except TimeoutError:
+            self.close_connection = True
+            raise HttpError(
+                HTTPStatus.REQUEST_TIMEOUT, f"the body did not come within {REQUEST_SECONDS} s"
+            ) from None
+        if len(raw) < length:
+            self.close_connection = True
+            raise HttpError(
+                HTTPStatus.BAD_REQUEST,
+                f"the body ended after {len(raw)} of its {length} bytes (Content-Length)",
+            )
         if kind != "application/json":
             raise HttpError(
                 HTTPStatus.UNSUPPORTED_MEDIA_TYPE, "send JSON, with Content-Type: application/json"
