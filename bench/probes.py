@@ -293,7 +293,7 @@ def _stop_latency(work: Path, timeout: float) -> str:
         model = load_model({SAT!r})
         goals = [Goal("stow", {TARGET!r}, None)]
         cases = [("bounds", None, 1.5), ("list search", "quick plan:", 0.3),
-                 ("search", "formulation", 1.0), ("search", "formulation", 4.0)]
+                 ("search", "strategy:", 1.0), ("search", "strategy:", 4.0)]
         out = []
         for phase, prefix, delay in cases:
             stop, when = threading.Event(), []

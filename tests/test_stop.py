@@ -90,7 +90,7 @@ def test_a_stop_while_bounding_ends_the_solve_at_once() -> None:
 
 
 def test_a_stop_while_searching_keeps_the_best_plan() -> None:
-    latency, outcome = _stopped_solve(_on("formulation", 1.0))
+    latency, outcome = _stopped_solve(_on("strategy:", 1.0))
     assert latency < ALLOWED
     _assert_best_so_far(outcome)
 
