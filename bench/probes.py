@@ -330,7 +330,6 @@ def _interrupt_grounding(work: Path, timeout: float) -> str:
             print("grounding ended before the stop")
         except Stopped:
             print(f"grounding: {time.perf_counter() - sent[0]:.2f} s from the stop")
-        import os; os._exit(0)
         """
     return answer(run(snippet(code), work, timeout), "out")
 

@@ -5,7 +5,8 @@ every phase within half a second: the bounds and the list scheduler are pure Pyt
 loops, which call `checkpoint()` once per round; clingo's grounding cannot be
 interrupted, so it runs in a helper thread that is waited on in short polls and
 abandoned (it ends by itself, its result unused) when the stop comes; clingo's search
-is cancelled through its solve handle (rplanes.search.session).
+is cancelled through its solve handle (rplanes.search.session). A process that
+exits after a stop waits for an abandoned grounding to end (`interruptible`).
 
 The event is kept in a context variable for the duration of `watching(stop)`, so
 that the loops deep in rplanes.bounds and rplanes.quick need no extra parameter.
@@ -60,6 +61,8 @@ def interruptible(work: Callable[[], T], stop: threading.Event | None) -> T:
 
     For calls into clingo that cannot be interrupted (grounding). The abandoned thread
     runs to its end and its result is dropped; clingo releases the GIL while it grounds.
+    The thread is not a daemon: the interpreter waits for it before it exits, since
+    tearing the interpreter down under a clingo call still running crashes it (SIGSEGV).
     """
     if stop is None:
         return work()
@@ -72,7 +75,7 @@ def interruptible(work: Callable[[], T], stop: threading.Event | None) -> T:
         except BaseException as error:  # handed to the waiting thread below
             failure.append(error)
 
-    helper = threading.Thread(target=run, name="rplanes-ground", daemon=True)
+    helper = threading.Thread(target=run, name="rplanes-ground", daemon=False)
     helper.start()
     while helper.is_alive():
         helper.join(POLL_SECONDS)

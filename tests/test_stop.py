@@ -126,3 +126,27 @@ def test_interruptible_returns_the_result_and_passes_on_errors() -> None:
     assert interruptible(lambda: 41 + 1, stop) == 42
     with pytest.raises(ZeroDivisionError):
         interruptible(lambda: 1 // 0, stop)
+
+
+def test_a_process_that_exits_after_a_stop_while_grounding_exits_cleanly() -> None:
+    # Regression: the interpreter tore itself down under the abandoned grounding (SIGSEGV).
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = (
+        "import threading, clingo\n"
+        "from rplanes.stopping import Stopped, interruptible\n"
+        "ctl = clingo.Control(['--warn=none'])\n"
+        "ctl.add('base', [], 'p(X,Y) :- X=1..1200, Y=1..1200.')\n"
+        "stop = threading.Event(); threading.Timer(0.2, stop.set).start()\n"
+        "try:\n"
+        "    interruptible(lambda: ctl.ground([('base', [])]), stop)\n"
+        "except Stopped:\n"
+        "    print('stopped')\n"
+    )
+    root = Path(__file__).resolve().parent.parent
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
