@@ -3,5 +3,7 @@
 `strategy` decides how a task is searched (a pure function to a `Strategy`),
 `solve` runs a task end to end by that strategy, `session` owns the clingo
 control, `formulations` the ways to search the horizon, `lns` and `banded` the
-large-neighbourhood searches, `options` the knobs a caller sets.
+large-neighbourhood searches, `options` the knobs a caller sets, `deadline` a
+deadline's bound and what the shortest plan takes, `optional` the choice of
+optional goals.
 """

@@ -25,6 +25,9 @@ between the quick plan and the lower bound; this module measures those two
 and runs the `Strategy` it returns (over the ground limit, the best
 list-scheduled plan found in the time left, with ``lns`` also searched in
 bands around it: rplanes.search.banded).
+
+A deadline (``SolveOptions.deadline``) bounds the horizon searched, and optional
+goals are planned around it: rplanes.search.deadline.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ import functools
 import threading
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 from clingo import Symbol
 
@@ -42,11 +46,12 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
-from rplanes.plan import Plan, Step
+from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
 from rplanes.quick.list_search import improve_list_plan
 from rplanes.search.banded import Banded, banded_search
+from rplanes.search.deadline import deadline_upper, refuted, solve_within
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
@@ -71,6 +76,14 @@ def quick_steps(
     """Return the quick plan: the serial greedy one, or in parallel mode the shorter
     of it and the two-arm list-scheduled one."""
     steps = greedy_plan(model, graph, bounds, start)
+    empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
+    if start.carrying or start.under_way or start.lost or empty_handed:
+        # a mid-work start: the serial plan (which ends with a tool in every working
+        # hand, and sets down first what is carried), once what is under way has ended
+        return [
+            replace(s, start=s.start + start.settle_ticks(), end=s.end + start.settle_ticks())
+            for s in steps
+        ]
     if serial:
         return steps
     parallel = list_plan(model, graph, bounds, start)
@@ -150,7 +163,10 @@ def _improve(
         quick.steps,
         max(0.0, seconds),
         stop=lambda: stop is not None and stop.is_set(),
-        progress=lambda m: report(f"makespan {m} at {time.perf_counter() - began:.2f} s"),
+        progress=lambda m: report(
+            f"makespan {m} at {time.perf_counter() - began:.2f} s "
+            f"(makespan / lower bound = {gap_ratio(m, bounds.lower):.2f})"
+        ),
     )
 
 
@@ -201,23 +217,29 @@ def solve_goals(
 
     Setting `stop` from another thread ends the search as the time limit would,
     within half a second in any phase (rplanes.stopping): the result holds the best
-    plan found so far, not proven optimal; NoPlanError when there is none yet.
+    plan found so far, not proven optimal; NoPlanError when there is none yet. With a
+    deadline or optional goals, rplanes.search.deadline runs the solves. The
+    plan carries the lower bound proven (`Plan.lower_bound`).
     """
+    options = options or SolveOptions()
     with watching(stop):
         try:
-            return _solve_goals(model, goals, options or SolveOptions(), progress, stop)
+            if options.deadline is None and not options.optional:
+                return _solve(model, goals, options, progress, stop).certify()
+            return solve_within(_solve, model, goals, options, progress, stop).certify()
         except Stopped:
             raise NoPlanError("stopped before the first plan was found", proven=False) from None
 
 
-def _solve_goals(
+def _solve(
     model: Model,
     goals: Sequence[Goal],
     options: SolveOptions,
     progress: Progress | None,
     stop: threading.Event | None,
 ) -> SolveResult:
-    """Do what `solve_goals` says; Stopped before the quick plan exists."""
+    """Plan `goals` with no horizon past `options.deadline` searched (`optional` unread);
+    raise DeadlineError when the search proves that no plan ends by it."""
     report: Progress = progress or (lambda _message: None)
     began = time.perf_counter()
     start = options.start or default_start(model)
@@ -226,15 +248,24 @@ def _solve_goals(
     graph: TaskGraph = interruptible(lambda: build_task_graph(facts, first_choice), stop)
     bounds = compute_bounds(graph, start, options.serial)
     quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
-    report(f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower}")
+    report(
+        f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
+        f"(makespan / lower bound = {gap_ratio(quick.makespan, bounds.lower):.2f})"
+    )
     if not graph.jobs:
         quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
-    size = ground_estimate(graph, bounds, quick.makespan)
-    strategy = plan_strategy(size, quick.makespan - bounds.lower, options)
-    over = f" (over the limit {options.ground_limit})" if strategy.formulation == LIST else ""
-    report(f"strategy: {strategy.describe()}, about {size} start atoms{over}")
+    # a deadline below the quick plan's end is the highest horizon searched
+    upper = quick.makespan
+    if options.deadline is not None:
+        upper = deadline_upper(bounds.lower, quick.makespan, options.deadline)
+    size = ground_estimate(graph, bounds, upper)
+    strategy = plan_strategy(size, upper - bounds.lower, options)
     if strategy.formulation == LIST:
+        report(
+            f"strategy: {strategy.describe()}, about {size} start atoms (over the limit "
+            f"{options.ground_limit})"
+        )
         return _too_big(
             model,
             goals,
@@ -258,13 +289,18 @@ def _solve_goals(
         quick = Plan(model.name, list(goals), steps)
     if stop_requested():
         return _unimproved(quick, bounds.lower, first_makespan, strategy, stopped=True)
+    upper = min(upper, quick.makespan)
+    if quick.makespan > upper:  # no plan is known within the horizon: none to start from
+        strategy = strategy.without_a_plan()
+    report(f"strategy: {strategy.describe()}, about {size} start atoms")
     until = strategy.search_until
     deadline = None if until is None else began + until
     known = facts + bound_facts(bounds)
-    if strategy.top_down:  # grounds every tick up to the quick plan's end
-        known.append(ceiling(quick.makespan))
+    if strategy.top_down:  # grounds every tick up to `upper` at once
+        known.append(ceiling(upper))
     ctl = control(options, strategy, known)
     run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
+    run.lower, run.upper = bounds.lower, quick.makespan
     if strategy.lns_seconds > 0:
         run.quick_starts = plan_starts(quick, graph)
         run.lns_call = strategy.lns_seconds
@@ -274,12 +310,14 @@ def _solve_goals(
     except Stopped:
         return _unimproved(quick, bounds.lower, first_makespan, strategy, stopped=True)
     try:
-        makespan, exhausted, lower = FORMULATIONS[strategy.formulation](
-            run, bounds.lower, quick.makespan
-        )
+        makespan, exhausted, lower = FORMULATIONS[strategy.formulation](run, bounds.lower, upper)
     except Stopped:  # while grounding a horizon: keep the best answer so far
         lower, exhausted = bounds.lower, False
         makespan = quick.makespan if run.best_atoms is None else run.measure(run.best_atoms)
+    if lower > upper:  # proven: no plan within upper, so upper is a deadline below the quick plan
+        if options.deadline is None:
+            raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
+        raise refuted(options.deadline, quick.makespan)
     if run.best_atoms is None:
         # the quick plan, or on a big grounding the list scheduler's better one
         unimproved = _unimproved(quick, lower, first_makespan, strategy, stopped=run.stopped())
