@@ -23,7 +23,8 @@ from test_cli import run_main
 from ui_util import serving
 
 from rplanes.errors import ModelError
-from rplanes.load.loader import FAMILY_KEYS, ROBOT_KEYS, TOP_KEYS, UNIT_KEYS, model_from_text
+from rplanes.load.loader import model_from_text
+from rplanes.load.reader import FAMILY_KEYS, ROBOT_KEYS, TOP_KEYS, UNIT_KEYS
 from rplanes.ui import UiServer, make_server
 
 ROOT = Path(__file__).resolve().parent.parent
