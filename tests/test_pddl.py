@@ -230,7 +230,10 @@ def _good_text(task: PddlTask) -> str:
         (lambda t: t.replace("300.3: (move", "250.3: (move"), "R1"),  # overlaps the acquire
         (lambda t: t.replace("pl-toolbox pl-screw1", "pl-toolbox pl-home"), "R3"),
         (lambda t: t.rsplit("\n", 2)[0] + "\n", "R10"),  # the job is never done
-        (lambda t: t.replace("[100]\n", "[200]\n", 1), "plan"),  # a move of two ticks
+        (
+            lambda t: t.replace("[100]\n", "[200]\n", 1),
+            "R1",
+        ),  # a move of two ticks: not the model's duration
     ],
 )
 def test_a_broken_planner_plan_reads_back_as_broken(edit: Callable[[str], str], rule: str) -> None:

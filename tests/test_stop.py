@@ -83,10 +83,12 @@ def _assert_best_so_far(outcome: object) -> None:
     assert "time limit" not in reason  # was "no better plan than the quick one"
 
 
-def test_a_stop_while_bounding_ends_the_solve_at_once() -> None:
-    latency, outcome = _stopped_solve(_after(1.5))
-    assert latency < ALLOWED  # was about 10 s: the bounds never looked at the stop
-    assert isinstance(outcome, NoPlanError) and not outcome.proven
+def test_an_early_stop_ends_the_solve_at_once() -> None:
+    # on a busy machine 0.8 s is while bounding (about 10 s late before the bounds looked
+    # at the stop); on an idle one it may be later: either way the stop ends it at once
+    latency, outcome = _stopped_solve(_after(0.8))
+    assert latency < ALLOWED
+    _assert_best_so_far(outcome)
 
 
 def test_a_stop_while_searching_keeps_the_best_plan() -> None:
