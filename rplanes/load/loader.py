@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
 from typing import Any, TypeVar
 
 from rplanes.errors import ModelError, Problem
+from rplanes.inputs import InputError, read_text
 from rplanes.load.checks import check_draft
 from rplanes.load.reader import Draft, WrittenPart, comes_before, merged, read_draft
 from rplanes.load.validate import Report, dismantle_set, resolve_goals
@@ -39,11 +39,9 @@ def read_model_file(path: str | os.PathLike[str]) -> tuple[str, str]:
     """Return the text and name of the model file at `path`; ModelError if unreadable."""
     name = os.fspath(path)
     try:
-        return Path(name).read_text(encoding="utf-8"), name
-    except (OSError, UnicodeDecodeError) as error:
-        raise ModelError(
-            [Problem(name, "", f"cannot read the model file: {error}", "check the path")]
-        ) from error
+        return read_text(name, "model file"), name
+    except InputError as error:
+        raise ModelError([error.problem]) from None
 
 
 def load_model(path: str | os.PathLike[str]) -> Model:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, fields, replace
 import yaml
 
 from rplanes.errors import Problem
+from rplanes.inputs import InputError, check_text, compose_yaml
 from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import (
     ABSTRACT_ACTIONS,
@@ -63,7 +64,9 @@ def read_draft(report: Report, text: str) -> Draft | None:
 def _compose(report: Report, text: str) -> yaml.Node | None:
     """Return the YAML node tree of `text`, or None after reporting a syntax error."""
     try:
-        return yaml.compose(text, Loader=yaml.SafeLoader)
+        return compose_yaml(check_text(text, report.file, "model file"), report.file, "model file")
+    except InputError as error:
+        report.problems.append(error.problem)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         message = f"YAML syntax error: {error.problem or error.context}"

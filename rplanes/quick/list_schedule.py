@@ -34,6 +34,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import Model, StartState
 from rplanes.plan import Step
+from rplanes.stopping import checkpoint
 
 
 @dataclass
@@ -407,6 +408,7 @@ class ListScheduler:
         end = self.state.end
         left = [] if among is None else list(among)
         while len(end) < len(self.jobs) if among is None else any(j not in end for j in left):
+            checkpoint()  # a caller's stop (rplanes.stopping), once per job placed
             self._place_one(rule, among)
             if limit is not None and self.makespan() > limit:
                 return False

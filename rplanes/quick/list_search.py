@@ -30,6 +30,7 @@ from rplanes.quick.list_schedule import (
     makespan_of,
     noisy_rule,
 )
+from rplanes.stopping import watching
 
 __all__ = ["Improver", "More", "Task", "improve_list_plan", "improve_search", "summed_score"]
 
@@ -173,4 +174,7 @@ def improve_list_plan(
             return done < passes
         return clock() - began < seconds
 
-    return improver(Task(model, graph, bounds, start), best, more, progress, seed)
+    # A pass is not cut short (that would lose the best plan): `stop()` ends the search
+    # between passes, each a fraction of a second, so the checkpoints are off here.
+    with watching(None):
+        return improver(Task(model, graph, bounds, start), best, more, progress, seed)

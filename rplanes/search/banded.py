@@ -31,6 +31,7 @@ from rplanes.search.formulations import neighbourhoods
 from rplanes.search.options import Progress, SolveOptions
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
 from rplanes.search.strategy import BISECT, Strategy
+from rplanes.stopping import Stopped
 
 
 @dataclass
@@ -92,8 +93,11 @@ def banded_search(
         run = Run(control(options, settings, known), deadline, began, report, measure, stop)
         run.best_makespan = makespan
         run.lower = bounds.lower  # a band's refutations prove nothing of the whole
-        run.ground([("base", [])])
-        run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+        try:
+            run.ground([("base", [])])
+            run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+        except Stopped:  # keep the best plan of the bands before
+            break
         run.horizon = makespan
         found = neighbourhoods(run, starts, makespan, bounds.lower, strategy.lns_seconds)
         result.bands += 1

@@ -65,6 +65,7 @@ class SolveResult:
     rules: int = 0
     reason: str = ""
     costs: list[int] = field(default_factory=list)  # objective levels 2 and 3 (docs/reference.md)
+    stopped: bool = False  # the caller's stop ended the search before its proof
     strategy: Strategy | None = None  # what the search ran; None: nothing to search (no jobs)
     done: list[Goal] = field(default_factory=list)  # the optional goals the plan does
     dropped: list[Dropped] = field(default_factory=list)  # the optional goals it does not

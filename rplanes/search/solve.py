@@ -57,6 +57,7 @@ from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
 from rplanes.search.strategy import AUTO, LIST, Strategy, plan_strategy
+from rplanes.stopping import Stopped, interruptible, stop_requested, watching
 
 __all__ = [
     "FORMULATION_NAMES",
@@ -183,6 +184,25 @@ def ground_estimate(graph: TaskGraph, bounds: Bounds, horizon: int) -> int:
     )
 
 
+def _unimproved(
+    quick: Plan, lower: int, first_makespan: int, strategy: Strategy, stopped: bool
+) -> SolveResult:
+    """Return the best plan found before the schedule's search (the quick plan, or the
+    list scheduler's better one), with the reason the search did not improve on it."""
+    quick.makespan = max((s.end for s in quick.steps), default=0)
+    before = "the quick plan" if quick.makespan == first_makespan else "the list scheduler's"
+    why = "before the stop" if stopped else "within the time limit"
+    return SolveResult(
+        Status.FEASIBLE,
+        quick,
+        lower,
+        first_makespan,
+        reason=f"the solver found no plan shorter than {before} ({quick.makespan} ticks) {why}",
+        strategy=strategy,
+        stopped=stopped,
+    )
+
+
 # What SolveOptions.formulation may name.
 FORMULATION_NAMES = (AUTO, *FORMULATIONS)
 
@@ -196,15 +216,20 @@ def solve_goals(
 ) -> SolveResult:
     """Plan `goals` (already resolved against `model`) and return the best plan found.
 
-    Setting `stop` from another thread ends the search as the time limit would:
-    the result holds the best plan found so far, not proven optimal. With a
+    Setting `stop` from another thread ends the search as the time limit would,
+    within half a second in any phase (rplanes.stopping): the result holds the best
+    plan found so far, not proven optimal; NoPlanError when there is none yet. With a
     deadline or optional goals, rplanes.search.deadline runs the solves. The
     plan carries the lower bound proven (`Plan.lower_bound`).
     """
     options = options or SolveOptions()
-    if options.deadline is None and not options.optional:
-        return _solve(model, goals, options, progress, stop).certify()
-    return solve_within(_solve, model, goals, options, progress, stop).certify()
+    with watching(stop):
+        try:
+            if options.deadline is None and not options.optional:
+                return _solve(model, goals, options, progress, stop).certify()
+            return solve_within(_solve, model, goals, options, progress, stop).certify()
+        except Stopped:
+            raise NoPlanError("stopped before the first plan was found", proven=False) from None
 
 
 def _solve(
@@ -220,7 +245,9 @@ def _solve(
     began = time.perf_counter()
     start = options.start or default_start(model)
     facts = build_facts(model, goals, start)
-    graph: TaskGraph = build_task_graph(facts, options.first_choice)
+    first_choice = options.first_choice
+    graph: TaskGraph = interruptible(lambda: build_task_graph(facts, first_choice), stop)
+    # the destructive bound runs within min(0.5 s, 5 % of the limit): within a stop's latency
     bounds = raised(
         graph, compute_bounds(graph, start, options.serial), options.serial, options.time_limit
     )
@@ -264,6 +291,8 @@ def _solve(
         share = strategy.list_share(time.perf_counter() - began)
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)
+    if stop_requested():
+        return _unimproved(quick, bounds.lower, first_makespan, strategy, stopped=True)
     upper = min(upper, quick.makespan)
     if quick.makespan > upper:  # no plan is known within the horizon: none to start from
         strategy = strategy.without_a_plan()
@@ -285,26 +314,28 @@ def _solve(
         run.quick_starts = plan_starts(quick, graph)
         run.lns_call = strategy.lns_seconds
         run.lns_rounds = strategy.lns_rounds
-    run.ground([("base", [])])
-    makespan, exhausted, lower = FORMULATIONS[strategy.formulation](run, bounds.lower, upper)
+    try:
+        run.ground([("base", [])])
+    except Stopped:
+        return _unimproved(quick, bounds.lower, first_makespan, strategy, stopped=True)
+    try:
+        makespan, exhausted, lower = FORMULATIONS[strategy.formulation](run, bounds.lower, upper)
+    except Stopped:  # while grounding a horizon: keep the best answer so far
+        lower, exhausted = bounds.lower, False
+        makespan = quick.makespan if run.best_atoms is None else run.measure(run.best_atoms)
     if lower > upper:  # proven: no plan within upper, so upper is a deadline below the quick plan
         if options.deadline is None:
             raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
         raise refuted(options.deadline, quick.makespan)
-    reason = ""
     if run.best_atoms is None:
         # the quick plan, or on a big grounding the list scheduler's better one
-        quick.makespan = max((s.end for s in quick.steps), default=0)
-        plan = quick
-        reason = (
-            f"the solver found no plan shorter than the best one before it "
-            f"({quick.makespan} ticks) within the time limit"
-        )
-    else:
-        steps = decode_starts(run.best_atoms, graph, start)
-        plan = Plan(model.name, list(goals), steps, optimal=exhausted)
-        if plan.makespan != makespan:
-            raise AssertionError(f"decoded makespan {plan.makespan} != {makespan}")
+        unimproved = _unimproved(quick, lower, first_makespan, strategy, stopped=run.stopped())
+        unimproved.ground_seconds, unimproved.solve_seconds = run.ground_seconds, run.solve_seconds
+        return unimproved
+    steps = decode_starts(run.best_atoms, graph, start)
+    plan = Plan(model.name, list(goals), steps, optimal=exhausted)
+    if plan.makespan != makespan:
+        raise AssertionError(f"decoded makespan {plan.makespan} != {makespan}")
     stats = ctl.statistics.get("problem", {}).get("lp", {})
     return SolveResult(
         status=Status.OPTIMAL if exhausted else Status.FEASIBLE,
@@ -315,7 +346,7 @@ def _solve(
         solve_seconds=run.solve_seconds,
         atoms=int(stats.get("atoms", 0)),
         rules=int(stats.get("rules", 0)),
-        reason=reason,
         costs=run.best_cost,
         strategy=strategy,
+        stopped=run.stopped() and not exhausted,
     )

@@ -49,6 +49,7 @@ from pathlib import Path
 from typing import Any
 
 from rplanes.errors import ModelError, Problem
+from rplanes.inputs import InputError, load_json
 from rplanes.load.loader import load_model, model_from_text
 from rplanes.model import Faults, Goal, Model
 from rplanes.plan import Plan, plan_from_json
@@ -63,6 +64,7 @@ MAX_RUNNING = 2  # solves at once: each takes a core
 MAX_JOBS = 100  # jobs remembered; the oldest finished ones are forgotten first
 MAX_UPLOADS = 50  # uploaded models remembered; the oldest are forgotten first
 MAX_TIME_LIMIT = 24 * 3600.0
+REQUEST_SECONDS = 30  # the longest pause while a client sends one request
 # The page runs only its own script: no inline script, no event handler attributes
 # (a second guard after the page's SVG clean-up); the pictures' inline styles may stay.
 CSP = (
@@ -327,6 +329,9 @@ class Handler(BaseHTTPRequestHandler):
     server: UiServer
     server_version = "rplanes-ui"
     protocol_version = "HTTP/1.1"
+    # Seconds a client may pause while sending: a body shorter than its Content-Length
+    # would otherwise hold its thread for ever.
+    timeout = REQUEST_SECONDS
 
     def log_message(self, format: str, *args: Any) -> None:
         if self.server.verbose:
@@ -376,7 +381,8 @@ class Handler(BaseHTTPRequestHandler):
         if host is None:
             return
         name = host.rsplit(":", 1)[0] if not host.endswith("]") else host
-        if name not in ("127.0.0.1", "localhost", "[::1]"):
+        # Host names are case-insensitive (RFC 9110 section 4.2.3): LOCALHOST is localhost.
+        if name.lower() not in ("127.0.0.1", "localhost", "[::1]"):
             raise HttpError(
                 HTTPStatus.FORBIDDEN, f"this server answers only on localhost, not {host}"
             )
@@ -451,25 +457,43 @@ class Handler(BaseHTTPRequestHandler):
             length = int(length_text)
         except ValueError:
             raise HttpError(HTTPStatus.BAD_REQUEST, "bad Content-Length") from None
-        if length < 0 or length > MAX_BODY:
+        if length < 0:
+            self.close_connection = True
+            raise HttpError(
+                HTTPStatus.BAD_REQUEST,
+                f"bad Content-Length {length}: a body's length is 0 or more bytes",
+            )
+        if length > MAX_BODY:
             self.close_connection = True
             raise HttpError(
                 HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
                 f"a request body holds at most {MAX_BODY} bytes",
             )
-        raw = self.rfile.read(length)
+        try:
+            raw = self.rfile.read(length)
+        except TimeoutError:
+            self.close_connection = True
+            raise HttpError(
+                HTTPStatus.REQUEST_TIMEOUT, f"the body did not come within {REQUEST_SECONDS} s"
+            ) from None
+        if len(raw) < length:
+            self.close_connection = True
+            raise HttpError(
+                HTTPStatus.BAD_REQUEST,
+                f"the body ended after {len(raw)} of its {length} bytes (Content-Length)",
+            )
         if kind != "application/json":
             raise HttpError(
                 HTTPStatus.UNSUPPORTED_MEDIA_TYPE, "send JSON, with Content-Type: application/json"
             )
         try:
-            return json.loads(raw.decode("utf-8"))
+            text = raw.decode("utf-8")
         except UnicodeDecodeError:
             raise HttpError(HTTPStatus.BAD_REQUEST, "the body is not UTF-8") from None
-        except json.JSONDecodeError as error:
-            raise HttpError(
-                HTTPStatus.BAD_REQUEST, f"the body is not JSON: {error.msg} at {error.pos}"
-            ) from None
+        try:
+            return load_json(text, "the body", "request body", expect=object)
+        except InputError as error:
+            raise HttpError(HTTPStatus.BAD_REQUEST, error.problem.message) from None
 
     def _upload(self) -> None:
         obj = _object(self._body())
