@@ -16,6 +16,7 @@ from rplanes.errors import ModelError, Problem
 from rplanes.model import (
     BARE,
     FIX,
+    LEAVES_STATUS,
     ActionEntry,
     Goal,
     Model,
@@ -37,16 +38,7 @@ NEEDS: Mapping[str, str] = {
     "adjust-in": "attached",
     "adjust-out": "attached",
 }
-LEAVES: Mapping[str, str] = {
-    "detach": "loose",
-    "remove": "loose",
-    "stow": "stowed",
-    "unstow": "loose",
-    "attach": "attached",
-    "replace": "attached",
-    "adjust-in": "attached",
-    "adjust-out": "attached",
-}
+LEAVES: Mapping[str, str] = LEAVES_STATUS  # the status each action leaves
 _ORDER = "order the list by status: detach/remove, stow, unstow, attach/replace"
 _PLAIN = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_+-]*")
 
