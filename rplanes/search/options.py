@@ -69,6 +69,8 @@ class SolveResult:
     strategy: Strategy | None = None  # what the search ran; None: nothing to search (no jobs)
     done: list[Goal] = field(default_factory=list)  # the optional goals the plan does
     dropped: list[Dropped] = field(default_factory=list)  # the optional goals it does not
+    # counts of what the search did, e.g. "window.tried" (rplanes.search.neighbourhoods)
+    statistics: dict[str, int] = field(default_factory=dict)
 
     def certify(self) -> SolveResult:
         """Write the proven lower bound into the plan file, and return the result.

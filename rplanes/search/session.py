@@ -100,11 +100,13 @@ class Run:
             if self.stopped() or (limit is not None and limit <= 0.1):
                 return bool(handle.wait(0))
 
-    def solve(self, assumptions: Sequence[Symbol] = ()) -> tuple[bool | None, bool]:
-        """Solve once with `assumptions` true; return (satisfiable or None if unknown,
-        search exhausted)."""
+    def solve(
+        self, assumptions: Sequence[Symbol] = (), literals: Sequence[tuple[Symbol, bool]] = ()
+    ) -> tuple[bool | None, bool]:
+        """Solve once with `assumptions` true (and each of `literals` as it says); return
+        (satisfiable or None if unknown, search exhausted)."""
         began = time.perf_counter()
-        fixed = [(atom, True) for atom in assumptions]
+        fixed = [(atom, True) for atom in assumptions] + list(literals)
         with self.ctl.solve(on_model=self.on_model, async_=True, assumptions=fixed) as handle:
             finished = self._wait(handle)
             if not finished:
@@ -200,6 +202,14 @@ def ask_fixed(
     atoms = run.ctl.symbolic_atoms
     if any(atoms[atom] is None for atom in fixed):  # a start the windows rule out
         return False
+    return ask_assuming(run, h, [(atom, True) for atom in fixed], seconds)
+
+
+def ask_assuming(
+    run: Run, h: int, literals: Sequence[tuple[Symbol, bool]], seconds: float
+) -> list[Symbol] | bool | None:
+    """Return a plan within `h` ticks with each of `literals` as it says; False when
+    there is none, None when `seconds` ran out first (rplanes.search.neighbourhoods)."""
     whole = run.deadline
     run.deadline = time.perf_counter() + seconds
     if whole is not None:
@@ -210,7 +220,7 @@ def ask_fixed(
     run.horizon = h
     opt_mode(run.ctl, "ignore")
     try:
-        sat, _ = run.solve(fixed)
+        sat, _ = run.solve(literals=literals)
     finally:
         run.deadline = whole
     return run.best_atoms if sat else sat

@@ -51,6 +51,7 @@ from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
 from rplanes.quick.list_search import improve_list_plan
+from rplanes.search import portfolio
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.deadline import deadline_upper, refuted, solve_within
 from rplanes.search.formulations import FORMULATIONS
@@ -265,6 +266,11 @@ def _solve(
         upper = deadline_upper(bounds.lower, quick.makespan, options.deadline)
     size = ground_estimate(graph, bounds, upper)
     strategy = plan_strategy(size, upper - bounds.lower, options)
+    if portfolio.applies(options):  # both sides at once, one thread each
+        task = portfolio.Task(
+            model, list(goals), facts, graph, bounds, start, quick, options, strategy, size, began
+        )
+        return portfolio.solve_portfolio(task, report, stop)
     if strategy.formulation == LIST:
         report(
             f"strategy: {strategy.describe()}, about {size} start atoms (over the limit "

@@ -1,0 +1,370 @@
+"""Both sides at once: a plan worker and a bound worker sharing the incumbent and the bound.
+
+With two threads or more and the `auto` formulation, rplanes.search.solve
+hands a task here once its quick plan and bounds are known:
+
+- the **plan worker** improves the incumbent: list scheduling first (as long
+  as `auto` would give it), then, when the schedule can be grounded whole,
+  the adaptive neighbourhoods of rplanes.search.neighbourhoods on one grounding
+  of every tick up to the incumbent's end;
+- the **bound worker** raises the bound: the destructive bound
+  (rplanes.bounds.destructive) for tasks too big for the solve's own short
+  run of it, then the ``incremental`` formulation, refuting horizons from the
+  bound up; the first horizon that fits is the optimum, and the same call
+  optimises the lower objective levels. It gets the threads past the first two
+  (clingo's own parallel portfolio, ``--parallel-mode``).
+
+They share one `Shared`: each better plan and each higher bound is reported
+(the usual progress lines) and seen by the other at once. The plan worker
+stops when the incumbent meets the bound; the bound worker's search at that
+horizon is then the proof. The workers are threads: clingo releases the GIL
+while it grounds and solves, so two controls solve in parallel (measured:
+two threads in one process took as much CPU as two processes side by side),
+and the stop event, the incumbent and the bound are shared without copying.
+The pure-Python phases (list scheduling, the destructive bound) do share
+the GIL, so the bound worker's destructive phase is kept short.
+"""
+
+from __future__ import annotations
+
+import functools
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import clingo
+from clingo import Number, Symbol
+
+from rplanes.bounds.compute import Bounds
+from rplanes.bounds.destructive import SECONDS as DESTRUCTIVE_SECONDS
+from rplanes.bounds.destructive import SOLVE_JOBS, destructive_bound
+from rplanes.decode.replay import decode_starts, plan_starts
+from rplanes.ground.tasks import TaskGraph
+from rplanes.model import Goal, Model, StartState
+from rplanes.plan import Plan, Step, gap_ratio
+from rplanes.quick.list_search import improve_list_plan
+from rplanes.search.formulations import FORMULATIONS
+from rplanes.search.neighbourhoods import Neighbourhoods
+from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
+from rplanes.search.session import (
+    Run,
+    ask_assuming,
+    bound_facts,
+    ceiling,
+    control,
+    makespan_of_starts,
+)
+from rplanes.search.strategy import (
+    AUTO,
+    BISECT,
+    INCREMENTAL,
+    LIST,
+    LNS_SECONDS,
+    Strategy,
+)
+from rplanes.stopping import Stopped, watching
+
+# The most of the time limit the bound worker's destructive bound takes.
+DESTRUCTIVE_SHARE = 0.1
+# Seconds between the main thread's looks at the caller's stop and the workers.
+POLL_SECONDS = 0.05
+
+
+def applies(options: SolveOptions) -> bool:
+    """Say whether a solve runs as a portfolio: `auto`, two threads or more, no deadline."""
+    return (
+        options.formulation == AUTO
+        and options.threads > 1
+        and options.deadline is None
+        and not options.optional
+    )
+
+
+@dataclass(frozen=True)
+class Task:
+    """What both workers read: the task as rplanes.search.solve prepared it."""
+
+    model: Model
+    goals: list[Goal]
+    facts: list[Symbol]
+    graph: TaskGraph
+    bounds: Bounds
+    start: StartState
+    quick: Plan
+    options: SolveOptions
+    strategy: Strategy  # what `auto` would run on one thread
+    size: int  # start atoms of the whole schedule up to the quick plan's end
+    began: float
+
+    def groundable(self) -> bool:
+        return self.strategy.formulation != LIST
+
+    def deadline(self) -> float | None:
+        limit = self.options.time_limit
+        return None if limit is None else self.began + limit
+
+
+@dataclass(frozen=True)
+class Proof:
+    """The bound worker's answer at the first horizon that fits."""
+
+    atoms: list[Symbol]
+    costs: list[int]
+    exhausted: bool  # every objective level proven
+
+
+@dataclass
+class Shared:
+    """The incumbent and the bound, as the workers change them."""
+
+    steps: list[Step]
+    makespan: int
+    lower: int
+    began: float
+    report: Progress
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    proof: Proof | None = None
+    statistics: dict[str, int] = field(default_factory=dict)
+
+    def _ratio(self, makespan: int, lower: int) -> str:
+        return f"makespan / lower bound = {gap_ratio(makespan, lower):.2f}"
+
+    def offer(self, steps: list[Step], makespan: int) -> None:
+        """Keep a plan if it is better than the incumbent, and say so."""
+        with self.lock:
+            if makespan >= self.makespan:
+                return
+            self.steps, self.makespan = steps, makespan
+            elapsed = time.perf_counter() - self.began
+            self.report(
+                f"makespan {makespan} at {elapsed:.2f} s ({self._ratio(makespan, self.lower)})"
+            )
+
+    def raise_lower(self, bound: int) -> None:
+        """Keep a higher bound, and say so."""
+        with self.lock:
+            if bound <= self.lower:
+                return
+            self.lower = bound
+            elapsed = time.perf_counter() - self.began
+            self.report(
+                f"lower bound {bound} at {elapsed:.2f} s (horizon {bound - 1} refuted; "
+                f"best makespan {self.makespan}, {self._ratio(self.makespan, bound)})"
+            )
+
+    def met(self) -> bool:
+        """Whether the incumbent is proven of least makespan (or the proof is in)."""
+        return self.proof is not None or self.lower >= self.makespan
+
+
+class _BoundRun(Run):
+    """A session whose refutations raise the shared bound."""
+
+    shared: Shared
+
+    def raise_lower(self, bound: int) -> None:
+        self.lower = max(self.lower, bound)
+        self.shared.raise_lower(bound)
+
+    def on_model(self, model: clingo.Model) -> None:
+        self.best_atoms = list(model.symbols(shown=True))
+        self.best_cost = list(model.cost)
+
+
+def _plan_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
+    """Improve the incumbent until it meets the bound, the time is up or `stop`."""
+    deadline = task.deadline()
+    halted: Callable[[], bool] = lambda: stop.is_set() or shared.met()  # noqa: E731
+    strategy = task.strategy
+    listed = strategy.list_seconds
+    if strategy.formulation == LIST and not task.options.serial:
+        listed = strategy.list_share(0.0)  # nothing to ground: the list scheduler's time
+    if listed > 0:
+        left = listed - (time.perf_counter() - task.began)
+        steps, passes = improve_list_plan(
+            task.model,
+            task.graph,
+            task.bounds,
+            task.start,
+            shared.steps,
+            max(0.0, left),
+            stop=halted,
+            progress=lambda _m: None,  # offered below, with its steps
+        )
+        shared.statistics["list.passes"] = passes
+        shared.offer(steps, max((s.end for s in steps), default=0))
+    if not task.groundable() or halted():
+        return
+    _neighbourhood_phase(task, shared, stop, deadline, halted)
+
+
+def _neighbourhood_phase(
+    task: Task,
+    shared: Shared,
+    stop: threading.Event,
+    deadline: float | None,
+    halted: Callable[[], bool],
+) -> None:
+    """Shorten the incumbent by adaptive neighbourhoods on one grounding up to its end."""
+    with shared.lock:
+        steps, makespan = shared.steps, shared.makespan
+    graph = task.graph
+    settings = replace(task.strategy, formulation=BISECT)  # one grounding, many horizons
+    known = [*task.facts, *bound_facts(task.bounds), ceiling(makespan)]
+    measure = functools.partial(makespan_of_starts, graph)
+    run = Run(
+        control(replace(task.options, threads=1), settings, known),
+        deadline,
+        task.began,
+        lambda _message: None,
+        measure,
+        stop,
+    )
+    try:
+        run.ground([("base", [])])
+        run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+    except Stopped:
+        return
+    run.horizon = makespan
+    grounded = [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
+    search = Neighbourhoods(graph, grounded)
+    starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
+    call = task.options.lns if task.options.lns else LNS_SECONDS
+
+    def better(atoms: list[Symbol], found: int) -> None:
+        shared.offer(decode_starts(atoms, graph, task.start), found)
+
+    try:
+        search.search(
+            starts,
+            makespan,
+            lambda: shared.lower,
+            lambda h, literals, seconds: ask_assuming(run, h, literals, seconds),
+            measure,
+            float("inf") if deadline is None else deadline,
+            call,
+            halted,
+            better,
+        )
+    finally:
+        shared.statistics.update(search.tally.counts())
+        shared.statistics["neighbourhoods.ground_ms"] = int(1000 * run.ground_seconds)
+
+
+def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
+    """Raise the bound until it meets the incumbent (then prove it), the time or `stop`."""
+    graph, options = task.graph, task.options
+    if len(graph.jobs) > SOLVE_JOBS:  # the solve's own short run of it skipped these
+        limit = options.time_limit
+        seconds = DESTRUCTIVE_SECONDS if limit is None else DESTRUCTIVE_SHARE * limit
+        found = destructive_bound(
+            graph, task.bounds, options.serial, seconds, lambda: stop.is_set() or shared.met()
+        )
+        shared.raise_lower(found.lower)
+    if not task.groundable() or stop.is_set() or shared.lower >= shared.makespan:
+        return
+    settings = replace(task.strategy, formulation=INCREMENTAL, lns_seconds=0.0, lns_rounds=None)
+    threads = max(1, options.threads - 1)
+    ctl = control(
+        replace(options, threads=threads), settings, [*task.facts, *bound_facts(task.bounds)]
+    )
+    measure = functools.partial(makespan_of_starts, graph)
+    run = _BoundRun(ctl, task.deadline(), task.began, lambda _message: None, measure, stop)
+    run.shared = shared
+    run.lower = shared.lower
+    try:
+        run.ground([("base", [])])
+        makespan, exhausted, _ = FORMULATIONS[INCREMENTAL](run, shared.lower, task.quick.makespan)
+    except Stopped:
+        return
+    if run.best_atoms is not None and measure(run.best_atoms) == makespan:
+        with shared.lock:
+            shared.proof = Proof(run.best_atoms, run.best_cost, exhausted)
+            shared.lower = max(shared.lower, makespan)
+
+
+def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) -> SolveResult:
+    """Run both workers until they meet, the time is up or `stop`; return the best plan."""
+    shared = Shared(task.quick.steps, task.quick.makespan, task.bounds.lower, task.began, report)
+    quiet = threading.Event()  # the workers' own stop: the caller's, or the proof
+    lines = threading.Lock()
+
+    def say(message: str) -> None:
+        with lines:
+            report(message)
+
+    shared.report = say
+    side = "list scheduling" if task.strategy.list_seconds > 0 else ""
+    plan_side = ", then ".join(
+        x for x in (side, "adaptive neighbourhoods" if task.groundable() else "") if x
+    )
+    bound_side = "incremental" if task.groundable() else "the destructive bound"
+    say(
+        f"strategy: portfolio of {task.options.threads} threads: improving the plan "
+        f"({plan_side or 'list scheduling'}) and raising the bound ({bound_side}), "
+        f"about {task.size} start atoms"
+    )
+    failures: list[BaseException] = []
+
+    def worker(body: Callable[[Task, Shared, threading.Event], None]) -> Callable[[], None]:
+        def run() -> None:
+            try:
+                with watching(quiet):
+                    body(task, shared, quiet)
+            except BaseException as error:  # handed to the main thread below
+                failures.append(error)
+                quiet.set()
+
+        return run
+
+    threads = [
+        threading.Thread(target=worker(_plan_worker), name="rplanes-plan"),
+        threading.Thread(target=worker(_bound_worker), name="rplanes-bound"),
+    ]
+    for thread in threads:
+        thread.start()
+    stopped = False
+    while any(t.is_alive() for t in threads):
+        for thread in threads:
+            thread.join(POLL_SECONDS)
+        if stop is not None and stop.is_set() and not quiet.is_set():
+            stopped = True
+            quiet.set()
+        if shared.proof is not None:
+            quiet.set()  # the proof is in: the plan worker has nothing left to do
+    if failures and not isinstance(failures[0], Stopped):
+        raise failures[0]
+    return _result(task, shared, stopped)
+
+
+def _result(task: Task, shared: Shared, stopped: bool) -> SolveResult:
+    """Return the plan both workers reached, with what was proven."""
+    model, goals, strategy = task.model, task.goals, task.strategy
+    proof = shared.proof
+    if proof is not None:
+        steps = decode_starts(proof.atoms, task.graph, task.start)
+        plan = Plan(model.name, list(goals), steps, optimal=proof.exhausted)
+        return SolveResult(
+            Status.OPTIMAL if proof.exhausted else Status.FEASIBLE,
+            plan,
+            max(shared.lower, plan.makespan) if proof.exhausted else shared.lower,
+            task.quick.makespan,
+            costs=proof.costs,
+            strategy=strategy,
+            stopped=stopped and not proof.exhausted,
+            statistics=dict(shared.statistics),
+        )
+    plan = Plan(model.name, list(goals), shared.steps)
+    why = "before the stop" if stopped else "within the time limit"
+    return SolveResult(
+        Status.FEASIBLE,
+        plan,
+        shared.lower,
+        task.quick.makespan,
+        reason=f"the portfolio's best plan {why} is returned, its lower objective levels "
+        "not optimised",
+        strategy=strategy,
+        stopped=stopped,
+        statistics=dict(shared.statistics),
+    )
