@@ -12,6 +12,7 @@ from types import FrameType
 
 from rplanes.cli.args import (
     GOAL_HELP,
+    MAX_THREADS,
     goal_arg,
     ground_limit_arg,
     picture_arg,
@@ -38,8 +39,9 @@ from rplanes.render.text import (
     render_plan,
 )
 from rplanes.search.optional import goal_text
+from rplanes.search.portfolio import cores
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, SolveResult, solve_goals
-from rplanes.search.strategy import BIG_DIVISOR, LNS_SECONDS, TOP_DOWN_GAP
+from rplanes.search.strategy import AUTO, BIG_DIVISOR, LNS_SECONDS, TOP_DOWN_GAP
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -106,8 +108,11 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--threads",
         metavar="N",
         type=threads_arg,
-        default=1,
-        help="solver threads, 1 to 64 (default: 1)",
+        help="threads, 1 to 64; with auto, two or more run a portfolio: one thread "
+        "improves the plan, the others raise the bound, sharing both; 1: one search "
+        "as auto picks it; with a formulation named, clingo's own threads (default: "
+        "with auto every core this process may use, now "
+        f"{min(cores(), MAX_THREADS)}; 1 with a formulation named; see docs/lns.md)",
     )
     sub.add_argument(
         "--ground-limit",
@@ -189,7 +194,7 @@ def _solve(args: argparse.Namespace) -> int:
         first_choice=args.first_choice,
         time_limit=args.time_limit,
         formulation=args.formulation,
-        threads=args.threads,
+        threads=_threads(args),
         ground_limit=args.ground_limit,
         lns=args.lns,
         start=load_state(args.start, model) if args.start else None,
@@ -215,6 +220,14 @@ def _solve(args: argparse.Namespace) -> int:
     if args.gantt is not None:
         draw_gantt(result.plan, args.gantt, model.robot.arms, args.quiet)
     return EXIT_OK
+
+
+def _threads(args: argparse.Namespace) -> int:
+    """Return the threads asked, by default every core for auto's portfolio and one for a
+    formulation named (its search as it always ran)."""
+    if args.threads is not None:
+        return int(args.threads)
+    return min(cores(), MAX_THREADS) if args.formulation == AUTO else 1
 
 
 def optional_lines(result: SolveResult) -> list[str]:

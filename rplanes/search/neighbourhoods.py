@@ -12,8 +12,8 @@ Here a neighbourhood frees a set of jobs picked by one of four kinds:
 
 - ``window``: the jobs that start nearest a random tick;
 - ``arm``: one arm's jobs nearest a random tick (its sequence there);
-- ``bay``: the jobs of one bay, the parts under the same outermost units
-  (the roots of the precedence graph that reach them), nearest a random tick;
+- ``bay``: the jobs of one bay, the units behind the same outermost units
+  (through `comes-before`), nearest a random tick;
 - ``tool``: the jobs one tool does, nearest a random tick;
 
 and the rest of the incumbent is held *elastically*: each job keeps its arm
@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 from clingo import Symbol, SymbolType
 
 from rplanes.ground.tasks import TaskGraph
+from rplanes.model import Model
 
 KINDS = ("window", "arm", "bay", "tool")
 # Ticks earlier than its incumbent start that a held job may start.
@@ -84,30 +85,26 @@ class Tally:
         return out
 
 
-def bays(graph: TaskGraph) -> dict[str, frozenset[str]]:
-    """Return each part's bay: the roots of the part precedence graph that reach it."""
-    parts = {job.part for job in graph.jobs.values()}
+def bays(model: Model) -> dict[str, frozenset[str]]:
+    """Return each unit's bay: the outermost units (none comes before them) that come
+    before it, through `comes-before` (a unit nothing comes before is its own)."""
     before: dict[str, set[str]] = defaultdict(set)
-    for a, b in graph.prec:
-        pa, pb = graph.jobs[a].part, graph.jobs[b].part
-        if pa != pb:
-            before[pb].add(pa)
+    for name, unit in model.units.items():
+        for later in unit.comes_before:
+            before[later].add(name)
     roots: dict[str, frozenset[str]] = {}
 
-    def reach(part: str, seen: frozenset[str]) -> frozenset[str]:
-        if part in roots:
-            return roots[part]
-        above = [p for p in before[part] if p not in seen]
-        found = (
-            frozenset().union(*(reach(p, seen | {part}) for p in above))
-            if above
-            else frozenset({part})
-        )
-        roots[part] = found
-        return found
+    def reach(name: str, path: frozenset[str]) -> frozenset[str]:
+        if name not in roots:
+            above = [u for u in sorted(before[name]) if u not in path]
+            found: frozenset[str] = frozenset({name})
+            if above:
+                found = frozenset().union(*(reach(u, path | {name}) for u in above))
+            roots[name] = found
+        return roots[name]
 
-    for part in sorted(parts):
-        reach(part, frozenset())
+    for name in model.units:
+        reach(name, frozenset())
     return roots
 
 
@@ -130,12 +127,14 @@ class Held:
 class Neighbourhoods:
     """The adaptive search over the four kinds, on one grounding."""
 
-    def __init__(self, graph: TaskGraph, grounded: Sequence[Symbol], seed: int = SEED) -> None:
+    def __init__(
+        self, model: Model, graph: TaskGraph, grounded: Sequence[Symbol], seed: int = SEED
+    ) -> None:
         """`grounded` is every `start/3` atom of the grounding (the atoms a held job
         may not take are assumed false)."""
         self.graph = graph
         self.rng = random.Random(seed)
-        self.bay_of = bays(graph)
+        self.bay_of = bays(model)
         self.by_job: dict[Symbol, list[Symbol]] = defaultdict(list)
         for atom in grounded:
             self.by_job[atom.arguments[1]].append(atom)

@@ -28,6 +28,7 @@ the GIL, so the bound worker's destructive phase is kept short.
 from __future__ import annotations
 
 import functools
+import os
 import threading
 import time
 from collections.abc import Callable
@@ -69,6 +70,11 @@ from rplanes.stopping import Stopped, watching
 DESTRUCTIVE_SHARE = 0.1
 # Seconds between the main thread's looks at the caller's stop and the workers.
 POLL_SECONDS = 0.05
+
+
+def cores() -> int:
+    """Return the cores this process may run on (`rplanes solve`'s default threads)."""
+    return max(1, len(os.sched_getaffinity(0)))
 
 
 def applies(options: SolveOptions) -> bool:
@@ -228,7 +234,7 @@ def _neighbourhood_phase(
         return
     run.horizon = makespan
     grounded = [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
-    search = Neighbourhoods(graph, grounded)
+    search = Neighbourhoods(task.model, graph, grounded)
     starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
     call = task.options.lns if task.options.lns else LNS_SECONDS
 
@@ -249,6 +255,8 @@ def _neighbourhood_phase(
         )
     finally:
         shared.statistics.update(search.tally.counts())
+        if any(search.tally.tried.values()):
+            shared.report(f"neighbourhoods: {search.tally.describe()}")
         shared.statistics["neighbourhoods.ground_ms"] = int(1000 * run.ground_seconds)
 
 
@@ -262,7 +270,8 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
             graph, task.bounds, options.serial, seconds, lambda: stop.is_set() or shared.met()
         )
         shared.raise_lower(found.lower)
-    if not task.groundable() or stop.is_set() or shared.lower >= shared.makespan:
+    # even at the incumbent's makespan: the search there optimises the lower levels
+    if not task.groundable() or stop.is_set():
         return
     settings = replace(task.strategy, formulation=INCREMENTAL, lns_seconds=0.0, lns_rounds=None)
     threads = max(1, options.threads - 1)
@@ -324,7 +333,7 @@ def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) 
     ]
     for thread in threads:
         thread.start()
-    stopped = False
+    stopped, deadline = False, task.deadline()
     while any(t.is_alive() for t in threads):
         for thread in threads:
             thread.join(POLL_SECONDS)
@@ -333,6 +342,8 @@ def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) 
             quiet.set()
         if shared.proof is not None:
             quiet.set()  # the proof is in: the plan worker has nothing left to do
+        if deadline is not None and time.perf_counter() > deadline:
+            quiet.set()  # a grounding still running would overrun the time limit
     if failures and not isinstance(failures[0], Stopped):
         raise failures[0]
     return _result(task, shared, stopped)
