@@ -131,21 +131,29 @@ class Shared:
     report: Progress
     lock: threading.Lock = field(default_factory=threading.Lock)
     proof: Proof | None = None
+    announced: int | None = None  # the best makespan said so far, steps or not
     statistics: dict[str, int] = field(default_factory=dict)
 
     def _ratio(self, makespan: int, lower: int) -> str:
         return f"makespan / lower bound = {gap_ratio(makespan, lower):.2f}"
 
-    def offer(self, steps: list[Step], makespan: int) -> None:
-        """Keep a plan if it is better than the incumbent, and say so."""
+    def announce(self, makespan: int) -> None:
+        """Say that a plan of `makespan` was found (its steps are offered later), once."""
         with self.lock:
-            if makespan >= self.makespan:
+            if makespan >= min(self.makespan, self.announced or makespan + 1):
                 return
-            self.steps, self.makespan = steps, makespan
+            self.announced = makespan
             elapsed = time.perf_counter() - self.began
             self.report(
                 f"makespan {makespan} at {elapsed:.2f} s ({self._ratio(makespan, self.lower)})"
             )
+
+    def offer(self, steps: list[Step], makespan: int) -> None:
+        """Keep a plan if it is better than the incumbent, and say so unless announced."""
+        self.announce(makespan)
+        with self.lock:
+            if makespan < self.makespan:
+                self.steps, self.makespan = steps, makespan
 
     def raise_lower(self, bound: int) -> None:
         """Keep a higher bound, and say so."""
@@ -196,7 +204,7 @@ def _plan_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
             shared.steps,
             max(0.0, left),
             stop=halted,
-            progress=lambda _m: None,  # offered below, with its steps
+            progress=shared.announce,  # said as it comes; offered below, with its steps
         )
         shared.statistics["list.passes"] = passes
         shared.offer(steps, max((s.end for s in steps), default=0))
