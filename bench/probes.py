@@ -480,8 +480,7 @@ def main() -> None:
     args = parser.parse_args()
     wanted = [w.strip() for w in (args.only or "").split(",") if w.strip()]
     print(
-        f"machine: {platform.machine()}, {os.cpu_count()} cores, "
-        f"Python {platform.python_version()}, load average {os.getloadavg()[0]:.1f}"
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
     )
     print()
     print("| probe | command | answer now |")

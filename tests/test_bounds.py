@@ -228,9 +228,8 @@ def test_quick_plans_keep_every_window(name: str, script: str, target: str) -> N
 
 
 # Optima of generated satellites (the deep target of `generate_model(units, seed)`),
-# proven on all three levels by `rplanes.solve_goals` at commit 48d78e3, before
-# the bound of bound2 (its bound cut no horizon above them): (units, seed,
-# script) -> makespan.
+# proven on all three levels by `rplanes.solve_goals` (the solve was not helped by
+# the bound: it cut no horizon above them): (units, seed, script) -> makespan.
 GENERATED_OPTIMA = {
     (10, 1, "swap"): 46,
     (10, 1, "stow"): 42,
@@ -304,8 +303,8 @@ def test_the_exact_tool_order_gives_up_before_its_labels_explode() -> None:
     assert bounds.lower >= 95
 
 
-# The bound of bound2 against the one before it (commit 48d78e3), where its
-# new terms decide: (model or generated size/seed, goal) -> (before, at least now).
+# Tasks where the terms for moves and tool changes of arms tied by carries decide:
+# (model or generated size/seed, goal) -> (the bound without those terms, at least now).
 RAISED = {
     ("laser-station", "swap radar-antenna"): (54, 59),
     ("laser-station", "swap comm-antenna"): (54, 59),

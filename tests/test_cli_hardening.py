@@ -1,4 +1,4 @@
-"""The command line against hostile files, silly options and signals (issue 14).
+"""The command line against hostile files, silly options and signals.
 
 Each defect has its regression test here: exit 2 with a message and no traceback for
 bad input, the best plan so far after SIGINT or SIGTERM, a batch whose workers die

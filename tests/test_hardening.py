@@ -1,6 +1,6 @@
 """Hostile files, far ticks and odd requests: each gets a located error, never a traceback.
 
-The regression tests of issue 14's defects, one per defect, through the library and the
+One regression test per defect found by probing with hostile input, through the library and the
 web server (the command line's are in tests/test_cli_hardening.py).
 """
 

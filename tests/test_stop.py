@@ -1,4 +1,4 @@
-"""The stop event ends a solve within half a second in every phase (issue 14).
+"""The stop event ends a solve within half a second in every phase.
 
 On a 25-unit generated satellite, a stop is set from another thread at several
 moments: while the bounds are computed, while the list scheduler searches, while the

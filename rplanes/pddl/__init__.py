@@ -1,4 +1,4 @@
-"""PDDL 2.1 export of a task, and a temporal planner's plan read back (issue 3, item 3).
+"""PDDL 2.1 export of a task, and a temporal planner's plan read back.
 
 task = pddl_task(model, goals)            # the jobs, and a PDDL name for everything
 write_pddl(task, "out/")                  # out/domain.pddl, out/problem.pddl
