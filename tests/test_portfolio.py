@@ -143,7 +143,7 @@ def test_tally_counts_each_kind() -> None:
     tally.refuted["bay"] = 2
     assert tally.describe() == "bay 3 tried, 1 improved, 2 refuted, 0 out of time"
     assert tally.counts()["bay.improved"] == 1
-    assert set(KINDS) == {"window", "arm", "bay", "tool"}
+    assert set(KINDS) == {"window", "arm", "bay", "tool", "whole"}
 
 
 def test_neighbourhoods_shorten_the_quick_plan_at_25_units_and_every_answer_checks() -> None:

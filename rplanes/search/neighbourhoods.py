@@ -15,6 +15,9 @@ Here a neighbourhood frees a set of jobs picked by one of four kinds:
 - ``bay``: the jobs of one bay, the units behind the same outermost units
   (through `comes-before`), nearest a random tick;
 - ``tool``: the jobs one tool does, nearest a random tick;
+- ``whole``: every job, nothing held: the bisecting search's question, which
+  a small task answers at once; refuted, it proves the incumbent's makespan
+  the least (`proven` hears it);
 
 and the rest of the incumbent is held *elastically*: each job keeps its arm
 and may start up to SLACK ticks earlier than it does (never later), so that
@@ -24,8 +27,10 @@ incumbent's end (asp/deadline.lp keeps the ticks past the horizon empty);
 every answer is a whole plan of the encoding, as valid as any other.
 
 Which kind is tried next is a bandit's choice: each kind is drawn with a
-probability proportional to its smoothed rate of success (improved / tried,
-plus one in two), so the kinds that pay off on this task get the time. Each
+probability proportional to its smoothed rate of success per unit of time
+(improved + 1 over the seconds it took, counted in questions of `call_seconds`,
++ 2), so the kinds that pay off on this task get the time, and cheap
+refutations cost a kind little. Each
 kind sizes its sets on its own: a set refuted grows (more freedom), one out
 of time shrinks (a smaller subproblem). `Tally` keeps the counts, for the
 progress line and the benchmark.
@@ -44,7 +49,9 @@ from clingo import Symbol, SymbolType
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import Model
 
-KINDS = ("window", "arm", "bay", "tool")
+KINDS = ("window", "arm", "bay", "tool", "whole")
+# The seconds of a `whole` question double after each one out of time, up to this many times.
+WHOLE_DOUBLINGS = 3
 # Ticks earlier than its incumbent start that a held job may start.
 SLACK = 3
 # Jobs freed: first, and the range each kind's size stays in.
@@ -66,6 +73,7 @@ class Tally:
     improved: dict[str, int] = field(default_factory=lambda: dict.fromkeys(KINDS, 0))
     refuted: dict[str, int] = field(default_factory=lambda: dict.fromkeys(KINDS, 0))
     timed_out: dict[str, int] = field(default_factory=lambda: dict.fromkeys(KINDS, 0))
+    seconds: dict[str, float] = field(default_factory=lambda: dict.fromkeys(KINDS, 0.0))
 
     def describe(self) -> str:
         """Say the counts, e.g. ``window 12 tried, 3 improved, 8 refuted, 1 out of time; ...``."""
@@ -82,6 +90,8 @@ class Tally:
         for name in ("tried", "improved", "refuted", "timed_out"):
             for kind, n in getattr(self, name).items():
                 out[f"{kind}.{name}"] = n
+        for kind, seconds in self.seconds.items():
+            out[f"{kind}.ms"] = int(1000 * seconds)
         return out
 
 
@@ -151,14 +161,17 @@ class Neighbourhoods:
             out.append(Held(atom, job, arm, tick.number, bay, tool))
         return out
 
-    def choose(self) -> str:
-        """Draw a kind with probability proportional to its smoothed success rate."""
+    def choose(self, call_seconds: float) -> str:
+        """Draw a kind with probability proportional to its smoothed rate of success per
+        question's worth of time: improved + 1 over the seconds spent (in questions) + 2."""
         t = self.tally
-        weights = [(t.improved[k] + 1) / (t.tried[k] + 2) for k in KINDS]
+        weights = [(t.improved[k] + 1) / (t.seconds[k] / call_seconds + 2) for k in KINDS]
         return self.rng.choices(KINDS, weights)[0]
 
     def freed(self, kind: str, held: list[Held], makespan: int) -> set[Symbol]:
         """Return the jobs a neighbourhood of `kind` frees around a random tick."""
+        if kind == "whole":
+            return {h.job for h in held}
         key: Callable[[Held], object] = {
             "window": lambda _h: None,
             "arm": lambda h: h.arm,
@@ -206,18 +219,25 @@ class Neighbourhoods:
         call_seconds: float,
         stopped: Callable[[], bool],
         better: Callable[[list[Symbol], int], None],
+        proven: Callable[[int], None] = lambda _makespan: None,
     ) -> tuple[list[Symbol], int]:
         """Shorten `starts` a tick at a time until the bound (`lower()`, read each
-        round), the deadline or `stopped()`; `better` hears each shorter plan."""
+        round), the deadline or `stopped()`; `better` hears each shorter plan, `proven`
+        each makespan a refuted `whole` question proves the least."""
         while makespan > lower():
             left = deadline - time.perf_counter()
             if left <= 0 or stopped():
                 break
-            kind = self.choose()
+            kind = self.choose(call_seconds)
             held = self._held(starts)
             free = self.freed(kind, held, makespan)
-            answer = ask(makespan - 1, self.assumptions(held, free), min(call_seconds, left))
+            seconds = call_seconds
+            if kind == "whole":
+                seconds *= 2 ** min(WHOLE_DOUBLINGS, self.tally.timed_out[kind])
+            began = time.perf_counter()
+            answer = ask(makespan - 1, self.assumptions(held, free), min(seconds, left))
             self.tally.tried[kind] += 1
+            self.tally.seconds[kind] += time.perf_counter() - began
             if isinstance(answer, list):
                 self.tally.improved[kind] += 1
                 starts = [a for a in answer if a.name == "start" and len(a.arguments) == 3]
@@ -225,6 +245,9 @@ class Neighbourhoods:
                 better(starts, makespan)
             elif answer is False:
                 self.tally.refuted[kind] += 1
+                if kind == "whole":  # nothing held: no plan within makespan - 1 at all
+                    proven(makespan)
+                    break
                 self.size[kind] = min(LARGEST, self.size[kind] * GROW)
             else:
                 self.tally.timed_out[kind] += 1

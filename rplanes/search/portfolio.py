@@ -50,6 +50,7 @@ from rplanes.search.neighbourhoods import Neighbourhoods
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import (
     Run,
+    ask,
     ask_assuming,
     bound_facts,
     ceiling,
@@ -167,6 +168,13 @@ class Shared:
                 f"best makespan {self.makespan}, {self._ratio(self.makespan, bound)})"
             )
 
+    def prove(self, proof: Proof, makespan: int) -> None:
+        """Keep the first proof in: a plan of the least `makespan`, its levels optimised."""
+        with self.lock:
+            if self.proof is None:
+                self.proof = proof
+                self.lower = max(self.lower, makespan)
+
     def met(self) -> bool:
         """Whether the incumbent is proven of least makespan (or the proof is in)."""
         return self.proof is not None or self.lower >= self.makespan
@@ -250,7 +258,7 @@ def _neighbourhood_phase(
         shared.offer(decode_starts(atoms, graph, task.start), found)
 
     try:
-        search.search(
+        starts, makespan = search.search(
             starts,
             makespan,
             lambda: shared.lower,
@@ -260,20 +268,40 @@ def _neighbourhood_phase(
             call,
             halted,
             better,
+            shared.raise_lower,  # the proof of the lower levels stays the bound worker's
         )
     finally:
         shared.statistics.update(search.tally.counts())
         if any(search.tally.tried.values()):
             shared.report(f"neighbourhoods: {search.tally.describe()}")
+    if shared.lower >= makespan and task.strategy.formulation != INCREMENTAL:
+        # The makespan is proven; where `auto` on one thread searches from the top down,
+        # the lower levels are optimised here too, as `fixed` would (where it picks
+        # `incremental`, the bound worker's proof is the one it gives).
+        _optimise_levels(run, makespan, shared, stop)
+
+
+def _optimise_levels(run: Run, makespan: int, shared: Shared, stop: threading.Event) -> None:
+    """Optimise the lower levels at the proven `makespan`; the first proof in is kept."""
+    if stop.is_set() or shared.proof is not None:
+        return
+    run.best_atoms = None
+    sat, exhausted = ask(run, makespan, "opt")
+    if sat and run.best_atoms is not None and run.measure(run.best_atoms) == makespan:
+        shared.prove(Proof(run.best_atoms, run.best_cost, exhausted), makespan)
         shared.statistics["neighbourhoods.ground_ms"] = int(1000 * run.ground_seconds)
 
 
 def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     """Raise the bound until it meets the incumbent (then prove it), the time or `stop`."""
     graph, options = task.graph, task.options
-    if len(graph.jobs) > SOLVE_JOBS:  # the solve's own short run of it skipped these
+    if len(graph.jobs) > SOLVE_JOBS or not task.groundable():
+        # the solve's own short run of it skipped these; with no grounding to refute
+        # horizons on, it is all this worker can do: it ends when its bisection does
         limit = options.time_limit
         seconds = DESTRUCTIVE_SECONDS if limit is None else DESTRUCTIVE_SHARE * limit
+        if not task.groundable():
+            seconds = float("inf") if limit is None else limit
         found = destructive_bound(
             graph, task.bounds, options.serial, seconds, lambda: stop.is_set() or shared.met()
         )
@@ -296,9 +324,7 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     except Stopped:
         return
     if run.best_atoms is not None and measure(run.best_atoms) == makespan:
-        with shared.lock:
-            shared.proof = Proof(run.best_atoms, run.best_cost, exhausted)
-            shared.lower = max(shared.lower, makespan)
+        shared.prove(Proof(run.best_atoms, run.best_cost, exhausted), makespan)
 
 
 def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) -> SolveResult:
