@@ -51,7 +51,7 @@ from rplanes.model import Model
 
 KINDS = ("window", "arm", "bay", "tool", "whole")
 # The seconds of a `whole` question double after each one out of time, up to this many times.
-WHOLE_DOUBLINGS = 3
+WHOLE_DOUBLINGS = 2
 # Ticks earlier than its incumbent start that a held job may start.
 SLACK = 3
 # Jobs freed: first, and the range each kind's size stays in.
