@@ -76,6 +76,13 @@ def test_the_search_saves_until_no_window_helps() -> None:
     assert found.makespan == 18  # one tick per movable job, then a fruitless round
     assert not solver.movable and found.starts == solver.current
     assert found.asked == len(solver.asked)
+    # the outcomes counted: two windows saved a tick, the others were refuted
+    assert found.counts() == {
+        "lns.asked": found.asked,
+        "lns.improved": 2,
+        "lns.refuted": found.asked - 2,
+        "lns.timed_out": 0,
+    }
     # each question asks for one tick less than the plan in hand
     assert solver.asked[0] == 19 and min(solver.asked) == 17
 

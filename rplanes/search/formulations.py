@@ -93,7 +93,9 @@ def _shorten(run: Run, lower: int, upper: int) -> int:
     """Shorten the quick plan by large-neighbourhood search; return its makespan."""
     if run.lns_call <= 0 or not run.quick_starts:
         return upper
-    return neighbourhoods(run, run.quick_starts, upper, lower, run.lns_call).makespan
+    found = neighbourhoods(run, run.quick_starts, upper, lower, run.lns_call)
+    run.statistics.update(found.counts())
+    return found.makespan
 
 
 def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:

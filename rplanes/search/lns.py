@@ -42,6 +42,18 @@ class Found:
     starts: list[Symbol]
     makespan: int
     asked: int
+    improved: int = 0
+    refuted: int = 0  # the rest of `asked` ran out of time
+
+    def counts(self) -> dict[str, int]:
+        """Return the windows' outcomes, e.g. ``{"lns.asked": 40, "lns.improved": 0, ...}``."""
+        timed_out = self.asked - self.improved - self.refuted
+        return {
+            "lns.asked": self.asked,
+            "lns.improved": self.improved,
+            "lns.refuted": self.refuted,
+            "lns.timed_out": timed_out,
+        }
 
 
 def starts_of(atoms: Sequence[Symbol]) -> list[Symbol]:
@@ -97,6 +109,7 @@ def shorten(
     rounds (a caller that can afford the whole refutation takes one sweep).
     """
     asked, phase, refuted, swept = 0, 0, 0, 0
+    improved = no = 0  # windows that saved a tick, and that were refuted
     # an eighth of the plan, but on long plans windows of a few dozen ticks,
     # whose subproblems are still decided within the seconds of a call
     narrowest = max(4, min(makespan // 8, NARROWEST))
@@ -109,13 +122,15 @@ def shorten(
             while begin < makespan and makespan > lower:
                 left = deadline - time.perf_counter()
                 if left <= 0 or stopped():  # the time is up, or the caller's stop
-                    return Found(starts, makespan, asked)
+                    return Found(starts, makespan, asked, improved, no)
                 fixed = fixed_around(starts, begin, width, 1, exists)
                 answer = ask(makespan - 1, fixed, min(seconds, left))
                 asked += 1
                 if isinstance(answer, list):
                     starts, makespan, saved = starts_of(answer), measure(answer), True
+                    improved += 1
                     continue  # the same window again, a tick shorter
+                no += answer is False
                 timed_out = timed_out or answer is None
                 begin += max(1, width // 2)
             width *= 2
@@ -133,4 +148,4 @@ def shorten(
             refuted += 1
             if refuted >= REFUTED_ROUNDS:
                 break
-    return Found(starts, makespan, asked)
+    return Found(starts, makespan, asked, improved, no)

@@ -52,6 +52,7 @@ class Run:
     lns_rounds: int | None = None  # at most this many rounds of windows (rplanes.search.lns)
     lower: int = 0  # the largest makespan proven a lower bound so far
     upper: int | None = None  # the makespan of the plan the search started from
+    statistics: dict[str, int] = field(default_factory=dict)  # e.g. the windows' outcomes
 
     def ratio(self, makespan: int) -> str:
         return f"makespan / lower bound = {gap_ratio(makespan, self.lower):.2f}"

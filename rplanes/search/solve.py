@@ -337,6 +337,7 @@ def _solve(
         # the quick plan, or on a big grounding the list scheduler's better one
         unimproved = _unimproved(quick, lower, first_makespan, strategy, stopped=run.stopped())
         unimproved.ground_seconds, unimproved.solve_seconds = run.ground_seconds, run.solve_seconds
+        unimproved.statistics = run.statistics
         return unimproved
     steps = decode_starts(run.best_atoms, graph, start)
     plan = Plan(model.name, list(goals), steps, optimal=exhausted)
@@ -355,4 +356,5 @@ def _solve(
         costs=run.best_cost,
         strategy=strategy,
         stopped=run.stopped() and not exhausted,
+        statistics=run.statistics,
     )
