@@ -189,3 +189,15 @@ def test_neighbourhoods_shorten_the_quick_plan_at_25_units_and_every_answer_chec
     for kind in KINDS:
         done = tally.improved[kind] + tally.refuted[kind] + tally.timed_out[kind]
         assert done == tally.tried[kind]
+
+
+def test_over_the_ground_limit_the_second_thread_searches_bands_and_proves_nothing() -> None:
+    goals = resolve_goals(LASER, [Goal("stow", "radar-antenna")])  # optimum 67
+    options = replace(PORTFOLIO, time_limit=8.0, ground_limit=800)
+    lines: list[str] = []
+    result = solve_goals(LASER, goals, options, lines.append)
+    assert any("neighbourhoods in bands" in line for line in lines if line.startswith("strategy:"))
+    assert result.statistics.get("bands", 0) >= 1
+    assert result.status is Status.FEASIBLE and not result.plan.optimal
+    assert check_plan(LASER, result.plan) == []
+    assert result.lower_bound <= 67 <= result.plan.makespan <= result.quick_makespan

@@ -45,6 +45,7 @@ from rplanes.ground.tasks import TaskGraph
 from rplanes.model import Goal, Model, StartState
 from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.list_search import improve_list_plan
+from rplanes.search.banded import band, job_starts, radius_for
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.neighbourhoods import Neighbourhoods
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
@@ -69,6 +70,9 @@ from rplanes.stopping import Stopped, watching
 
 # The most of the time limit the bound worker's destructive bound takes.
 DESTRUCTIVE_SHARE = 0.1
+# The most seconds the neighbourhoods search one band before it is laid again
+# around the incumbent of the moment (over the ground limit).
+BAND_SECONDS = 10.0
 # Seconds between the main thread's looks at the caller's stop and the workers.
 POLL_SECONDS = 0.05
 
@@ -262,7 +266,7 @@ def _neighbourhood_phase(
             starts,
             makespan,
             lambda: shared.lower,
-            lambda h, literals, seconds: ask_assuming(run, h, literals, seconds),
+            functools.partial(ask_assuming, run),
             measure,
             float("inf") if deadline is None else deadline,
             call,
@@ -306,8 +310,11 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
             graph, task.bounds, options.serial, seconds, lambda: stop.is_set() or shared.met()
         )
         shared.raise_lower(found.lower)
+    if not task.groundable():  # the second core improves the plan instead, in bands
+        _banded_phase(task, shared, stop)
+        return
     # even at the incumbent's makespan: the search there optimises the lower levels
-    if not task.groundable() or stop.is_set():
+    if stop.is_set():
         return
     settings = replace(task.strategy, formulation=INCREMENTAL, lns_seconds=0.0, lns_rounds=None)
     threads = max(1, options.threads - 1)
@@ -327,6 +334,67 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
         shared.prove(Proof(run.best_atoms, run.best_cost, exhausted), makespan)
 
 
+def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
+    """Shorten the incumbent by the neighbourhoods inside bands around it, for a task
+    too big to ground whole (rplanes.search.banded); each band is laid around the
+    incumbent of the moment and searched for at most BAND_SECONDS. A refutation in a
+    band proves nothing, so the bound stays as it is."""
+    options, graph = task.options, task.graph
+    if options.ground_limit is None or options.serial:
+        return
+    deadline = task.deadline()
+    radius = radius_for(graph, options.ground_limit)
+    measure = functools.partial(makespan_of_starts, graph)
+    settings = replace(task.strategy, formulation=BISECT)
+    call = options.lns if options.lns else LNS_SECONDS
+    halted: Callable[[], bool] = lambda: stop.is_set() or shared.met()  # noqa: E731
+    bands = 0
+    while not halted() and (deadline is None or time.perf_counter() < deadline):
+        with shared.lock:
+            steps, makespan = shared.steps, shared.makespan
+        starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
+        narrowed = band(task.bounds, job_starts(starts), makespan, radius)
+        known = [*task.facts, *bound_facts(narrowed), ceiling(makespan)]
+        run = Run(
+            control(replace(options, threads=1), settings, known),
+            deadline,
+            task.began,
+            lambda _message: None,
+            measure,
+            stop,
+        )
+        try:
+            run.ground([("base", [])])
+            run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+        except Stopped:
+            return
+        run.horizon = makespan
+        grounded = [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
+        search = Neighbourhoods(task.model, graph, grounded, seed=bands)
+        until = time.perf_counter() + BAND_SECONDS
+        if deadline is not None:
+            until = min(until, deadline)
+
+        def better(atoms: list[Symbol], found: int) -> None:
+            shared.offer(decode_starts(atoms, graph, task.start), found)
+
+        search.search(
+            starts,
+            makespan,
+            lambda: shared.lower,
+            functools.partial(ask_assuming, run),
+            measure,
+            until,
+            call,
+            halted,
+            better,
+        )
+        bands += 1
+        for key, n in search.tally.counts().items():
+            shared.statistics[f"bands.{key}"] = shared.statistics.get(f"bands.{key}", 0) + n
+    shared.statistics["bands"] = bands
+
+
 def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) -> SolveResult:
     """Run both workers until they meet, the time is up or `stop`; return the best plan."""
     shared = Shared(task.quick.steps, task.quick.makespan, task.bounds.lower, task.began, report)
@@ -342,11 +410,13 @@ def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) 
     plan_side = ", then ".join(
         x for x in (side, "adaptive neighbourhoods" if task.groundable() else "") if x
     )
-    bound_side = "incremental" if task.groundable() else "the destructive bound"
+    if task.groundable():
+        bound_side = "raising the bound (incremental)"
+    else:
+        bound_side = "raising the bound (the destructive bound), then neighbourhoods in bands"
     say(
         f"strategy: portfolio of {task.options.threads} threads: improving the plan "
-        f"({plan_side or 'list scheduling'}) and raising the bound ({bound_side}), "
-        f"about {task.size} start atoms"
+        f"({plan_side or 'list scheduling'}) and {bound_side}, about {task.size} start atoms"
     )
     failures: list[BaseException] = []
 
