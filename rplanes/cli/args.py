@@ -86,7 +86,12 @@ def seconds_or_off_arg(text: str) -> float:
     """Parse a positive number of seconds, or 0 for off (an argparse type)."""
     if text.strip() in ("0", "0.0"):
         return 0.0
-    return seconds_arg(text)
+    try:
+        return seconds_arg(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(
+            f"give a number of seconds from 0 (off) to {MAX_SECONDS}, not {text!r}"
+        ) from None
 
 
 def picture_arg(text: str) -> str:
@@ -106,6 +111,14 @@ def count_arg(text: str) -> int:
         raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"give a number of at least 1, not {text!r}")
+    return value
+
+
+def tick_arg(text: str) -> int:
+    """Parse a tick: a whole number, 0 or more (an argparse type)."""
+    value = whole_arg(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"give a tick, 0 or more, not {text!r}")
     return value
 
 

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import threading
 
-from rplanes.cli.args import GOAL_HELP, goal_arg, picture_arg, seconds_arg, whole_arg
+from rplanes.cli.args import GOAL_HELP, goal_arg, picture_arg, seconds_arg, tick_arg
 from rplanes.cli.common import (
     EXIT_OK,
     add_command,
@@ -15,6 +16,7 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
+from rplanes.cli.signals import stop_on_signals
 from rplanes.load.loader import load_model
 from rplanes.load.state import load_state
 from rplanes.model import Faults
@@ -30,7 +32,7 @@ def add_faults(sub: argparse.ArgumentParser) -> None:
     sub.add_argument("model", metavar="MODEL", help="the model file the plan is for")
     sub.add_argument("plan", metavar="PLAN.json", help="the plan under way (`-`: read stdin)")
     sub.add_argument(
-        "--at", metavar="T", type=whole_arg, required=True, help="the tick to replan from"
+        "--at", metavar="T", type=tick_arg, required=True, help="the tick to replan from"
     )
     sub.add_argument(
         "--lost-arm",
@@ -88,7 +90,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     sub.add_argument(
         "--deadline",
         metavar="D",
-        type=whole_arg,
+        type=tick_arg,
         help="the timeline must end by tick D (exit 1, with what the shortest takes, if not)",
     )
     sub.add_argument(
@@ -132,9 +134,15 @@ def _replan(args: argparse.Namespace) -> int:
         deadline=args.deadline,
         optional=tuple(resolve(model, args.optional)) if args.optional else (),
     )
-    result = replan(model, plan, args.at, faults_of(args), options, None if args.quiet else say)
+    stop = threading.Event()
+    with stop_on_signals(stop):  # Ctrl-C or SIGTERM: the best timeline so far, as solve
+        result = replan(
+            model, plan, args.at, faults_of(args), options, None if args.quiet else say, stop
+        )
     timeline = result.plan
     assert timeline is not None
+    if result.stopped and not args.quiet:
+        say("stopped by a signal: the best continuation found so far, not proven optimal")
     if args.json:
         say(timeline.dumps(), sys.stdout)
         if not args.quiet:

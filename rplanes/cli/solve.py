@@ -3,12 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
-from types import FrameType
 
 from rplanes.cli.args import (
     GOAL_HELP,
@@ -30,6 +26,7 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
+from rplanes.cli.signals import stop_on_signals
 from rplanes.load.loader import load_model
 from rplanes.load.state import load_state
 from rplanes.render.pictures import path_problem
@@ -144,33 +141,6 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         type=picture_arg,
         help="also draw the plan as a Gantt chart into OUT (.svg or .png)",
     )
-
-
-@contextmanager
-def stop_on_signals(stop: threading.Event) -> Iterator[None]:
-    """Inside the block, SIGINT and SIGTERM set `stop` (a second one ends at once).
-
-    The solver looks at `stop` within half a second in every phase (rplanes.stopping)
-    and returns the best plan so far; without one it raises NoPlanError (exit 1).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield  # signals reach only the main thread
-        return
-    signals = (signal.SIGINT, signal.SIGTERM)
-
-    def handler(signum: int, _frame: FrameType | None) -> None:
-        stop.set()
-        for number in previous:  # the second signal acts as it would without this block
-            signal.signal(number, previous[number])
-
-    # A signal ignored on the way in (a shell's background job, nohup) stays ignored.
-    ignored = [n for n in signals if signal.getsignal(n) == signal.SIG_IGN]
-    previous = {n: signal.signal(n, handler) for n in signals if n not in ignored}
-    try:
-        yield
-    finally:
-        for number, old in previous.items():
-            signal.signal(number, old)
 
 
 def _solve(args: argparse.Namespace) -> int:

@@ -35,11 +35,12 @@ T = TypeVar("T")
 P = TypeVar("P", Unit, Spare)
 
 
-def read_model_file(path: str | os.PathLike[str]) -> tuple[str, str]:
-    """Return the text and name of the model file at `path`; ModelError if unreadable."""
+def read_model_file(path: str | os.PathLike[str], what: str = "model file") -> tuple[str, str]:
+    """Return the text and name of the file at `path` (a `what`: "model file", "state
+    file"); ModelError if unreadable."""
     name = os.fspath(path)
     try:
-        return read_text(name, "model file"), name
+        return read_text(name, what), name
     except InputError as error:
         raise ModelError([error.problem]) from None
 

@@ -40,7 +40,7 @@ STATUSES = ("attached", "loose", "stowed")
 
 def load_state(path: str | os.PathLike[str], model: Model) -> StartState:
     """Read the state file at `path` for `model`; raise ModelError with every problem in it."""
-    text, name = read_model_file(path)
+    text, name = read_model_file(path, "state file")
     return state_from_text(text, model, name)
 
 

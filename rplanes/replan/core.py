@@ -8,11 +8,14 @@ solver as `plan()` and shifted to start at T.
 from __future__ import annotations
 
 import threading
+from collections.abc import Sequence
 from dataclasses import replace
 
-from rplanes.errors import DeadlineError, NoPlanError
-from rplanes.model import Faults, Goal, Model
-from rplanes.plan import Plan
+from rplanes.check.jobs import derive_jobs
+from rplanes.errors import DeadlineError, ModelError, NoPlanError, Problem
+from rplanes.load.loader import resolve_goals
+from rplanes.model import Faults, Goal, Model, StartState, default_start
+from rplanes.plan import Plan, Step
 from rplanes.replan.state import Cut, cut_plan
 from rplanes.replan.triage import triage
 from rplanes.search.options import Progress, SolveOptions, SolveResult
@@ -39,6 +42,17 @@ def continue_cut(
     optional = list(options.optional)
     if options.deadline is not None and options.deadline < cut.at:
         raise ValueError(f"the deadline {options.deadline} is before the replan tick {cut.at}")
+    ends = max((s.end for s in cut.prefix), default=0)
+    if options.deadline is not None and ends > options.deadline:
+        last = max(cut.prefix, key=lambda s: s.end)
+        raise DeadlineError(
+            f"no timeline ends by tick {options.deadline}: {last.text} of {last.arm}, under "
+            f"way at tick {cut.at}, ends at tick {ends} {where}",
+            proven=True,
+            deadline=options.deadline,
+            lower=ends,
+            best=None,
+        )
     try:
         sorted_out = triage(model, [*goals, *optional], cut.state, options.first_choice)
         kept = [g for g in sorted_out.kept if g in goals]
@@ -75,7 +89,6 @@ def continue_cut(
         faults=faults,
         dropped=[*sorted_out.dropped, *result.plan.dropped],
     )
-    ends = max((s.end for s in cut.prefix), default=0)
     result.lower_bound = max(ends, result.lower_bound + cut.at)
     result.quick_makespan = max(ends, result.quick_makespan + cut.at)
     return result
@@ -99,7 +112,48 @@ def replan(
     """
     options = options or SolveOptions()
     faults = faults or Faults()
-    if at < 0:
-        raise ValueError(f"the replan tick {at} is before the plan's start")
     cut = cut_plan(model, plan, at, faults, options.start)
+    if options.optional:
+        # an optional goal on a target of the plan is refused as `solve` refuses it
+        resolved = resolve_goals(model, [*plan.goals, *options.optional], "the plan's goals, then the optional goals")
+        options = replace(options, optional=tuple(resolved[len(plan.goals) :]))
+        begin = options.start or default_start(model)
+        _check_optional(model, list(plan.goals), options.optional, begin, cut)
     return continue_cut(model, list(plan.goals), cut, faults, options, progress, stop)
+
+
+def _check_optional(
+    model: Model, goals: list[Goal], optional: Sequence[Goal], begin: StartState, cut: Cut
+) -> None:
+    """Raise ModelError for an optional goal that changes the work already done before
+    the tick: a unit that the steps before it took off by another list (the plan's
+    dismantle list, where the goal's script would have done other actions) cannot be
+    given a new goal, since no single list per part would then hold what was done."""
+    problems: list[Problem] = []
+    done = _acts_done(cut.prefix)
+    for i, goal in enumerate(optional):
+        lists = derive_jobs(model, [*goals, goal], begin).lists
+        for part, actions in sorted(done.items()):
+            wanted = [job.action for job in lists.get(part, ())]
+            if actions != wanted[: len(actions)]:
+                problems.append(
+                    Problem(
+                        "optional goals",
+                        f"optional[{i}]",
+                        f"{part} was already worked on before tick {cut.at} "
+                        f"({', '.join(actions)}), which the goal {goal.script} "
+                        f"{goal.target} does not begin with",
+                        "add only goals on units the steps before the tick have not touched",
+                    )
+                )
+    if problems:
+        raise ModelError(problems)
+
+
+def _acts_done(prefix: Sequence[Step]) -> dict[str, list[str]]:
+    """Return, per part, the abstract actions the steps before the tick did, in order."""
+    done: dict[str, list[str]] = {}
+    for step in sorted(prefix, key=lambda s: (s.start, s.arm)):
+        if step.kind == "act" and step.unit and step.action:
+            done.setdefault(step.unit, []).append(step.action)
+    return done

@@ -84,6 +84,15 @@ def cut_plan(
 ) -> Cut:
     """Cut `plan` at tick `at`; `plan` began at `start` (by default docs/reference.md,
     The start state)."""
+    if plan.replanned_at is not None:
+        # its steps from the tick on are not the jobs of its goals alone (the restore
+        # work), and an earlier fault would be forgotten: replan the plan it came from
+        raise PlanFileError(
+            f"the plan was itself replanned at tick {plan.replanned_at}; replan the plan it "
+            "continues, from the tick of the new fault, with every fault met so far"
+        )
+    if at < 0:
+        raise ValueError(f"the replan tick {at} is before the plan's start")
     faults = faults or Faults()
     check_faults(model, faults)
     begin = start or default_start(model)

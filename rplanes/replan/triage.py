@@ -35,13 +35,25 @@ def _doing(job: Job) -> str:
     return f"{job.verb} {job.part}" if job.kind == "act" else f"{job.kind} {job.part}"
 
 
-def _blocked(job: Job, term: Symbol, state: StartState, first_puts: dict[str, Symbol]) -> str:
+def _blocked(
+    job: Job, term: Symbol, state: StartState, first_puts: dict[str, Symbol], graph: TaskGraph
+) -> str:
     """Return why the faults keep `job` from being done, or the empty string."""
     if job.kind == "act" and job.part in state.stuck:
         return f"{_doing(job)} is an act on {job.part}, which is stuck"
     for arm, part in sorted(state.carrying.items()):
-        if arm in state.lost and first_puts.get(part) == term:
+        if first_puts.get(part) != term:
+            continue
+        if arm in state.lost:
             return f"{arm} is lost carrying {part}, which no other arm may set down (R7)"
+        if term not in graph.jobs or arm not in job.ranks:
+            return f"{arm} carries {part}, but may not {_doing(job)}"
+        first = _only_by(graph, term, arm, state)
+        if first is not None:
+            return (
+                f"{arm} carries {part} and must set it down before anything else (R7), "
+                f"but {_doing(first)} must come first and no other working arm may do it"
+            )
     held = {
         tool: arm for arm in sorted(state.lost) if (tool := state.arm_tool.get(arm)) is not None
     }
@@ -52,6 +64,24 @@ def _blocked(job: Job, term: Symbol, state: StartState, first_puts: dict[str, Sy
         tool = job.tools[arms[0]]
         return f"{_doing(job)} needs {tool}, which lost {held[tool]} holds"
     return ""
+
+
+def _only_by(graph: TaskGraph, put: Symbol, arm: str, state: StartState) -> Job | None:
+    """Return a job that must come before `put` (R5, R6 order) and that no arm but `arm`
+    (or a lost one) may do, or None: while `arm` carries a part it only moves (R7)."""
+    preds = graph.preds()
+    seen: set[Symbol] = set()
+    todo = list(preds.get(put, []))
+    while todo:
+        term = todo.pop()
+        if term in seen:
+            continue
+        seen.add(term)
+        job = graph.jobs[term]
+        if not [a for a in job.ranks if a != arm and a not in state.lost]:
+            return job
+        todo += preds.get(term, [])
+    return None
 
 
 def _first_puts(graph: TaskGraph) -> dict[str, Symbol]:
@@ -76,7 +106,7 @@ def _first_blocked(graph: TaskGraph, state: StartState) -> tuple[Job, str] | Non
     """Return the first job (in term order) the faults keep from being done, with why."""
     first_puts = _first_puts(graph)
     for term in sorted(graph.jobs):
-        why = _blocked(graph.jobs[term], term, state, first_puts)
+        why = _blocked(graph.jobs[term], term, state, first_puts, graph)
         if why:
             return graph.jobs[term], why
     return None
@@ -102,22 +132,46 @@ def triage(
     """
     kept = list(goals)
     dropped: list[Dropped] = []
-    if not (state.lost or state.stuck):  # no fault blocks a job: nothing to ground
+    if not (state.lost or state.stuck or state.carrying):  # nothing can block a job
         _spares_back(model, kept, state)
         return Triage(kept, dropped)
+    last: tuple[Job, str] | None = None
     while True:
-        graph = _graph(model, kept, state, first_choice)
+        try:
+            graph = _graph(model, kept, state, first_choice)
+        except NoPlanError as error:
+            raise _dead_end(error, last, state) from error
         found = _first_blocked(graph, state)
         if found is None:
             _spares_back(model, kept, state)
             return Triage(kept, dropped)
         job, why = found
+        last = found
         owners = _owners(graph, kept, job.part)
         if not owners:
             raise NoPlanError(f"no safe end: {why}, so {job.part} cannot be put back", proven=True)
         for i in owners:
             dropped.append(Dropped(kept[i], f"goal {goal_words(kept[i])} is dropped: {why}"))
         kept = [g for i, g in enumerate(kept) if i not in owners]
+
+
+def _dead_end(error: NoPlanError, last: tuple[Job, str] | None, state: StartState) -> NoPlanError:
+    """Return why no safe end exists when the work left after dropping goals has no plan.
+
+    The part of the blocked job that made the goals drop is out of place (carried, or
+    not in its usual status): putting it back needs that job too, so it names the reason.
+    """
+    if last is None:
+        return error
+    job, why = last
+    out = job.part in state.carrying.values() or state.status.get(job.part) != "attached"
+    if out:
+        return NoPlanError(f"no safe end: {why}, so {job.part} cannot be put back", proven=True)
+    return NoPlanError(
+        f"no safe end: {why}; without the goals it drops, what is out of place cannot be "
+        f"put back ({error.reason})",
+        proven=True,
+    )
 
 
 def _spares_back(model: Model, kept: Sequence[Goal], state: StartState) -> None:

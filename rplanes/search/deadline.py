@@ -100,9 +100,12 @@ def solve_within(
             return error
 
     below = {g.target: set(dismantle_set(model, g.target)) for g in [*goals, *options.optional]}
+    restored = _restored(model, options)
 
     def relieves(goal: Goal, others: Sequence[Goal]) -> bool:
-        return any(goal.target in below[other.target] for other in others)
+        # a goal on a unit that another goal only dismantles, or that the start leaves
+        # out of place (its restore work), may spare work (rplanes.search.optional)
+        return goal.target in restored or any(goal.target in below[o.target] for o in others)
 
     try:
         choice = choose(goals, options.optional, fits, relieves, options.deadline, report)
@@ -112,6 +115,21 @@ def solve_within(
     result.done, result.dropped = list(choice.goals[len(goals) :]), choice.dropped
     result.plan.dropped = list(choice.dropped)
     return result
+
+
+def _restored(model: Model, options: SolveOptions) -> set[str]:
+    """Return the units whose putting back a mid-work start asks for: those out of place
+    (not attached, or unplugged) and those that come off on the way to them."""
+    if options.start is None:
+        return set()
+    start = options.start
+    out = {
+        name
+        for name, unit in model.units.items()
+        if start.status.get(name) != "attached"
+        or any((name, k) not in start.plugged for k in unit.connects)
+    }
+    return out | {u for name in out for u in dismantle_set(model, name)}
 
 
 class _Clock:
