@@ -57,7 +57,7 @@ def checked(model: Model, timeline: Plan | None) -> Plan:
 def test_an_optional_goal_on_a_unit_already_worked_on_is_refused(seed_plan: Plan) -> None:
     # screw1 was unscrewed and stowed before tick 15 by the dismantle list; its own stow
     # script would have removed it: the steps before the tick serve no list of that goal
-    with pytest.raises(ModelError, match="screw1.*before tick 15"):
+    with pytest.raises(ModelError, match=r"screw1.*before tick 15"):
         replan(LASER, seed_plan, 15, None, SolveOptions(optional=(Goal("stow", "screw1"),)))
 
 

@@ -115,7 +115,8 @@ def replan(
     cut = cut_plan(model, plan, at, faults, options.start)
     if options.optional:
         # an optional goal on a target of the plan is refused as `solve` refuses it
-        resolved = resolve_goals(model, [*plan.goals, *options.optional], "the plan's goals, then the optional goals")
+        asked = [*plan.goals, *options.optional]
+        resolved = resolve_goals(model, asked, "the plan's goals, then the optional goals")
         options = replace(options, optional=tuple(resolved[len(plan.goals) :]))
         begin = options.start or default_start(model)
         _check_optional(model, list(plan.goals), options.optional, begin, cut)
