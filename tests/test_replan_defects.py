@@ -21,6 +21,7 @@ from test_cli import LASER as LASER_PATH
 from test_cli import ROOT, run_main
 
 from rplanes import Goal, check_plan, load_model, plan, replan
+from rplanes.check.gate import InvalidPlanError
 from rplanes.errors import DeadlineError, ModelError, NoPlanError, PlanFileError
 from rplanes.load.generate import generate_model
 from rplanes.model import Faults, Model
@@ -89,12 +90,11 @@ def test_a_carrying_arm_that_must_first_do_other_work_is_a_proven_dead_end(
 
 
 def test_a_quick_plan_returned_when_time_runs_out_is_valid(seed_plan: Plan) -> None:
+    # at 23 and 24 the right arm carries screw2, which goes in after door1 is closed:
+    # the quick plan (over the ground limit, what is returned) closes it with the left arm
     opts = SolveOptions(time_limit=0.01, ground_limit=1)
-    for at, faults in ((12, Faults()), (16, Faults(lost_arms=("right-arm",)))):
-        try:
-            result = replan(LASER, seed_plan, at, faults, opts)
-        except NoPlanError:
-            continue
+    for at in (12, 23, 24):
+        result = replan(LASER, seed_plan, at, Faults(), opts)
         checked(LASER, result.plan)
 
 
@@ -229,3 +229,27 @@ def test_a_signal_on_replan_keeps_the_best_timeline(
         from rplanes.plan import plan_from_json
 
         assert check_plan(model, plan_from_json(timeline)) == []
+
+
+# every answer passes the checker before it leaves (rplanes.check.gate)
+
+
+def test_a_plan_the_checker_rejects_is_never_returned(monkeypatch: pytest.MonkeyPatch) -> None:
+    import rplanes.search.solve as solve_module
+
+    real = solve_module._solve
+
+    def broken(*args: object, **kwargs: object) -> object:
+        result = real(*args, **kwargs)  # type: ignore[arg-type]
+        acts = [s for s in result.plan.steps if s.kind == "act"]
+        result.plan.steps = [s for s in result.plan.steps if s is not acts[0]]  # a job undone
+        return result
+
+    monkeypatch.setattr(solve_module, "_solve", broken)
+    with pytest.raises(InvalidPlanError) as caught:
+        plan(LASER, SEED)
+    rule = caught.value.rule
+    assert rule.startswith("R")
+    code, out, err = run_main(["solve", LASER_PATH, "stow", "radar-rt-cable", "--json"])
+    assert (code, out) == (3, "")
+    assert "internal error" in err and f"rule {rule}" in err

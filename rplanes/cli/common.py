@@ -17,6 +17,7 @@ from rplanes.plan import Plan, load_plan, plan_from_json
 EXIT_OK = 0
 EXIT_NO = 1  # no plan, or a plan that breaks a rule
 EXIT_BAD = 2  # bad input
+EXIT_INTERNAL = 3  # a plan found that the checker rejects (rplanes.check.gate): never printed
 EXIT_PIPE = 141  # stdout closed by the reader (128 + SIGPIPE, as a shell reports it)
 
 Command = Callable[[argparse.Namespace], int]

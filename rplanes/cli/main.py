@@ -3,8 +3,10 @@
 Exit codes: 0 done (a plan, even one not proven optimal; a valid plan; a
 listing); 1 no plan, or a plan that breaks a rule; 2 bad input (a model,
 plan file, goal or option that cannot be used), with every problem on
-stderr. Errors rplanes reports on purpose (`RplanesError`) and unreadable
-files never print a traceback. A reader that closes stdout early (`| head`)
+stderr; 3 an internal error: a plan rplanes found that its own checker
+rejects, which is never printed (rplanes.check.gate). Errors rplanes
+reports on purpose (`RplanesError`) and unreadable files never print a
+traceback. A reader that closes stdout early (`| head`)
 stops the command quietly with 141, as a shell reports SIGPIPE.
 """
 
@@ -16,6 +18,7 @@ import os
 import sys
 from importlib import metadata
 
+from rplanes.check.gate import InvalidPlanError
 from rplanes.cli import (
     batch,
     check,
@@ -33,6 +36,7 @@ from rplanes.cli import (
 )
 from rplanes.cli.common import (
     EXIT_BAD,
+    EXIT_INTERNAL,
     EXIT_NO,
     EXIT_OK,
     EXIT_PIPE,
@@ -67,6 +71,9 @@ def main(argv: list[str] | None = None) -> int:
     except NoPlanError as error:
         say(no_plan_text(error, getattr(args, "time_limit", None)))
         return EXIT_NO
+    except InvalidPlanError as error:  # a plan the checker rejects is never printed
+        say(f"rplanes: {error}")
+        return EXIT_INTERNAL
     except RplanesError as error:  # PlanFileError, and any other error rplanes reports
         say(f"rplanes: {error}")
         return EXIT_BAD
@@ -103,7 +110,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="rplanes",
         description="Optimal two-arm robotic servicing plans with answer set programming "
         "(after NASA's RPLANES, 1988).",
-        epilog="exit codes: 0 done, 1 no plan or an invalid plan, 2 bad input. "
+        epilog="exit codes: 0 done, 1 no plan or an invalid plan, 2 bad input, 3 internal "
+        "error (a plan found that the checker rejects). "
         "Run `rplanes COMMAND --help` for each command.",
     )
     parser.add_argument("--version", action="version", version=f"rplanes {_version()}")

@@ -58,15 +58,38 @@ class _World:
 
 
 def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:
-    """Return a valid serial plan for the jobs of `graph`."""
+    """Return a valid serial plan for the jobs of `graph`.
+
+    A part an arm carries at a mid-work start is set down by that arm, which does
+    nothing else first (R7): until then every other job goes to another arm, which
+    may not take the tool the carrying arm holds. When none may, NoPlanError.
+    """
     world = _World(model, graph, dict(start.arm_place), dict(start.arm_tool))
     preds = graph.preds()
     puts = set(graph.carry.values())
     done: set[Symbol] = set()
     rank = {j: i for i, j in enumerate(bounds.order)}
+    # arm -> the put that sets down what it carries at the start
+    pending = {
+        arm: put
+        for arm, part in sorted(start.carrying.items())
+        if (put := _first_put(graph, part)) is not None
+    }
+
+    def arm_for(j: Symbol) -> str | None:
+        """Return the arm to do job `j`: its best-ranked arm that carries nothing and
+        needs no tool a carrying arm holds, or None."""
+        job = graph.jobs[j]
+        held = {world.tool[a] for a in pending}
+        free = [
+            a
+            for a in job.ranks
+            if a not in pending and (world.tool[a] == job.tools[a] or job.tools[a] not in held)
+        ]
+        return min(free, key=lambda a: job.ranks[a]) if free else None
 
     def ready(j: Symbol) -> bool:
-        if j in done or j in puts:
+        if j in done or j in puts or j in pending.values():
             return False
         if not all(p in done for p in preds.get(j, [])):
             return False
@@ -75,7 +98,8 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
 
     def cost(j: Symbol) -> tuple[int, int, int, int]:
         job = graph.jobs[j]
-        arm = min(job.ranks, key=lambda a: job.ranks[a])
+        arm = arm_for(j)
+        assert arm is not None
         return (
             int(world.tool[arm] != job.tools[arm]),
             int(world.place[arm] != job.place),
@@ -83,24 +107,31 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
             rank[j],
         )
 
-    # A part already in an arm's hand (a mid-work start) is set down first, by that arm (R7).
-    for arm, part in sorted(start.carrying.items()):
-        put = _first_put(graph, part)
-        if put is not None and all(p in done for p in preds.get(put, [])):
+    while len(done) < len(graph.jobs):
+        # a part already in an arm's hand is set down first, by that arm, once it may go
+        down = [
+            (arm, put)
+            for arm, put in pending.items()
+            if all(p in done for p in preds.get(put, [])) and arm in graph.jobs[put].ranks
+        ]
+        if down:
+            arm, put = down[0]
             world.do(arm, graph.jobs[put])
             done.add(put)
-    while len(done) < len(graph.jobs):
-        candidates = [j for j in graph.jobs if ready(j)]
+            del pending[arm]
+            continue
+        candidates = [j for j in graph.jobs if ready(j) and arm_for(j) is not None]
         if not candidates:
             raise NoPlanError("the quick plan found no job it could start next", proven=False)
         j = min(candidates, key=cost)
         job = graph.jobs[j]
-        arm = min(job.ranks, key=lambda a: job.ranks[a])
-        world.do(arm, job)
+        doer = arm_for(j)
+        assert doer is not None
+        world.do(doer, job)
         done.add(j)
         put = graph.carry.get(j)
         if put is not None:
-            world.do(arm, graph.jobs[put])
+            world.do(doer, graph.jobs[put])
             done.add(put)
     for arm, held in sorted(world.tool.items()):  # every working arm ends holding a tool (R2)
         if held is None and arm not in start.lost:

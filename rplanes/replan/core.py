@@ -11,6 +11,7 @@ import threading
 from collections.abc import Sequence
 from dataclasses import replace
 
+from rplanes.check.gate import gate
 from rplanes.check.jobs import derive_jobs
 from rplanes.errors import DeadlineError, ModelError, NoPlanError, Problem
 from rplanes.load.loader import resolve_goals
@@ -88,6 +89,14 @@ def continue_cut(
         replanned_at=cut.at,
         faults=faults,
         dropped=[*sorted_out.dropped, *result.plan.dropped],
+    )
+    # the whole timeline, from where the plan began (rplanes.check.gate)
+    gate(
+        model,
+        result.plan,
+        serial=options.serial,
+        first_choice=options.first_choice,
+        start=options.start,
     )
     result.lower_bound = max(ends, result.lower_bound + cut.at)
     result.quick_makespan = max(ends, result.quick_makespan + cut.at)

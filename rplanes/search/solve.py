@@ -42,6 +42,7 @@ from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import narrowed, raised
+from rplanes.check.gate import gate
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
@@ -77,8 +78,7 @@ def quick_steps(
     """Return the quick plan: the serial greedy one, or in parallel mode the shorter
     of it and the two-arm list-scheduled one."""
     steps = greedy_plan(model, graph, bounds, start)
-    empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
-    if start.carrying or start.under_way or start.lost or empty_handed:
+    if mid_work(start):
         # a mid-work start: the serial plan (which ends with a tool in every working
         # hand, and sets down first what is carried), once what is under way has ended
         return [
@@ -89,6 +89,13 @@ def quick_steps(
         return steps
     parallel = list_plan(model, graph, bounds, start)
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
+
+
+def mid_work(start: StartState) -> bool:
+    """Say whether `start` is one the list scheduler does not model (a part carried, a
+    primitive under way, a lost arm, an empty hand): its plans are not used from it."""
+    empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
+    return bool(start.carrying or start.under_way or start.lost or empty_handed)
 
 
 def _too_big(
@@ -113,10 +120,12 @@ def _too_big(
     around the best plan (rplanes.search.banded).
     """
     steps, passes = quick.steps, 0
-    if strategy.list_seconds > 0:
+    if strategy.list_seconds > 0 and not mid_work(start):
         share = strategy.list_share(time.perf_counter() - began)
         steps, passes = _improve(model, graph, bounds, start, quick, share, began, stop, report)
     how = f"the best of {passes + 1} list-scheduled plans"
+    if mid_work(start):  # the list scheduler does not model a mid-work start
+        how = "the serial quick plan"
     found = Banded(steps)
     if strategy.bands:
         assert strategy.search_until is not None
@@ -226,10 +235,15 @@ def solve_goals(
     with watching(stop):
         try:
             if options.deadline is None and not options.optional:
-                return _solve(model, goals, options, progress, stop).certify()
-            return solve_within(_solve, model, goals, options, progress, stop).certify()
+                result = _solve(model, goals, options, progress, stop).certify()
+            else:
+                result = solve_within(_solve, model, goals, options, progress, stop).certify()
         except Stopped:
             raise NoPlanError("stopped before the first plan was found", proven=False) from None
+    # no plan leaves unchecked (rplanes.check.gate)
+    opts = {"serial": options.serial, "first_choice": options.first_choice}
+    gate(model, result.plan, start=options.start, **opts)
+    return result
 
 
 def _solve(
@@ -287,7 +301,7 @@ def _solve(
             f"atoms, over the limit of {options.ground_limit} (memory)",
         )
     first_makespan = quick.makespan
-    if strategy.list_seconds > 0:
+    if strategy.list_seconds > 0 and not mid_work(start):
         share = strategy.list_share(time.perf_counter() - began)
         steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
         quick = Plan(model.name, list(goals), steps)

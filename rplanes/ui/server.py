@@ -437,6 +437,12 @@ class Handler(BaseHTTPRequestHandler):
             raise HttpError(HTTPStatus.CONFLICT, f"job {job.id} has no plan to replan")
         at, faults = replan_request(self._body(), job.model)
         base = plan_from_json(json.loads(job.plan_text), f"job {job.id}")
+        if base.replanned_at is not None:  # docs/replan.md, Limits: replan the plan it continues
+            raise HttpError(
+                HTTPStatus.CONFLICT,
+                f"job {job.id}'s plan was itself replanned at tick {base.replanned_at}; "
+                "replan the plan it continues",
+            )
         options = SolveOptions(serial=job.options.serial, first_choice=job.options.first_choice)
         new = self.server.app.start(job.model_id, list(base.goals), options, (base, at, faults))
         return self._json(new.view(), HTTPStatus.ACCEPTED)
