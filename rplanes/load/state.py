@@ -20,6 +20,7 @@ import yaml
 from rplanes.errors import ModelError, Problem
 from rplanes.load.loader import _reading_order, read_model_file
 from rplanes.load.reader import _compose, _Reader
+from rplanes.load.state_consistency import contradictions
 from rplanes.load.validate import Key, Report, brief, suggest
 from rplanes.model import (
     ABSTRACT_ACTIONS,
@@ -54,6 +55,9 @@ def state_from_text(text: str, model: Model, path: str = "<string>") -> StartSta
             [Problem(path, "", "the state file is empty", "write `rplanes state` output")]
         )
     state = _StateReader(report, model).read_state(root)
+    if state is not None and not report.problems:  # well formed: is it a world at all?
+        for key, message, fix in contradictions(model, state):
+            report.add(key, message, fix)
     report.problems.sort(key=_reading_order)
     report.raise_if_any()
     assert state is not None
