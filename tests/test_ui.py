@@ -509,6 +509,17 @@ def test_replan_a_plan_from_a_tick_after_a_fault(server: UiServer) -> None:
     assert status == 200 and check_plan(load_model(LASER), plan_from_json(text)) == []
 
 
+def test_a_replanned_timeline_is_not_replanned_again(server: UiServer) -> None:
+    job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
+    body = {"at": 5, "lost_arm": "left-arm"}
+    status, again, _ = call(server, "POST", f"/api/jobs/{job['id']}/replan", body)
+    again = wait(server, again["id"])
+    assert again["state"] == "done", again
+    body = {"at": 10, "stuck": "door1"}
+    status, data, _ = call(server, "POST", f"/api/jobs/{again['id']}/replan", body)
+    assert status == 409 and "replanned" in data["error"]
+
+
 def test_replan_with_no_safe_end_shows_the_reason(server: UiServer) -> None:
     job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
     body = {"at": 12, "lost_arm": "left-arm"}
