@@ -232,7 +232,7 @@ def test_no_plan_exits_1_and_says_it_is_proven(knob_model: str) -> None:
         (["pddl", LASER, "stow", "--out", "x"], r"bad goal 'stow': .*2 or 3 words"),
         (["solve", LASER, "stow", "screw1", "--time-limit", "abc"], r"not a number of seconds"),
         (["solve", LASER, "stow", "screw1", "--time-limit", "-1"], r"positive number"),
-        (["solve", LASER, "stow", "screw1", "--lns", "-2"], r"positive number"),
+        (["solve", LASER, "stow", "screw1", "--lns", "-2"], r"from 0 \(off\) to"),
         (["solve", LASER, "stow", "screw1", "--threads", "0"], r"from 1 to 64"),
         (["solve", LASER, "stow", "screw1", "--formulation", "x"], r"invalid choice"),
         (["solve", LASER, "stow"], r"needs a TARGET"),
