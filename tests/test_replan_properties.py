@@ -2,10 +2,15 @@
 
 Hypothesis draws a bundled model, one of a few goals on it, a tick from 0 to
 the plan's makespan and a fault (none, a lost arm, or a stuck unit the plan
-works on). Either the replanned timeline passes the independent checker, with
-no lost-arm step from the tick on and no act on the stuck unit from the tick
-on, or replanning ends with NoPlanError whose reason names the fault. With no
-fault the timeline keeps a proven optimum. The default run is derandomized and
+works on). Either the replanned timeline passes the independent checker from
+the original start, with no lost-arm step from the tick on and no act on the
+stuck unit from the tick on, or replanning ends with NoPlanError whose reason
+names the fault. What replanning claims proven is held against an exhaustive
+search of the schedule encoding within twice the plan's makespan, with no
+triage and no quick plan (tests/exhaustive.py): a proven "no safe end" has no
+plan of no goal (the restore work alone) from the state at the tick, and a
+continuation proven optimal has none a tick shorter. With no fault the
+timeline keeps a proven optimum. The default run is derandomized and
 small; `--slow` adds a randomized run with more examples.
 """
 
@@ -15,12 +20,14 @@ import functools
 from pathlib import Path
 
 import pytest
+from exhaustive import no_plan_within
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rplanes import Goal, Plan, check_plan, load_model, plan, replan
 from rplanes.errors import NoPlanError
 from rplanes.model import Faults, Model
+from rplanes.replan.state import cut_plan
 from rplanes.search.options import SolveOptions
 
 FACTS = Path(__file__).resolve().parent.parent / "facts"
@@ -69,6 +76,10 @@ def _check(drawn: tuple[str, int, int, Faults]) -> None:
     except NoPlanError as exc:
         assert faults, f"no fault, yet no plan: {exc.reason}"
         assert any(n in exc.reason for n in (*faults.lost_arms, *faults.stuck))
+        if exc.proven:
+            assert exc.reason.startswith("no safe end: "), exc.reason
+            state = cut_plan(model, base, at, faults).state
+            assert no_plan_within(model, [], state, 2 * base.makespan), exc.reason
         return
     out = result.plan
     assert out is not None
@@ -79,6 +90,10 @@ def _check(drawn: tuple[str, int, int, Faults]) -> None:
         assert any(n in dropped.reason for n in (*faults.lost_arms, *faults.stuck))
     if not faults and base.optimal and out.optimal:
         assert out.makespan == base.makespan
+    later = [s.end - at for s in out.steps if s.start >= at]
+    if out.optimal and later:  # no continuation a tick shorter, searched whole
+        state = cut_plan(model, base, at, faults).state
+        assert no_plan_within(model, out.goals, state, max(later) - 1)
 
 
 @settings(
