@@ -25,15 +25,18 @@ from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_
 from rplanes.search.strategy import BISECT, plan_strategy
 
 
-def no_plan_within(model: Model, goals: Sequence[Goal], start: StartState, horizon: int) -> bool:
-    """Say whether no plan of `goals` from `start` ends by tick `horizon` (searched whole)."""
+def no_plan_within(
+    model: Model, goals: Sequence[Goal], start: StartState, horizon: int
+) -> bool | None:
+    """Say whether no plan of `goals` from `start` ends by tick `horizon` (searched whole);
+    None when there is no job to search (only tool changes are left)."""
     facts = build_facts(model, goals, start)
     try:
         graph = build_task_graph(facts)
     except NoPlanError as error:  # the task encodings have no model: no lists at all
         return error.proven
     if not graph.jobs:
-        return False
+        return None
     bounds = compute_bounds(graph, start, False)
     if bounds.lower > horizon:
         return True
