@@ -74,8 +74,10 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "The output is the whole timeline: the steps started before T, as they were,\n"
         "then the new steps; goals that can no longer be done are dropped, with their\n"
         "reason, and what they took out is put back (docs/replan.md).\n"
+        "Ctrl-C or SIGTERM: the best timeline so far, as --time-limit. A timeline that\n"
+        "was itself replanned is refused: replan the plan it continues, with every fault.\n"
         "exit codes: 0 a plan, 1 no plan or no safe end (the reason names the fault),\n"
-        "2 bad input.",
+        "2 bad input, 3 internal error (a timeline the checker rejects, never printed).",
         _replan,
     )
     add_faults(sub)

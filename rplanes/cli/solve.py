@@ -58,8 +58,10 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "plan takes and exits 1. Optional goals are done only if they fit by the deadline,\n"
         "the first given first: it outranks all later ones together, and all of them\n"
         "outrank the makespan. With no deadline every goal fits, so all are done.\n"
+        "Every plan printed has passed the independent checker (rplanes check).\n"
         "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
-        "1 no plan, 2 bad input.",
+        "1 no plan, 2 bad input, 3 internal error (a plan found that the checker rejects,\n"
+        "never printed).",
         _solve,
     )
     add_goals(sub)
