@@ -107,6 +107,7 @@ class Task:
     strategy: Strategy  # what `auto` would run on one thread
     size: int  # start atoms of the whole schedule up to the quick plan's end
     began: float
+    listing: bool = True  # list-scheduled plans may be used (not from a mid-work start)
 
     def groundable(self) -> bool:
         return self.strategy.formulation != LIST
@@ -206,7 +207,7 @@ def _plan_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     listed = strategy.list_seconds
     if strategy.formulation == LIST and not task.options.serial:
         listed = strategy.list_share(0.0)  # nothing to ground: the list scheduler's time
-    if listed > 0:
+    if listed > 0 and task.listing:
         left = listed - (time.perf_counter() - task.began)
         steps, passes = improve_list_plan(
             task.model,
@@ -406,7 +407,7 @@ def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) 
             report(message)
 
     shared.report = say
-    side = "list scheduling" if task.strategy.list_seconds > 0 else ""
+    side = "list scheduling" if task.strategy.list_seconds > 0 and task.listing else ""
     plan_side = ", then ".join(
         x for x in (side, "adaptive neighbourhoods" if task.groundable() else "") if x
     )
@@ -416,7 +417,7 @@ def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) 
         bound_side = "raising the bound (the destructive bound), then neighbourhoods in bands"
     say(
         f"strategy: portfolio of {task.options.threads} threads: improving the plan "
-        f"({plan_side or 'list scheduling'}) and {bound_side}, about {task.size} start atoms"
+        f"({plan_side or 'the quick plan'}) and {bound_side}, about {task.size} start atoms"
     )
     failures: list[BaseException] = []
 

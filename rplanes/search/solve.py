@@ -282,7 +282,18 @@ def _solve(
     strategy = plan_strategy(size, upper - bounds.lower, options)
     if portfolio.applies(options):  # both sides at once, one thread each
         task = portfolio.Task(
-            model, list(goals), facts, graph, bounds, start, quick, options, strategy, size, began
+            model,
+            list(goals),
+            facts,
+            graph,
+            bounds,
+            start,
+            quick,
+            options,
+            strategy,
+            size,
+            began,
+            listing=not mid_work(start),
         )
         return portfolio.solve_portfolio(task, report, stop)
     if strategy.formulation == LIST:
