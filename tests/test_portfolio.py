@@ -191,9 +191,9 @@ def test_neighbourhoods_shorten_the_quick_plan_at_25_units_and_every_answer_chec
         assert done == tally.tried[kind]
 
 
-def test_over_the_ground_limit_the_second_thread_searches_bands_and_proves_nothing() -> None:
+def test_over_the_ground_limit_with_lns_the_second_thread_searches_bands_proving_nothing() -> None:
     goals = resolve_goals(LASER, [Goal("stow", "radar-antenna")])  # optimum 67
-    options = replace(PORTFOLIO, time_limit=8.0, ground_limit=800)
+    options = replace(PORTFOLIO, time_limit=8.0, ground_limit=800, lns=1.0)
     lines: list[str] = []
     result = solve_goals(LASER, goals, options, lines.append)
     assert any("neighbourhoods in bands" in line for line in lines if line.startswith("strategy:"))

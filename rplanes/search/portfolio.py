@@ -311,8 +311,9 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
             graph, task.bounds, options.serial, seconds, lambda: stop.is_set() or shared.met()
         )
         shared.raise_lower(found.lower)
-    if not task.groundable():  # the second core improves the plan instead, in bands
-        _banded_phase(task, shared, stop)
+    if not task.groundable():
+        if task.options.lns:  # asked for: the second core searches bands around the plan
+            _banded_phase(task, shared, stop)
         return
     # even at the incumbent's makespan: the search there optimises the lower levels
     if stop.is_set():
@@ -411,10 +412,11 @@ def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) 
     plan_side = ", then ".join(
         x for x in (side, "adaptive neighbourhoods" if task.groundable() else "") if x
     )
-    if task.groundable():
-        bound_side = "raising the bound (incremental)"
-    else:
-        bound_side = "raising the bound (the destructive bound), then neighbourhoods in bands"
+    bound_side = "raising the bound (incremental)"
+    if not task.groundable():
+        bound_side = "raising the bound (the destructive bound)"
+        if task.options.lns:
+            bound_side += ", then neighbourhoods in bands"
     say(
         f"strategy: portfolio of {task.options.threads} threads: improving the plan "
         f"({plan_side or 'the quick plan'}) and {bound_side}, about {task.size} start atoms"
