@@ -350,8 +350,9 @@ def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
     settings = replace(task.strategy, formulation=BISECT)
     call = options.lns if options.lns else LNS_SECONDS
     halted: Callable[[], bool] = lambda: stop.is_set() or shared.met()  # noqa: E731
-    bands = 0
+    shared.statistics["bands"] = 0
     while not halted() and (deadline is None or time.perf_counter() < deadline):
+        shared.statistics["bands"] += 1  # laid, searched or not
         with shared.lock:
             steps, makespan = shared.steps, shared.makespan
         starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
@@ -372,7 +373,7 @@ def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
             return
         run.horizon = makespan
         grounded = [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
-        search = Neighbourhoods(task.model, graph, grounded, seed=bands)
+        search = Neighbourhoods(task.model, graph, grounded, seed=shared.statistics["bands"])
         until = time.perf_counter() + BAND_SECONDS
         if deadline is not None:
             until = min(until, deadline)
@@ -391,10 +392,8 @@ def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
             halted,
             better,
         )
-        bands += 1
         for key, n in search.tally.counts().items():
             shared.statistics[f"bands.{key}"] = shared.statistics.get(f"bands.{key}", 0) + n
-    shared.statistics["bands"] = bands
 
 
 def solve_portfolio(task: Task, report: Progress, stop: threading.Event | None) -> SolveResult:
