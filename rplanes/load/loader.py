@@ -11,7 +11,6 @@ order, raises them as one ModelError, or assembles the `Model`.
 
 from __future__ import annotations
 
-import math
 import os
 from typing import Any, TypeVar
 
@@ -72,14 +71,9 @@ def build_model(report: Report, draft: Draft | None) -> Model:
         raise ModelError(
             [Problem(report.file, "", "the file is empty", "write a model: see docs/reference.md")]
         )
-    report.problems.sort(key=_reading_order)
+    report.sort()
     report.raise_if_any()
     return _build(draft, report.file)
-
-
-def _reading_order(problem: Problem) -> tuple[float, int]:
-    """Return a sort key that puts problems in file order, those with no line last."""
-    return (math.inf if problem.line is None else problem.line, problem.column or 0)
 
 
 def _need(value: T | None) -> T:

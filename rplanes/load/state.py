@@ -1,139 +1,117 @@
 """State files: where the robot and the parts stand in mid-work, as YAML (docs/replan.md).
 
 `rplanes state` writes one (`state_text`); `solve` and `replan` read one with
-`--start` (`load_state`), e.g. a state that telemetry reports. It is read
-through the model loader's own YAML reading, so a state file gets the same
-guard and the same kind of report: every problem at once, each with its
-line, column, key path and a fix. The form is `rplanes/load/state.schema.json`;
-what only a model can tell (names of arms, tools and parts; a tool held twice)
-is checked here.
+`--start` (`load_state`), e.g. a state that telemetry reports. Its form is
+checked by `rplanes.load.form` against `state.schema.json`, as a model's is,
+so a state file gets the same guard and the same kind of report: every
+problem at once, each with its line, column, key path and a fix. What only a
+model can tell (names of arms, tools and parts; a tool held twice; a status
+that the last action cannot leave) is checked here.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import yaml
 
 from rplanes.errors import ModelError, Problem
-from rplanes.load.loader import _reading_order, read_model_file
-from rplanes.load.reader import _compose, _Reader
+from rplanes.inputs import InputError, read_text
+from rplanes.load.form import Document, check_form, compose, form_schema
 from rplanes.load.validate import Key, Report, brief, suggest
 from rplanes.model import (
-    ABSTRACT_ACTIONS,
     LEAVES_STATUS,
-    PRIMITIVE_KINDS,
     Model,
     StartState,
     UnderWay,
     default_start,
 )
 
-STATE_KEYS = ("object", "tick", "arms", "parts", "stuck", "under-way")
-ARM_KEYS = ("place", "holds", "carries", "lost")
-PART_KEYS = ("status", "place", "after", "plugged")
-WAY_KEYS = ("arm", "ticks", "kind", "place", "part", "action", "tool")
-STATUSES = ("attached", "loose", "stowed")
+__all__ = ["load_state", "state_data", "state_from_text", "state_text"]
 
 
 def load_state(path: str | os.PathLike[str], model: Model) -> StartState:
     """Read the state file at `path` for `model`; raise ModelError with every problem in it."""
-    text, name = read_model_file(path)
+    name = os.fspath(path)
+    try:
+        text = read_text(name, "state file")
+    except InputError as error:
+        raise ModelError([error.problem]) from None
     return state_from_text(text, model, name)
 
 
 def state_from_text(text: str, model: Model, path: str = "<string>") -> StartState:
     """Read a state of `model` from YAML `text`; `path` names it in problems."""
     report = Report(path)
-    root = _compose(report, text)
+    root = compose(report, text, "state file")
     if root is None:
         report.raise_if_any()
         raise ModelError(
             [Problem(path, "", "the state file is empty", "write `rplanes state` output")]
         )
-    state = _StateReader(report, model).read_state(root)
-    report.problems.sort(key=_reading_order)
+    doc = check_form(report, root, form_schema("rplanes.load", "state.schema.json"))
+    state = _StateReader(report, doc, model).read_state()
+    report.sort()
     report.raise_if_any()
-    assert state is not None
     return state
 
 
-class _StateReader(_Reader):
-    """Turn a state file's node tree into a StartState, reporting every problem."""
+class _StateReader:
+    """Turn a state file whose form is checked into a StartState, checking its names."""
 
-    def __init__(self, report: Report, model: Model) -> None:
-        super().__init__(report)
+    def __init__(self, report: Report, doc: Document, model: Model) -> None:
+        self.report = report
+        self.doc = doc
         self.known = model
 
-    def known_name(
-        self, node: yaml.Node, key: Key, options: Mapping[str, Any] | tuple[str, ...]
-    ) -> str | None:
-        """Return a name that must be one of `options`, or None after reporting it."""
-        name = self.name(node, key)
+    def known_name(self, key: Key, options: Mapping[str, Any] | tuple[str, ...]) -> str | None:
+        """Return the name at `key` if it is one of `options`, else None (reported if written)."""
+        name = self.doc.get(key)
         if name is not None and name not in options:
             known = list(options)
             self.report.add(
                 key, f"unknown name {name}{suggest(name, known)}", f"use one of: {brief(known)}"
             )
             return None
-        return name
+        return None if name is None else str(name)
 
-    def ticks(self, node: yaml.Node, key: Key) -> int | None:
-        if isinstance(node, yaml.ScalarNode) and node.value.isdigit():
-            return int(node.value)
-        self.report.add(
-            key,
-            f"expected a whole number of ticks, found `{getattr(node, 'value', '')}`",
-            "write 0, 1, 2, ...",
-        )
-        return None
-
-    def flag(self, node: yaml.Node, key: Key) -> bool:
-        if isinstance(node, yaml.ScalarNode) and node.value in ("true", "false"):
-            return bool(node.value == "true")
-        self.report.add(key, "expected true or false", "write true or false")
-        return False
-
-    def read_state(self, root: yaml.Node) -> StartState | None:
-        top = self.mapping(root, (), STATE_KEYS)
-        if top is None:
-            return None
-        model = self.known
-        if "object" in top:
-            name = self.name(top["object"], ("object",))
-            if name is not None and name != model.name:
+    def known_entries(self, key: Key, options: Sequence[str], noun: str) -> list[tuple[str, Any]]:
+        """Return the entries of the mapping at `key` that name one of `options`."""
+        out = []
+        for name, value in self.doc.entries(key):
+            if name in options:
+                out.append((name, value))
+            else:
                 self.report.add(
-                    ("object",),
-                    f"the state is of {name!r}, not {model.name!r}",
-                    f"use a state of {model.name}",
+                    (*key, name),
+                    f"unknown {noun} {name}{suggest(name, options)}",
+                    f"use one of: {', '.join(options)}",
                 )
+        return out
+
+    def read_state(self) -> StartState:
+        model, doc = self.known, self.doc
+        name = doc.get(("object",))
+        if name is not None and name != model.name:
+            self.report.add(
+                ("object",),
+                f"the state is of {name!r}, not {model.name!r}",
+                f"use a state of {model.name}",
+            )
         base = default_start(model)
         place, tool = dict(base.arm_place), dict(base.arm_tool)
         carrying: dict[str, str] = {}
         lost: set[str] = set()
-        for arm, node in (
-            (self.mapping(top["arms"], ("arms",), model.robot.arms, noun="arm") or {}).items()
-            if "arms" in top
-            else ()
-        ):
-            self.arm_entry(arm, node, place, tool, carrying, lost)
+        for arm, _ in self.known_entries(("arms",), model.robot.arms, "arm"):
+            self.arm_entry(arm, place, tool, carrying, lost)
         status, stored = dict(base.status), dict(base.stored_at)
         after: dict[str, str] = {}
         plugged = set(base.plugged)
-        parts = [*model.units, *model.spares]
-        for part, node in (
-            (self.mapping(top["parts"], ("parts",), parts, noun="part") or {}).items()
-            if "parts" in top
-            else ()
-        ):
-            self.part_entry(part, node, status, stored, after, plugged)
-        stuck = (
-            set(self.names(top["stuck"], ("stuck",), unique=True) or [])
-            if "stuck" in top
-            else set()
-        )
+        for part, _ in self.known_entries(("parts",), [*model.units, *model.spares], "part"):
+            self.part_entry(part, status, stored, after, plugged)
+        stuck = set(doc.get(("stuck",)) or ())
         for unit in sorted(stuck):
             if unit not in model.units:
                 self.report.add(
@@ -141,7 +119,7 @@ class _StateReader(_Reader):
                     f"{unit} is no unit{suggest(unit, model.units)}",
                     "name units of the model",
                 )
-        ways = self.ways(top["under-way"]) if "under-way" in top else ()
+        ways = self.ways()
         self.consistent(tool, carrying, status)
         return StartState(
             arm_place=place,
@@ -159,105 +137,71 @@ class _StateReader(_Reader):
     def arm_entry(
         self,
         arm: str,
-        node: yaml.Node,
         place: dict[str, str],
         tool: dict[str, str | None],
         carrying: dict[str, str],
         lost: set[str],
     ) -> None:
         key: Key = ("arms", arm)
-        fields = self.mapping(node, key, ARM_KEYS)
-        if fields is None:
-            return
-        if "place" in fields:
-            where = self.name(fields["place"], (*key, "place"))
-            if where is not None:
-                place[arm] = where
-        if "holds" in fields:
-            held = fields["holds"]
-            if isinstance(held, yaml.ScalarNode) and held.tag.endswith(":null"):
-                tool[arm] = None
-            else:
-                tools = (*self.known.robot.tools, *self.known.robot.bare.values())
-                tool[arm] = self.known_name(held, (*key, "holds"), tools) or tool[arm]
-        if "carries" in fields:
-            part = self.known_name(
-                fields["carries"], (*key, "carries"), (*self.known.units, *self.known.spares)
-            )
-            if part is not None:
-                carrying[arm] = part
-        if "lost" in fields and self.flag(fields["lost"], (*key, "lost")):
+        doc = self.doc
+        place[arm] = doc.get((*key, "place")) or place[arm]
+        node = doc.nodes.get((*key, "holds"))
+        if isinstance(node, yaml.ScalarNode) and node.tag.endswith(":null"):
+            tool[arm] = None  # `holds: null`: between a release and an acquire
+        elif node is not None:
+            tools = (*self.known.robot.tools, *self.known.robot.bare.values())
+            tool[arm] = self.known_name((*key, "holds"), tools) or tool[arm]
+        part = self.known_name((*key, "carries"), (*self.known.units, *self.known.spares))
+        if part is not None:
+            carrying[arm] = part
+        if doc.get((*key, "lost"), typed=True):
             lost.add(arm)
 
     def part_entry(
         self,
         part: str,
-        node: yaml.Node,
         status: dict[str, str],
         stored: dict[str, str],
         after: dict[str, str],
         plugged: set[tuple[str, str]],
     ) -> None:
         key: Key = ("parts", part)
-        fields = self.mapping(node, key, PART_KEYS)
-        if fields is None:
-            return
-        if "status" in fields:
-            status[part] = (
-                self.known_name(fields["status"], (*key, "status"), STATUSES) or status[part]
-            )
-        if "place" in fields:
-            where = self.name(fields["place"], (*key, "place"))
-            if where is not None:
-                stored[part] = where
+        doc = self.doc
+        status[part] = doc.get((*key, "status")) or status[part]
+        where = doc.get((*key, "place"))
+        if where is not None:
+            stored[part] = where
         if status[part] == "stowed" and part not in stored:
             self.report.add(
                 (*key, "status"),
                 f"{part} is stowed, but the state says not where",
                 f"add `place:` with the place {part} is stowed at",
             )
-        if "after" in fields:
-            action = self.known_name(fields["after"], (*key, "after"), ABSTRACT_ACTIONS)
-            if action is not None:
-                after[part] = action
-                if LEAVES_STATUS[action] != status[part]:
-                    self.report.add(
-                        (*key, "after"),
-                        f"{action} leaves a part {LEAVES_STATUS[action]}, "
-                        f"but {part} is {status[part]}",
-                        "correct `status` or `after`",
-                    )
-        if "plugged" in fields:
-            ks = self.names(fields["plugged"], (*key, "plugged"), unique=True)
-            if ks is not None:
-                plugged -= {(p, k) for p, k in plugged if p == part}
-                plugged |= {(part, k) for k in ks}
+        action = doc.get((*key, "after"))
+        if action is not None:
+            after[part] = action
+            if LEAVES_STATUS[action] != status[part]:
+                self.report.add(
+                    (*key, "after"),
+                    f"{action} leaves a part {LEAVES_STATUS[action]}, but {part} is {status[part]}",
+                    "correct `status` or `after`",
+                )
+        mine = doc.get((*key, "plugged"))
+        if mine is not None:
+            plugged -= {(p, k) for p, k in plugged if p == part}
+            plugged |= {(part, k) for k in mine}
 
-    def ways(self, node: yaml.Node) -> tuple[UnderWay, ...]:
-        if not isinstance(node, yaml.SequenceNode):
-            self.report.add(
-                ("under-way",),
-                "expected a list of primitives under way",
-                "write - {arm: A, ticks: N, kind: K}",
-            )
-            return ()
+    def ways(self) -> tuple[UnderWay, ...]:
         out: list[UnderWay] = []
-        for i, item in enumerate(node.value):
+        for i, _ in enumerate(self.doc.elements(("under-way",))):
             key: Key = ("under-way", i)
-            self.mark(key, item)
-            fields = self.mapping(item, key, WAY_KEYS, required=("arm", "ticks", "kind"))
-            if fields is None or not {"arm", "ticks", "kind"} <= fields.keys():
+            if not self.doc.ok(key):
                 continue
-            arm = self.known_name(fields["arm"], (*key, "arm"), self.known.robot.arms)
-            ticks = self.ticks(fields["ticks"], (*key, "ticks"))
-            kind = self.known_name(fields["kind"], (*key, "kind"), PRIMITIVE_KINDS)
-            extra = {
-                n: self.name(fields[n], (*key, n))
-                for n in ("place", "part", "action", "tool")
-                if n in fields
-            }
-            if arm is not None and ticks is not None and kind is not None:
-                out.append(UnderWay(arm, ticks, kind, **extra))
+            arm = self.known_name((*key, "arm"), self.known.robot.arms)
+            ticks = int(self.doc.get((*key, "ticks"), typed=True))
+            extra = {n: self.doc.get((*key, n)) for n in ("place", "part", "action", "tool")}
+            if arm is not None:
+                out.append(UnderWay(arm, ticks, self.doc.get((*key, "kind")), **extra))
         return tuple(out)
 
     def consistent(

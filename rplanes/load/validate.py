@@ -8,6 +8,7 @@ line and column of every key path the loader saw, so a check only names a key.
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -78,6 +79,12 @@ class Report:
                 return self.marks[key]
             key = key[:-1]
         return self.marks.get((), (None, None))
+
+    def sort(self) -> None:
+        """Put the problems in file order, those with no line last."""
+        self.problems.sort(
+            key=lambda p: (math.inf if p.line is None else p.line, p.column or 0)
+        )
 
     def raise_if_any(self) -> None:
         """Raise one ModelError with every problem recorded, if there is any."""

@@ -1,0 +1,224 @@
+"""The one form check of every YAML file rplanes reads: its JSON Schema, each problem located.
+
+A file is composed into YAML nodes (so every scalar keeps the text written and
+every key its line and column), turned into a `Document`, and validated once
+against its schema (`model.schema.json`, `state.schema.json`, the batch's
+`tasks.schema.json`). Each schema error becomes a `Problem` at the key path it
+names, placed at the line and column of that key; `rplanes.load.messages` says
+it in a sentence. What a schema cannot say (names that refer to nothing, cycles,
+status order) is left to each file's own checks, which read the `Document`.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass
+from importlib import resources
+from typing import Any
+
+import jsonschema
+import yaml
+from jsonschema.exceptions import ValidationError
+
+from rplanes.errors import Problem
+from rplanes.inputs import InputError, check_text, compose_yaml
+from rplanes.load.messages import Spot, sentences
+from rplanes.load.validate import Key, Report
+
+__all__ = ["Document", "FormSchema", "check_form", "compose", "form_schema"]
+
+_DECIMAL = re.compile(r"-?[0-9]+")
+_CONSTRUCTOR = yaml.constructor.SafeConstructor()  # type: ignore[no-untyped-call]
+
+
+def _is_integer(_: object, value: object) -> bool:
+    """JSON's integer: a whole number written as one (YAML `3.0` is no count of ticks)."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(_: object, value: object) -> bool:
+    """JSON's number: finite (JSON has no NaN nor infinity, nor has a time limit)."""
+    return _is_integer(_, value) or (isinstance(value, float) and math.isfinite(value))
+
+
+_BASE = jsonschema.Draft202012Validator
+_Validator = jsonschema.validators.extend(
+    _BASE,
+    type_checker=_BASE.TYPE_CHECKER.redefine_many({"integer": _is_integer, "number": _is_number}),
+)
+
+
+@dataclass(frozen=True)
+class FormSchema:
+    """A JSON Schema and its validator, built once per schema file."""
+
+    name: str
+    schema: dict[str, Any]
+    validator: Any  # a jsonschema Validator (its classes are made at run time)
+
+    def errors(self, instance: object) -> Iterator[ValidationError]:
+        """Return every way `instance` does not fit the schema."""
+        errors: Iterator[ValidationError] = self.validator.iter_errors(instance)
+        return errors
+
+
+@functools.cache
+def form_schema(package: str, name: str) -> FormSchema:
+    """Return the schema file `name` shipped in `package`, its validator built (once)."""
+    text = resources.files(package).joinpath(name).read_text(encoding="utf-8")
+    schema: dict[str, Any] = json.loads(text)
+    return FormSchema(name, schema, _Validator(schema))
+
+
+@dataclass(frozen=True)
+class Document:
+    """A YAML file as a schema sees it, and as it is written, with where its problems are.
+
+    `typed` holds scalars as YAML types them (what the schema checks: `3` is a
+    number, `true` a boolean); `written` the same tree with every scalar the
+    text written (`no`, `1` stay names) and an empty one None. `tainted` holds
+    every key path at or above a problem of form: a reader takes only what is
+    not tainted, so no problem is reported twice.
+    """
+
+    typed: Any
+    written: Any
+    nodes: dict[Key, yaml.Node]
+    tainted: frozenset[Key]
+
+    def ok(self, key: Key) -> bool:
+        """Return whether nothing at or under `key` has a problem of form."""
+        return key not in self.tainted
+
+    def get(self, key: Key, typed: bool = False) -> Any:
+        """Return the value at `key` (written, or `typed`), or None if absent or tainted."""
+        return _at(self.typed if typed else self.written, key) if self.ok(key) else None
+
+    def entries(self, key: Key) -> list[tuple[str, Any]]:
+        """Return the written entries of the mapping at `key`, even those with problems."""
+        value = _at(self.written, key)
+        return list(value.items()) if isinstance(value, dict) else []
+
+    def elements(self, key: Key) -> list[Any]:
+        """Return the written elements of the list at `key`, even those with problems."""
+        value = _at(self.written, key)
+        return list(value) if isinstance(value, list) else []
+
+
+def _at(value: Any, key: Key) -> Any:
+    """Return what is at `key` under `value`, or None."""
+    for part in key:
+        if isinstance(part, str) and isinstance(value, dict):
+            value = value.get(part)
+        elif isinstance(part, int) and isinstance(value, list) and part < len(value):
+            value = value[part]
+        else:
+            return None
+    return value
+
+
+def compose(report: Report, text: str, what: str) -> yaml.Node | None:
+    """Return the YAML node tree of `text`, or None (empty, or a problem reported).
+
+    `what` names the kind of file ("model file", "state file", "tasks file").
+    """
+    try:
+        return compose_yaml(check_text(text, report.file, what), report.file, what)
+    except InputError as error:
+        report.problems.append(error.problem)
+    except yaml.MarkedYAMLError as error:
+        mark = error.problem_mark or error.context_mark
+        message = f"YAML syntax error: {error.problem or error.context}"
+        if error.context and error.problem:
+            message += f" ({error.context})"
+        fix = "fix the YAML syntax at this line and column"
+        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (None, None)
+        report.problems.append(Problem(report.file, "", message, fix, line, column))
+    except yaml.YAMLError as error:
+        report.problems.append(Problem(report.file, "", f"YAML error: {error}", "fix the file"))
+    return None
+
+
+def check_form(report: Report, root: yaml.Node, schema: FormSchema) -> Document:
+    """Return the `Document` of a node tree, every problem of form reported into `report`."""
+    tree = _Tree(report)
+    report.marks[()] = _position(root)
+    typed, written = tree.convert(root, ())
+    for error in schema.errors(typed):
+        for key, message, fix in sentences(error, tree.spot, schema.schema):
+            tree.problem(key, message, fix)
+    return Document(typed, written, tree.nodes, frozenset(tree.tainted))
+
+
+def _position(node: yaml.Node) -> tuple[int, int]:
+    return node.start_mark.line + 1, node.start_mark.column + 1
+
+
+def _typed(node: yaml.ScalarNode) -> object:
+    """Return a scalar as YAML types it; a form JSON has no word for stays its text."""
+    text = str(node.value)
+    kind = node.tag.rsplit(":", 1)[-1] if node.tag.startswith("tag:yaml.org,2002:") else "str"
+    if not text.strip() and node.style is None:
+        return None  # `key:` with nothing after it
+    if kind == "bool":
+        return bool(_CONSTRUCTOR.construct_yaml_bool(node))  # type: ignore[no-untyped-call]
+    if kind == "int" and _DECIMAL.fullmatch(text):
+        return int(text)
+    if kind == "float":
+        return float(_CONSTRUCTOR.construct_yaml_float(node))  # type: ignore[no-untyped-call]
+    return text  # a string, `~` and `null` written out too: they are names in a model
+
+
+class _Tree:
+    """Turn a node tree into the two views of a `Document`, noting where each key is."""
+
+    def __init__(self, report: Report) -> None:
+        self.report = report
+        self.nodes: dict[Key, yaml.Node] = {}
+        self.tainted: set[Key] = set()
+        self.seen: set[tuple[Key, str, str]] = set()
+
+    def problem(self, key: Key, message: str, fix: str) -> None:
+        """Report a problem at `key` once, and taint `key` and every key path above it."""
+        if (key, message, fix) in self.seen:
+            return  # jsonschema says a missing key once per `required` it is in
+        self.seen.add((key, message, fix))
+        self.report.add(key, message, fix)
+        for end in range(len(key) + 1):
+            self.tainted.add(key[:end])
+
+    def spot(self, key: Key) -> Spot:
+        """Return what messages need to know of the value at `key`."""
+        return Spot(key, self.nodes.get(key))
+
+    def convert(self, node: yaml.Node, key: Key) -> tuple[object, object]:
+        """Return the typed and the written value of `node`, found at `key`."""
+        self.nodes[key] = node
+        if isinstance(node, yaml.MappingNode):
+            typed: dict[str, object] = {}
+            written: dict[str, object] = {}
+            for key_node, value in node.value:
+                name = str(key_node.value) if isinstance(key_node, yaml.ScalarNode) else ""
+                if not name.strip():
+                    found = Spot(key, key_node).found()
+                    self.problem(key, f"expected a name as key, found {found}", "write a name")
+                    continue
+                self.report.marks[(*key, name)] = _position(key_node)
+                if name in typed:
+                    self.problem((*key, name), f"duplicate key {name}", "write each key once")
+                    continue
+                typed[name], written[name] = self.convert(value, (*key, name))
+            return typed, written
+        if isinstance(node, yaml.SequenceNode):
+            pairs = []
+            for index, item in enumerate(node.value):
+                self.report.marks[(*key, index)] = _position(item)
+                pairs.append(self.convert(item, (*key, index)))
+            return [t for t, _ in pairs], [w for _, w in pairs]
+        assert isinstance(node, yaml.ScalarNode)
+        typed_value = _typed(node)
+        return typed_value, None if typed_value is None else str(node.value)

@@ -1,0 +1,238 @@
+"""Say a JSON Schema error in the words of a user: where, what is wrong, what would fix it.
+
+Each kind of schema error (`type`, `required`, `enum`, `additionalProperties`,
+...) has one sentence here, filled in from the schema itself, so a key added to
+a schema needs no code. A schema may speak for itself where the generic sentence
+is too vague, with annotations that validators ignore:
+
+- `x-expected`: what the value is, as a noun ("a name"), for `type` and `pattern`;
+- `x-noun`: what one of an `enum` is ("abstract action"): "unknown abstract action X";
+- `x-errors`: `{KEYWORD or "*": {"message": ..., "fix": ...}}`, sentences for the
+  errors of this schema, with `{found}` (what is written, described), `{value}` (its
+  text) and `{key}` (the last key of its path) filled in;
+- `x-words`: a string of words each from an `enum` (`["#/$defs/role", ...]`), so that
+  a string that does not fit names the word that is wrong.
+
+An `anyOf` or `oneOf` without its own sentence is said by its best-matching branch.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import yaml
+from jsonschema.exceptions import ValidationError, relevance
+
+from rplanes.load.validate import Key, suggest
+
+__all__ = ["Sentence", "Spot", "sentences"]
+
+Sentence = tuple[Key, str, str]  # key path, what is wrong, what would fix it
+
+_NOUNS = {
+    "object": "a mapping",
+    "array": "a list",
+    "string": "a string",
+    "integer": "a whole number",
+    "number": "a number",
+    "boolean": "true or false",
+    "null": "nothing",
+}
+_FIXES = {
+    "object": "write key: value",
+    "boolean": "write true or false",
+    "integer": "write a whole number, e.g. 1",
+    "number": "write a number, e.g. 10",
+}
+
+
+@dataclass(frozen=True)
+class Spot:
+    """A value of the file as messages speak of it: its key path and its YAML node."""
+
+    key: Key
+    node: yaml.Node | None
+
+    def found(self) -> str:
+        """Return what is written, for messages: a list, a mapping, nothing, or `the text`."""
+        node = self.node
+        if isinstance(node, yaml.SequenceNode):
+            return f"a list of {len(node.value)}"
+        if isinstance(node, yaml.MappingNode):
+            return "a mapping"
+        if node is None or not str(node.value).strip():
+            return "nothing"
+        return f"`{node.value}`"
+
+    def text(self) -> str | None:
+        """Return the text of a scalar, None for a list or a mapping."""
+        return str(self.node.value) if isinstance(self.node, yaml.ScalarNode) else None
+
+    def last(self) -> str:
+        """Return the last key of the path, e.g. `time-limit`, or `the file`."""
+        return str(self.key[-1]) if self.key else "the file"
+
+
+Lookup = Callable[[Key], Spot]
+
+
+def sentences(error: ValidationError, spot: Lookup, root: Mapping[str, Any]) -> list[Sentence]:
+    """Return the sentences that say `error`; `root` is the whole schema (for `$ref`s)."""
+    schema: Mapping[str, Any] = error.schema if isinstance(error.schema, Mapping) else {}
+    keyword = str(error.validator)
+    if keyword in ("anyOf", "oneOf") and error.context and not _own(schema, keyword):
+        return [s for branch in _best_branch(error) for s in sentences(branch, spot, root)]
+    key: Key = tuple(error.absolute_path)
+    here = spot(key)
+    if "propertyNames" in error.absolute_schema_path:  # the error is about a key, not its value
+        key = (*key, str(error.instance))
+        here = Spot(key, yaml.ScalarNode("tag:yaml.org,2002:str", str(error.instance)))
+    if "x-words" in schema and keyword in ("pattern", "type"):
+        return _words(here, schema, root)
+    said = _generic(error, schema, here)
+    own = _own(schema, keyword)
+    if own is None:
+        return said
+    fill = {"found": here.found(), "value": here.text() or here.found(), "key": here.last()}
+    return [
+        (at, own["message"].format_map(fill) if "message" in own else message,
+         own["fix"].format_map(fill) if "fix" in own else fix)
+        for at, message, fix in said or [(key, "", "")]
+    ]
+
+
+def _own(schema: Mapping[str, Any], keyword: str) -> Mapping[str, str] | None:
+    """Return the sentences a schema gives for errors of `keyword`, if any."""
+    errors = schema.get("x-errors", {})
+    found: Mapping[str, str] | None = errors.get(keyword) or errors.get("*")
+    return found
+
+
+def _best_branch(error: ValidationError) -> list[ValidationError]:
+    """Return the errors of the branch of an anyOf/oneOf that fits the value best.
+
+    Deepest first, as jsonschema's best_match descends: a branch whose errors are
+    further in (a list whose one item is wrong) fits better than one that fails
+    at the value itself (not a string).
+    """
+    branches: dict[object, list[ValidationError]] = {}
+    for sub in error.context or ():
+        branches.setdefault(sub.relative_schema_path[0], []).append(sub)
+    best = min(branches.values(), key=lambda errors: min(map(relevance, errors)))
+    return best
+
+
+def _generic(error: ValidationError, schema: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    """Return the sentence of one schema error, from the schema's own words where it has any."""
+    keyword, value, instance, key = str(error.validator), error.validator_value, error.instance, here.key
+    if keyword == "additionalProperties" and isinstance(instance, dict):
+        allowed = list(schema.get("properties", {}))
+        patterns = list(schema.get("patternProperties", {}))
+        extra = [
+            name
+            for name in instance
+            if name not in allowed and not any(re.search(p, name) for p in patterns)
+        ]
+        return [
+            ((*key, name), f"unknown key {name}{suggest(name, allowed)}", _one_of(allowed))
+            for name in extra
+        ]
+    if keyword == "required" and isinstance(instance, dict):
+        missing = [name for name in value if name not in instance]
+        return [((*key, name), f"missing required key {name}", f"add {name}") for name in missing]
+    if keyword == "type":
+        return [(key, f"expected {_expected(schema)}, found {here.found()}", _type_fix(schema, here))]
+    if keyword == "pattern":
+        expected = schema.get("x-expected", f"text matching {value}")
+        return [(key, f"expected {expected}, found {here.found()}", f"write {expected}")]
+    if keyword in ("enum", "const"):
+        options = [str(o) for o in (value if keyword == "enum" else [value])]
+        noun = schema.get("x-noun", "value")
+        text = here.text()
+        if text is None:
+            return [(key, f"expected {_a(noun)}, found {here.found()}", _one_of(options))]
+        return [(key, f"unknown {noun} {text}{suggest(text, options)}", _one_of(options))]
+    if keyword == "uniqueItems":
+        return _twice(here)
+    if keyword in ("minItems", "minProperties"):
+        return [(key, f"{here.last()} is empty", f"add at least {value}")]
+    if keyword in ("maxItems", "maxProperties"):
+        return [(key, f"{here.last()} has more than {value}", f"keep at most {value}")]
+    bounds = {
+        "minimum": "at least",
+        "exclusiveMinimum": "more than",
+        "maximum": "at most",
+        "exclusiveMaximum": "less than",
+    }
+    if keyword in bounds:
+        what = f"{here.last()} must be {bounds[keyword]} {value}"
+        return [(key, f"{what}, found {here.found()}", f"write a number {bounds[keyword]} {value}")]
+    return [(key, f"{error.message}", "see `rplanes schema` for the form")]
+
+
+def _expected(schema: Mapping[str, Any]) -> str:
+    if "x-expected" in schema:
+        return str(schema["x-expected"])
+    kinds = schema.get("type", [])
+    return " or ".join(_NOUNS.get(k, k) for k in ([kinds] if isinstance(kinds, str) else kinds))
+
+
+def _type_fix(schema: Mapping[str, Any], here: Spot) -> str:
+    kinds = schema.get("type", [])
+    kind = kinds if isinstance(kinds, str) else (kinds[0] if len(kinds) == 1 else "")
+    if kind == "array":
+        text = here.text()
+        return f"write [{text}]" if text and text.strip() else "write [a, b]"
+    return _FIXES.get(kind, f"write {_expected(schema)}")
+
+
+def _one_of(options: Sequence[str]) -> str:
+    return f"use one of: {', '.join(options)}"
+
+
+def _a(noun: str) -> str:
+    return f"an {noun}" if noun[:1] in "aeiou" else f"a {noun}"
+
+
+def _twice(here: Spot) -> list[Sentence]:
+    """Return the first name a list holds twice, as written (`yes` and `on` are two names)."""
+    seen: set[str] = set()
+    items: Iterable[yaml.Node] = here.node.value if isinstance(here.node, yaml.SequenceNode) else ()
+    for index, item in enumerate(items):
+        text = str(item.value) if isinstance(item, yaml.ScalarNode) else None
+        if text is not None and text in seen:
+            return [((*here.key, index), f"{text} is listed twice", "list it once")]
+        if text is not None:
+            seen.add(text)
+    return []
+
+
+def _words(here: Spot, schema: Mapping[str, Any], root: Mapping[str, Any]) -> list[Sentence]:
+    """Say which word of a string of `x-words` is wrong (or that it has too few or many)."""
+    kinds = [_resolve(root, ref) for ref in schema["x-words"]]
+    text = here.text()
+    words = (text or "").split()
+    if text is None or len(words) != len(kinds):
+        own = _own(schema, "pattern") or {}
+        fill = {"found": here.found(), "value": text or here.found(), "key": here.last()}
+        message = own.get("message", "expected {found}").format_map(fill)
+        return [(here.key, message, own.get("fix", "").format_map(fill))]
+    out: list[Sentence] = []
+    for word, kind in zip(words, kinds):
+        options = [str(o) for o in kind.get("enum", ())]
+        if word not in options:
+            noun = kind.get("x-noun", "word")
+            out.append((here.key, f"unknown {noun} {word}{suggest(word, options)}", _one_of(options)))
+    return out
+
+
+def _resolve(root: Mapping[str, Any], ref: str) -> Mapping[str, Any]:
+    """Return the schema a local `$ref` (`#/$defs/name`) names."""
+    node: Any = root
+    for part in ref.removeprefix("#/").split("/"):
+        node = node[part]
+    resolved: Mapping[str, Any] = node
+    return resolved
