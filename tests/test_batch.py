@@ -137,7 +137,7 @@ def test_bad_tasks_file_names_every_problem_with_line_key_and_fix() -> None:
     joined = "\n".join(text)
     assert ":4:5: tasks[0].goal: unknown key goal (did you mean goals?)" in joined
     assert "tasks[1].goals[0]: a goal is one string of 2 or 3 words" in joined
-    assert ":7:5: tasks[2]: no model" in joined
+    assert ":7:5: tasks[2].model: missing required key model" in joined
     assert "tasks[3]: give either goals or each" in joined
     assert "tasks[4].time-limit: time-limit must be a positive number" in joined
     assert "tasks[4].serial: serial must be true or false" in joined

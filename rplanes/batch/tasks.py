@@ -17,8 +17,9 @@ order, that passes the goal checks `rplanes solve` runs (the script's actions
 exist for the unit, a swap has a spare); the units it skips are noted. An entry
 may also set `serial`, `first-choice` (true or false) and `formulation`.
 
-Problems with the file itself (YAML, keys, types) are reported all at once, each
-with its line, column, key path and fix, as one `TasksFileError`. Problems with
+Problems with the file itself (YAML, keys, types: its form is `tasks.schema.json`,
+checked by `rplanes.load.form`; goal strings, formulations) are reported all at
+once, each with its line, column, key path and fix, as one `TasksFileError`. Problems with
 a task's model or goals are not: the task gets an `error` and is recorded as
 bad input by the batch, which goes on with the other tasks.
 
@@ -37,17 +38,20 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from rplanes.errors import ModelError, Problem
-from rplanes.inputs import InputError, compose_yaml, read_text
+from rplanes.errors import ModelError
+from rplanes.inputs import InputError, read_text
+from rplanes.load.form import Document, FormSchema, check_form, compose, form_schema
 from rplanes.load.goals import GOAL_FORM, GoalSyntaxError, parse_goal
 from rplanes.load.loader import model_from_text, resolve_goals
 from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import Goal, Model
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions
 
-ENTRY_KEYS = ("model", "goals", "each", "time-limit", "serial", "first-choice", "formulation")
+
+
+def _schema() -> FormSchema:
+    """Return the schema of tasks files, `tasks.schema.json` beside this module."""
+    return form_schema("rplanes.batch", "tasks.schema.json")
 
 
 class TasksFileError(ModelError):
@@ -130,197 +134,54 @@ class _Entry:
     options: SolveOptions
 
 
-class _Reader:
-    """Read the YAML node tree of a tasks file, recording every problem in `report`."""
-
-    def __init__(self, report: Report, time_limit: float | None) -> None:
-        self.report = report
-        self.time_limit = time_limit
-
-    def mark(self, key: Key, node: yaml.Node) -> None:
-        self.report.marks[key] = (node.start_mark.line + 1, node.start_mark.column + 1)
-
-    def entries(self, root: yaml.Node) -> list[_Entry]:
-        self.mark((), root)
-        if not isinstance(root, yaml.MappingNode):
-            self.report.add((), "a tasks file is a mapping", "write `tasks:` and a list of entries")
-            return []
-        tasks: yaml.Node | None = None
-        for key_node, value in root.value:
-            name = str(key_node.value)
-            self.mark((name,), key_node)
-            if name != "tasks":
-                self.report.add((name,), f"unknown key {name}", "a tasks file has one key, `tasks`")
-            elif tasks is not None:
-                self.report.add((name,), "tasks is written twice", "keep one list of tasks")
-            else:
-                tasks = value
-        if tasks is None:
-            self.report.add((), "no `tasks` key", "write `tasks:` and a list of entries")
-            return []
-        if not isinstance(tasks, yaml.SequenceNode) or not tasks.value:
-            self.report.add(
-                ("tasks",),
-                "tasks must be a non-empty list",
-                'write entries such as `- {model: laser-station.yaml, goals: ["stow door1"]}`',
-            )
-            return []
-        out = []
-        for i, node in enumerate(tasks.value):
-            entry = self.entry(i, node)
-            if entry is not None:
-                out.append(entry)
-        return out
-
-    def entry(self, i: int, node: yaml.Node) -> _Entry | None:
+def _read_entries(report: Report, doc: Document, time_limit: float | None) -> list[_Entry]:
+    """Return the entries of a tasks file whose form is checked, checking what it names."""
+    out = []
+    for i, _ in enumerate(doc.elements(("tasks",))):
         key: Key = ("tasks", i)
-        self.mark(key, node)
-        if not isinstance(node, yaml.MappingNode):
-            self.report.add(key, "an entry is a mapping", "write `{model: FILE, goals: [...]}`")
-            return None
-        values: dict[str, yaml.Node] = {}
-        for key_node, value in node.value:
-            name = str(key_node.value)
-            self.mark((*key, name), key_node)
-            if name not in ENTRY_KEYS:
-                self.report.add(
-                    (*key, name),
-                    f"unknown key {name}{suggest(name, ENTRY_KEYS)}",
-                    f"an entry has the keys {', '.join(ENTRY_KEYS)}",
-                )
-            elif name in values:
-                self.report.add((*key, name), f"{name} is written twice", "keep one")
-            else:
-                values[name] = value
-        before = len(self.report.problems)
-        model = self.string(values, key, "model", "the model file, relative to the tasks file")
-        if model is None and "model" not in values:
-            self.report.add(key, "no model", "add `model: FILE`, a path relative to the tasks file")
-        goals = self.goals(values.get("goals"), (*key, "goals"))
-        each = self.each(values.get("each"), (*key, "each"))
-        if ("goals" in values) == ("each" in values):
-            self.report.add(
-                key,
-                "give either goals or each" if "goals" in values else "no goals and no each",
-                'write `goals: ["SCRIPT TARGET"]` for one task, `each: SCRIPT` for one a unit',
-            )
-        options = self.options(values, key)
-        if len(self.report.problems) > before or model is None or options is None:
-            return None
-        return _Entry(i, model, goals, each, options)
-
-    def string(self, values: dict[str, yaml.Node], key: Key, name: str, what: str) -> str | None:
-        node = values.get(name)
-        if node is None:
-            return None
-        self.mark((*key, name), node)
-        if not isinstance(node, yaml.ScalarNode) or not str(node.value).strip():
-            self.report.add((*key, name), f"{name} must be a string", f"write {what}")
-            return None
-        return str(node.value)
-
-    def goals(self, node: yaml.Node | None, key: Key) -> list[Goal] | None:
-        if node is None:
-            return None
-        self.mark(key, node)
-        items = [node] if isinstance(node, yaml.ScalarNode) else node.value
-        if isinstance(node, yaml.MappingNode) or not items:
-            self.report.add(key, "goals must be a list of goals", f"write goals as {GOAL_FORM}")
-            return None
-        goals = []
-        for j, item in enumerate(items):
-            where = key if isinstance(node, yaml.ScalarNode) else (*key, j)
-            self.mark(where, item)
-            if not isinstance(item, yaml.ScalarNode):
-                self.report.add(where, "a goal is one string of 2 or 3 words", f"write {GOAL_FORM}")
-                continue
-            try:
-                goals.append(parse_goal(str(item.value)))
-            except GoalSyntaxError as error:
-                self.report.add(where, error.reason, f"write {GOAL_FORM}")
-        return goals
-
-    def each(self, node: yaml.Node | None, key: Key) -> list[str] | None:
-        if node is None:
-            return None
-        self.mark(key, node)
-        items = [node] if isinstance(node, yaml.ScalarNode) else node.value
-        bad = isinstance(node, yaml.MappingNode) or not items
-        bad = bad or any(
-            not isinstance(item, yaml.ScalarNode) or len(str(item.value).split()) != 1
-            for item in items
-        )
-        if bad:
-            self.report.add(key, "each must be a script or a list of scripts", "write `each: swap`")
-            return None
-        return [str(item.value) for item in items]
-
-    def options(self, values: dict[str, yaml.Node], key: Key) -> SolveOptions | None:
-        ok = True
-        flags: dict[str, bool] = {}
-        for name in ("serial", "first-choice"):
-            node = values.get(name)
-            if node is None:
-                flags[name] = False
-                continue
-            word = str(node.value).lower() if isinstance(node, yaml.ScalarNode) else ""
-            if word not in ("true", "false"):
-                self.report.add(
-                    (*key, name), f"{name} must be true or false", f"write `{name}: true`"
-                )
-                ok = False
-            flags[name] = word == "true"
-        time_limit = self.time_limit
-        node = values.get("time-limit")
-        if node is not None:
-            try:
-                time_limit = float(node.value) if isinstance(node, yaml.ScalarNode) else -1.0
-            except ValueError:
-                time_limit = -1.0
-            if not 0 < time_limit < float("inf"):
-                self.report.add(
-                    (*key, "time-limit"),
-                    "time-limit must be a positive number of seconds",
-                    "write e.g. `time-limit: 10`",
-                )
-                ok = False
-        formulation = self.string(values, key, "formulation", "a formulation name")
+        if not doc.ok(key):
+            continue
+        goals = _goals(report, doc, (*key, "goals"))
+        formulation = doc.get((*key, "formulation"))
         if formulation is not None and formulation not in FORMULATION_NAMES:
-            self.report.add(
+            report.add(
                 (*key, "formulation"),
                 f"unknown formulation {formulation}{suggest(formulation, FORMULATION_NAMES)}",
                 f"use one of {', '.join(sorted(FORMULATION_NAMES))}",
             )
-            ok = False
-        if not ok:
-            return None
-        return SolveOptions(
-            serial=flags["serial"],
-            first_choice=flags["first-choice"],
-            time_limit=time_limit,
+            continue
+        if goals is None and doc.get((*key, "goals")) is not None:
+            continue  # a goal that does not parse, reported
+        each = doc.get((*key, "each"))
+        limit = doc.get((*key, "time-limit"), typed=True)
+        options = SolveOptions(
+            serial=bool(doc.get((*key, "serial"), typed=True)),
+            first_choice=bool(doc.get((*key, "first-choice"), typed=True)),
+            time_limit=time_limit if limit is None else float(limit),
             formulation=formulation or SolveOptions.formulation,
         )
+        scripts = None if each is None else [each] if isinstance(each, str) else list(each)
+        out.append(_Entry(i, str(doc.get((*key, "model"))), goals, scripts, options))
+    return out
 
 
-def _compose(path: str) -> yaml.Node | None:
-    """Return the node tree of the tasks file at `path`; raise TasksFileError if unreadable."""
-    try:
-        root = compose_yaml(read_text(path, "tasks file"), path, "tasks file")
-    except InputError as error:
-        raise TasksFileError([error.problem]) from None
-    except yaml.MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        line = None if mark is None else mark.line + 1
-        column = None if mark is None else mark.column + 1
-        problem = f"YAML syntax error: {error.problem or error.context}"
-        raise TasksFileError([Problem(path, "", problem, "fix the YAML", line, column)]) from error
-    except yaml.YAMLError as error:
-        raise TasksFileError([Problem(path, "", f"YAML error: {error}", "fix the YAML")]) from error
-    if root is None:
-        raise TasksFileError(
-            [Problem(path, "", "the tasks file is empty", "write `tasks:` and a list of entries")]
-        )
-    return root
+def _goals(report: Report, doc: Document, key: Key) -> list[Goal] | None:
+    """Return the goals at `key` (one string or a list of them), None if any does not parse."""
+    written = doc.get(key)
+    if written is None:
+        return None
+    items: list[tuple[Key, str]] = (
+        [(key, written)]
+        if isinstance(written, str)
+        else [((*key, j), text) for j, text in enumerate(written)]
+    )
+    goals = []
+    for where, text in items:
+        try:
+            goals.append(parse_goal(text))
+        except GoalSyntaxError as error:
+            report.add(where, error.reason, f"write {GOAL_FORM}")
+    return goals if len(goals) == len(items) else None
 
 
 # ---------------------------------------------------------------- building the tasks
@@ -443,12 +304,20 @@ def load_tasks(path: str | os.PathLike[str], time_limit: float | None = None) ->
     model or goals cannot be used is returned with its `error` set.
     """
     name = os.fspath(path)
-    root = _compose(name)
-    assert root is not None
+    try:
+        text = read_text(name, "tasks file")
+    except InputError as error:
+        raise TasksFileError([error.problem]) from None
     report = Report(name)
-    entries = _Reader(report, time_limit).entries(root)
+    root = compose(report, text, "tasks file")
+    if root is None and not report.problems:
+        report.add((), "the tasks file is empty", "write `tasks:` and a list of entries")
+    entries = []
+    if root is not None:
+        entries = _read_entries(report, check_form(report, root, _schema()), time_limit)
     if report.problems:
-        raise TasksFileError(sorted(report.problems, key=lambda p: (p.line or 0, p.column or 0)))
+        report.sort()
+        raise TasksFileError(report.problems)
     models = _Models(Path(name).resolve().parent)
     out = TaskList(name)
     for entry in entries:

@@ -94,14 +94,24 @@ def sentences(error: ValidationError, spot: Lookup, root: Mapping[str, Any]) -> 
         return _words(here, schema, root)
     said = _generic(error, schema, here)
     own = _own(schema, keyword)
-    if own is None:
+    if own is None or not said:
         return said
-    fill = {"found": here.found(), "value": here.text() or here.found(), "key": here.last()}
     return [
-        (at, own["message"].format_map(fill) if "message" in own else message,
-         own["fix"].format_map(fill) if "fix" in own else fix)
-        for at, message, fix in said or [(key, "", "")]
+        (at, _fill(own.get("message", message), here), _fill(own.get("fix", fix), here))
+        for at, message, fix in said
     ]
+
+
+_PLACEHOLDER = re.compile(r"\{(found|value|key)\}")
+
+
+def _fill(template: str, here: Spot) -> str:
+    """Return a sentence of the schema with `{found}`, `{value}` and `{key}` filled in.
+
+    Only these three are placeholders, so a sentence may show a mapping: `{arm: A}`.
+    """
+    fill = {"found": here.found(), "value": here.text() or here.found(), "key": here.last()}
+    return _PLACEHOLDER.sub(lambda match: fill[match.group(1)], template)
 
 
 def _own(schema: Mapping[str, Any], keyword: str) -> Mapping[str, str] | None:
@@ -217,9 +227,8 @@ def _words(here: Spot, schema: Mapping[str, Any], root: Mapping[str, Any]) -> li
     words = (text or "").split()
     if text is None or len(words) != len(kinds):
         own = _own(schema, "pattern") or {}
-        fill = {"found": here.found(), "value": text or here.found(), "key": here.last()}
-        message = own.get("message", "expected {found}").format_map(fill)
-        return [(here.key, message, own.get("fix", "").format_map(fill))]
+        message = _fill(own.get("message", "expected {value} words, found {found}"), here)
+        return [(here.key, message, _fill(own.get("fix", "see `rplanes schema`"), here))]
     out: list[Sentence] = []
     for word, kind in zip(words, kinds):
         options = [str(o) for o in kind.get("enum", ())]

@@ -66,13 +66,15 @@ class _StateReader:
         self.doc = doc
         self.known = model
 
-    def known_name(self, key: Key, options: Mapping[str, Any] | tuple[str, ...]) -> str | None:
+    def known_name(
+        self, key: Key, options: Mapping[str, Any] | tuple[str, ...], noun: str
+    ) -> str | None:
         """Return the name at `key` if it is one of `options`, else None (reported if written)."""
         name = self.doc.get(key)
         if name is not None and name not in options:
             known = list(options)
             self.report.add(
-                key, f"unknown name {name}{suggest(name, known)}", f"use one of: {brief(known)}"
+                key, f"unknown {noun} {name}{suggest(name, known)}", f"use one of: {brief(known)}"
             )
             return None
         return None if name is None else str(name)
@@ -150,8 +152,8 @@ class _StateReader:
             tool[arm] = None  # `holds: null`: between a release and an acquire
         elif node is not None:
             tools = (*self.known.robot.tools, *self.known.robot.bare.values())
-            tool[arm] = self.known_name((*key, "holds"), tools) or tool[arm]
-        part = self.known_name((*key, "carries"), (*self.known.units, *self.known.spares))
+            tool[arm] = self.known_name((*key, "holds"), tools, "tool") or tool[arm]
+        part = self.known_name((*key, "carries"), (*self.known.units, *self.known.spares), "part")
         if part is not None:
             carrying[arm] = part
         if doc.get((*key, "lost"), typed=True):
@@ -197,7 +199,7 @@ class _StateReader:
             key: Key = ("under-way", i)
             if not self.doc.ok(key):
                 continue
-            arm = self.known_name((*key, "arm"), self.known.robot.arms)
+            arm = self.known_name((*key, "arm"), self.known.robot.arms, "arm")
             ticks = int(self.doc.get((*key, "ticks"), typed=True))
             extra = {n: self.doc.get((*key, n)) for n in ("place", "part", "action", "tool")}
             if arm is not None:
