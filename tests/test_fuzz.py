@@ -24,11 +24,18 @@ from ui_util import serving
 
 from rplanes.errors import ModelError
 from rplanes.load.loader import model_from_text
-from rplanes.load.reader import FAMILY_KEYS, ROBOT_KEYS, TOP_KEYS, UNIT_KEYS
+from rplanes.load.schema import model_schema
 from rplanes.ui import UiServer, make_server
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = str(ROOT / "facts" / "laser-station.yaml")
+
+# The keys of a model file: those its schema lists, the one statement of its form.
+_SCHEMA = model_schema()
+TOP_KEYS = tuple(_SCHEMA["properties"])
+ROBOT_KEYS = tuple(_SCHEMA["properties"]["robot"]["properties"])
+FAMILY_KEYS = tuple(_SCHEMA["$defs"]["family"]["properties"])
+UNIT_KEYS = tuple(_SCHEMA["$defs"]["unit"]["properties"])
 
 SHORT = settings(
     max_examples=30,

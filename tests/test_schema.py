@@ -1,7 +1,8 @@
-"""Tests of the model schema: it accepts the bundled models, and rejects what the loader rejects.
+"""Tests of the schemas: the loader checks the form with them, editors see the same form.
 
-Each broken model is the laser station with one thing changed; the schema and
-rplanes' loader must both reject it, which keeps the two in step.
+Each broken model is the laser station with one thing changed: the schema, as an
+editor reads it (plain YAML), rejects it, and the loader reports it at its line.
+`rplanes schema` prints the very files the loader checks with.
 """
 
 from __future__ import annotations
@@ -16,11 +17,13 @@ import jsonschema
 import pytest
 import yaml
 
+from rplanes.batch.tasks import tasks_schema_text
 from rplanes.cli.main import main
 from rplanes.errors import ModelError
-from rplanes.load import loader, reader
-from rplanes.load.schema import model_schema
-from rplanes.model import ABSTRACT_ACTIONS, ROLES
+from rplanes.load import loader
+from rplanes.load.form import form_schema
+from rplanes.load.schema import model_schema, state_schema
+from rplanes.model import ABSTRACT_ACTIONS, PRIMITIVE_KINDS, ROLES
 
 ROOT = Path(__file__).resolve().parent.parent
 MODELS = sorted((ROOT / "facts").glob("*.yaml"))
@@ -110,8 +113,10 @@ def test_a_broken_model_is_rejected_by_the_schema_and_the_loader(case: str) -> N
     data = copy.deepcopy(laser())
     BROKEN[case](data)
     assert list(validator().iter_errors(data)) != []
-    with pytest.raises(ModelError):
+    with pytest.raises(ModelError) as caught:
         loader.model_from_text(yaml.safe_dump(data, sort_keys=False), f"{case}.yaml")
+    for problem in caught.value.problems:
+        assert problem.line is not None and problem.column is not None and problem.fix
 
 
 def test_names_stay_names_in_the_schema_as_in_the_loader() -> None:
@@ -121,20 +126,55 @@ def test_names_stay_names_in_the_schema_as_in_the_loader() -> None:
     assert list(validator().iter_errors(data)) == []
 
 
-def test_the_schema_lists_the_loaders_keys_and_the_abstract_actions() -> None:
-    schema = model_schema()
-    defs = schema["$defs"]
-    assert tuple(schema["properties"]) == reader.TOP_KEYS
-    assert tuple(schema["properties"]["robot"]["properties"]) == reader.ROBOT_KEYS
-    assert tuple(defs["family"]["properties"]) == reader.FAMILY_KEYS
-    assert set(defs["unit"]["properties"]) == set(reader.UNIT_KEYS)
-    assert set(defs["spare"]["properties"]) == set(reader.SPARE_KEYS)
+def test_the_schemas_speak_the_models_vocabulary() -> None:
+    defs = model_schema()["$defs"]
     assert tuple(defs["abstract-action"]["enum"]) == ABSTRACT_ACTIONS
+    assert tuple(defs["role"]["enum"]) == ROLES
     for action in ABSTRACT_ACTIONS:
         for role in ROLES:
             assert validator().is_valid({**laser(), "scripts": {"s": [f"{action} {role}"]}})
+    state = state_schema()["properties"]
+    assert tuple(state["parts"]["additionalProperties"]["properties"]["after"]["enum"]) == (
+        ABSTRACT_ACTIONS
+    )
+    assert tuple(state["under-way"]["items"]["properties"]["kind"]["enum"]) == PRIMITIVE_KINDS
 
 
-def test_rplanes_schema_prints_the_schema(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["schema"]) == 0
-    assert json.loads(capsys.readouterr().out) == model_schema()
+def test_a_key_added_to_the_schema_is_all_the_form_check_needs() -> None:
+    text = LASER.read_text(encoding="utf-8") + "colour: grey\n"
+    with pytest.raises(ModelError) as caught:
+        loader.model_from_text(text)
+    assert [p.key for p in caught.value.problems] == ["colour"]
+    schema = model_schema()
+    schema["properties"]["colour"] = {"$ref": "#/$defs/name"}
+    form = form_schema("rplanes.load", "model.schema.json")
+    assert not list(type(form).of("wider", schema).errors({**laser(), "colour": "grey"}))
+    assert list(type(form).of("wider", schema).errors({**laser(), "colour": [1]}))
+
+
+@pytest.mark.parametrize(
+    ("flag", "package", "name"),
+    [
+        ([], "rplanes.load", "model.schema.json"),
+        (["--state"], "rplanes.load", "state.schema.json"),
+        (["--tasks"], "rplanes.batch", "tasks.schema.json"),
+    ],
+)
+def test_rplanes_schema_prints_the_schema_the_loader_checks_with(
+    flag: list[str], package: str, name: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["schema", *flag]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == form_schema(package, name).schema
+    jsonschema.Draft202012Validator.check_schema(printed)
+
+
+def test_the_tasks_schema_accepts_the_example_tasks_files() -> None:
+    tasks = json.loads(tasks_schema_text())
+    paths = [
+        ROOT / "examples" / "contingency.yaml",
+        ROOT / "tests" / "data" / "batch" / "tasks.yaml",
+    ]
+    for path in paths:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        assert list(jsonschema.Draft202012Validator(tasks).iter_errors(data)) == [], path

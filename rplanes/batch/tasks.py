@@ -35,6 +35,7 @@ import json
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -47,11 +48,17 @@ from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import Goal, Model
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions
 
+TASKS_SCHEMA_FILE = "tasks.schema.json"  # beside this module; `rplanes schema --tasks`
+
+
+def tasks_schema_text() -> str:
+    """Return the schema of tasks files as JSON text."""
+    return resources.files("rplanes.batch").joinpath(TASKS_SCHEMA_FILE).read_text(encoding="utf-8")
 
 
 def _schema() -> FormSchema:
-    """Return the schema of tasks files, `tasks.schema.json` beside this module."""
-    return form_schema("rplanes.batch", "tasks.schema.json")
+    """Return the schema of tasks files, its validator built once."""
+    return form_schema("rplanes.batch", TASKS_SCHEMA_FILE)
 
 
 class TasksFileError(ModelError):

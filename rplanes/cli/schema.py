@@ -1,10 +1,11 @@
-"""`rplanes schema`: the JSON Schema of model files, or of state files."""
+"""`rplanes schema`: the JSON Schema of model files, of state files or of tasks files."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
+from rplanes.batch.tasks import tasks_schema_text
 from rplanes.cli.common import (
     EXIT_OK,
     add_command,
@@ -24,12 +25,19 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  (see the README for VS Code's yaml.schemas setting).",
         _schema,
     )
-    sub.add_argument(
+    which = sub.add_mutually_exclusive_group()
+    which.add_argument(
         "--state", action="store_true", help="the schema of state files instead (docs/replan.md)"
+    )
+    which.add_argument(
+        "--tasks",
+        action="store_true",
+        help="the schema of the tasks files of `rplanes batch` instead (docs/batch.md)",
     )
 
 
 def _schema(args: argparse.Namespace) -> int:
-    """Print the schema of model files."""
-    sys.stdout.write(state_schema_text() if args.state else schema_text())
+    """Print the schema of model files, state files or tasks files."""
+    text = state_schema_text() if args.state else schema_text()
+    sys.stdout.write(tasks_schema_text() if args.tasks else text)
     return EXIT_OK

@@ -1,5 +1,8 @@
 """Stage 1, the model: YAML read into the dataclasses of `rplanes.model`, every problem located.
 
-`loader` reads and resolves a model file, `validate` checks it, `schema` ships its
-JSON Schema, `generate` invents satellites of any size for benchmarks.
+`loader` reads and resolves a model file: `form` checks its form against its
+JSON Schema (`schema`; `messages` words each problem), `reader` takes it into a
+draft, `checks` and `validate` check what it means. `state` reads state files
+the same way; `goals` reads goal strings; `generate` invents satellites of any
+size for benchmarks.
 """

@@ -23,6 +23,7 @@ from typing import Any
 import jsonschema
 import yaml
 from jsonschema.exceptions import ValidationError
+from jsonschema.protocols import Validator
 
 from rplanes.errors import Problem
 from rplanes.inputs import InputError, check_text, compose_yaml
@@ -32,7 +33,7 @@ from rplanes.load.validate import Key, Report
 __all__ = ["Document", "FormSchema", "check_form", "compose", "form_schema"]
 
 _DECIMAL = re.compile(r"-?[0-9]+")
-_CONSTRUCTOR = yaml.constructor.SafeConstructor()  # type: ignore[no-untyped-call]
+_CONSTRUCTOR = yaml.constructor.SafeConstructor()
 
 
 def _is_integer(_: object, value: object) -> bool:
@@ -46,7 +47,7 @@ def _is_number(_: object, value: object) -> bool:
 
 
 _BASE = jsonschema.Draft202012Validator
-_Validator = jsonschema.validators.extend(
+_Validator = jsonschema.validators.extend(  # type: ignore[no-untyped-call]
     _BASE,
     type_checker=_BASE.TYPE_CHECKER.redefine_many({"integer": _is_integer, "number": _is_number}),
 )
@@ -58,20 +59,26 @@ class FormSchema:
 
     name: str
     schema: dict[str, Any]
-    validator: Any  # a jsonschema Validator (its classes are made at run time)
+    validator: Validator
 
-    def errors(self, instance: object) -> Iterator[ValidationError]:
+    def errors(self, instance: Any) -> Iterator[ValidationError]:
         """Return every way `instance` does not fit the schema."""
         errors: Iterator[ValidationError] = self.validator.iter_errors(instance)
         return errors
 
+    @classmethod
+    def of(cls, name: str, schema: dict[str, Any]) -> FormSchema:
+        """Return the form schema of a JSON Schema (draft 2020-12) named `name`."""
+        _BASE.check_schema(schema)
+        return cls(name, schema, _Validator(schema))
+
 
 @functools.cache
 def form_schema(package: str, name: str) -> FormSchema:
-    """Return the schema file `name` shipped in `package`, its validator built (once)."""
+    """Return the schema file `name` shipped in `package`, its validator built once."""
     text = resources.files(package).joinpath(name).read_text(encoding="utf-8")
     schema: dict[str, Any] = json.loads(text)
-    return FormSchema(name, schema, _Validator(schema))
+    return FormSchema.of(name, schema)
 
 
 @dataclass(frozen=True)
@@ -165,11 +172,11 @@ def _typed(node: yaml.ScalarNode) -> object:
     if not text.strip() and node.style is None:
         return None  # `key:` with nothing after it
     if kind == "bool":
-        return bool(_CONSTRUCTOR.construct_yaml_bool(node))  # type: ignore[no-untyped-call]
+        return bool(_CONSTRUCTOR.construct_yaml_bool(node))
     if kind == "int" and _DECIMAL.fullmatch(text):
         return int(text)
     if kind == "float":
-        return float(_CONSTRUCTOR.construct_yaml_float(node))  # type: ignore[no-untyped-call]
+        return float(_CONSTRUCTOR.construct_yaml_float(node))
     return text  # a string, `~` and `null` written out too: they are names in a model
 
 

@@ -136,51 +136,99 @@ def _best_branch(error: ValidationError) -> list[ValidationError]:
 
 
 def _generic(error: ValidationError, schema: Mapping[str, Any], here: Spot) -> list[Sentence]:
-    """Return the sentence of one schema error, from the schema's own words where it has any."""
-    keyword, value, instance, key = str(error.validator), error.validator_value, error.instance, here.key
-    if keyword == "additionalProperties" and isinstance(instance, dict):
-        allowed = list(schema.get("properties", {}))
-        patterns = list(schema.get("patternProperties", {}))
-        extra = [
-            name
-            for name in instance
-            if name not in allowed and not any(re.search(p, name) for p in patterns)
-        ]
-        return [
-            ((*key, name), f"unknown key {name}{suggest(name, allowed)}", _one_of(allowed))
-            for name in extra
-        ]
-    if keyword == "required" and isinstance(instance, dict):
-        missing = [name for name in value if name not in instance]
-        return [((*key, name), f"missing required key {name}", f"add {name}") for name in missing]
-    if keyword == "type":
-        return [(key, f"expected {_expected(schema)}, found {here.found()}", _type_fix(schema, here))]
-    if keyword == "pattern":
-        expected = schema.get("x-expected", f"text matching {value}")
-        return [(key, f"expected {expected}, found {here.found()}", f"write {expected}")]
-    if keyword in ("enum", "const"):
-        options = [str(o) for o in (value if keyword == "enum" else [value])]
-        noun = schema.get("x-noun", "value")
-        text = here.text()
-        if text is None:
-            return [(key, f"expected {_a(noun)}, found {here.found()}", _one_of(options))]
-        return [(key, f"unknown {noun} {text}{suggest(text, options)}", _one_of(options))]
-    if keyword == "uniqueItems":
-        return _twice(here)
-    if keyword in ("minItems", "minProperties"):
-        return [(key, f"{here.last()} is empty", f"add at least {value}")]
-    if keyword in ("maxItems", "maxProperties"):
-        return [(key, f"{here.last()} has more than {value}", f"keep at most {value}")]
-    bounds = {
-        "minimum": "at least",
-        "exclusiveMinimum": "more than",
-        "maximum": "at most",
-        "exclusiveMaximum": "less than",
-    }
-    if keyword in bounds:
-        what = f"{here.last()} must be {bounds[keyword]} {value}"
-        return [(key, f"{what}, found {here.found()}", f"write a number {bounds[keyword]} {value}")]
-    return [(key, f"{error.message}", "see `rplanes schema` for the form")]
+    """Return the sentences of one schema error, in the generic words of its keyword."""
+    say = _SAYERS.get(str(error.validator))
+    if say is not None:
+        return say(error.validator_value, error.instance, schema, here)
+    return [(here.key, error.message, "see `rplanes schema` for the form")]
+
+
+def _unknown_keys(_: Any, instance: Any, schema: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    allowed = list(schema.get("properties", {}))
+    patterns = list(schema.get("patternProperties", {}))
+    extra = [
+        name
+        for name in (instance if isinstance(instance, dict) else ())
+        if name not in allowed and not any(re.search(p, name) for p in patterns)
+    ]
+    return [
+        ((*here.key, name), f"unknown key {name}{suggest(name, allowed)}", _one_of(allowed))
+        for name in extra
+    ]
+
+
+def _missing(value: Any, instance: Any, _: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    missing = [name for name in value if isinstance(instance, dict) and name not in instance]
+    return [((*here.key, name), f"missing required key {name}", f"add {name}") for name in missing]
+
+
+def _wrong_type(_: Any, __: Any, schema: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    return [
+        (here.key, f"expected {_expected(schema)}, found {here.found()}", _type_fix(schema, here))
+    ]
+
+
+def _no_match(value: Any, _: Any, schema: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    expected = schema.get("x-expected", f"text matching {value}")
+    return [(here.key, f"expected {expected}, found {here.found()}", f"write {expected}")]
+
+
+def _not_one_of(value: Any, _: Any, schema: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    options = [str(option) for option in (value if isinstance(value, list) else [value])]
+    noun = str(schema.get("x-noun", "value"))
+    text = here.text()
+    if text is None:
+        return [(here.key, f"expected {_a(noun)}, found {here.found()}", _one_of(options))]
+    return [(here.key, f"unknown {noun} {text}{suggest(text, options)}", _one_of(options))]
+
+
+def _twice(_: Any, __: Any, ___: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    """Say the first name a list holds twice, as written (`yes` and `on` are two names)."""
+    seen: set[str] = set()
+    items: Iterable[yaml.Node] = here.node.value if isinstance(here.node, yaml.SequenceNode) else ()
+    for index, item in enumerate(items):
+        text = str(item.value) if isinstance(item, yaml.ScalarNode) else None
+        if text is not None and text in seen:
+            return [((*here.key, index), f"{text} is listed twice", "list it once")]
+        if text is not None:
+            seen.add(text)
+    return []
+
+
+def _too_few(value: Any, _: Any, __: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    return [(here.key, f"{here.last()} is empty", f"add at least {value}")]
+
+
+def _too_many(value: Any, _: Any, __: Mapping[str, Any], here: Spot) -> list[Sentence]:
+    return [(here.key, f"{here.last()} has more than {value}", f"keep at most {value}")]
+
+
+def _bound(words: str) -> Say:
+    def say(value: Any, _: Any, __: Mapping[str, Any], here: Spot) -> list[Sentence]:
+        what = f"{here.last()} must be {words} {value}"
+        return [(here.key, f"{what}, found {here.found()}", f"write a number {words} {value}")]
+
+    return say
+
+
+Say = Callable[[Any, Any, Mapping[str, Any], Spot], list[Sentence]]
+_SAYERS: dict[str, Say] = {
+    "additionalProperties": _unknown_keys,
+    "required": _missing,
+    "type": _wrong_type,
+    "pattern": _no_match,
+    "enum": _not_one_of,
+    "const": _not_one_of,
+    "uniqueItems": _twice,
+    "minItems": _too_few,
+    "minProperties": _too_few,
+    "maxItems": _too_many,
+    "maxProperties": _too_many,
+    "minimum": _bound("at least"),
+    "exclusiveMinimum": _bound("more than"),
+    "maximum": _bound("at most"),
+    "exclusiveMaximum": _bound("less than"),
+}
 
 
 def _expected(schema: Mapping[str, Any]) -> str:
@@ -207,19 +255,6 @@ def _a(noun: str) -> str:
     return f"an {noun}" if noun[:1] in "aeiou" else f"a {noun}"
 
 
-def _twice(here: Spot) -> list[Sentence]:
-    """Return the first name a list holds twice, as written (`yes` and `on` are two names)."""
-    seen: set[str] = set()
-    items: Iterable[yaml.Node] = here.node.value if isinstance(here.node, yaml.SequenceNode) else ()
-    for index, item in enumerate(items):
-        text = str(item.value) if isinstance(item, yaml.ScalarNode) else None
-        if text is not None and text in seen:
-            return [((*here.key, index), f"{text} is listed twice", "list it once")]
-        if text is not None:
-            seen.add(text)
-    return []
-
-
 def _words(here: Spot, schema: Mapping[str, Any], root: Mapping[str, Any]) -> list[Sentence]:
     """Say which word of a string of `x-words` is wrong (or that it has too few or many)."""
     kinds = [_resolve(root, ref) for ref in schema["x-words"]]
@@ -230,11 +265,13 @@ def _words(here: Spot, schema: Mapping[str, Any], root: Mapping[str, Any]) -> li
         message = _fill(own.get("message", "expected {value} words, found {found}"), here)
         return [(here.key, message, _fill(own.get("fix", "see `rplanes schema`"), here))]
     out: list[Sentence] = []
-    for word, kind in zip(words, kinds):
+    for word, kind in zip(words, kinds, strict=True):
         options = [str(o) for o in kind.get("enum", ())]
         if word not in options:
             noun = kind.get("x-noun", "word")
-            out.append((here.key, f"unknown {noun} {word}{suggest(word, options)}", _one_of(options)))
+            out.append(
+                (here.key, f"unknown {noun} {word}{suggest(word, options)}", _one_of(options))
+            )
     return out
 
 

@@ -1,11 +1,11 @@
-"""The JSON Schema (draft 2020-12) of model files, for editors and other tools.
+"""The JSON Schemas (draft 2020-12) of model files and state files, as `rplanes schema` prints them.
 
-The schema is `rplanes/load/model.schema.json`, shipped with the package. It says
-the form `rplanes.load.loader` accepts: the keys (required ones, and no others
-where the loader rejects unknown keys), their types, the abstract actions and
-roles. What only the loader can check (that names refer to arms, tools,
-families and units; cycles; action lists in status order) is not in it.
-tests/test_schema.py keeps the two in step.
+The schemas are `rplanes/load/model.schema.json` and `state.schema.json`,
+shipped with the package. They are the one statement of the form these files
+take: `rplanes.load.form` checks every file read against its schema, and
+editors can check a file as it is written. What only a model can tell (that
+names refer to arms, tools, families and units; cycles; action lists in status
+order) is checked by `rplanes.load.checks` and `rplanes.load.state`.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from importlib import resources
 from typing import Any
 
 SCHEMA_FILE = "model.schema.json"
+STATE_SCHEMA_FILE = "state.schema.json"
 
 
 def schema_text() -> str:
@@ -23,12 +24,9 @@ def schema_text() -> str:
 
 
 def model_schema() -> dict[str, Any]:
-    """Return the schema of model files as a JSON object."""
+    """Return the schema of model files as a JSON object (a fresh copy)."""
     data: dict[str, Any] = json.loads(schema_text())
     return data
-
-
-STATE_SCHEMA_FILE = "state.schema.json"
 
 
 def state_schema_text() -> str:
@@ -37,6 +35,6 @@ def state_schema_text() -> str:
 
 
 def state_schema() -> dict[str, Any]:
-    """Return the schema of state files as a JSON object."""
+    """Return the schema of state files as a JSON object (a fresh copy)."""
     data: dict[str, Any] = json.loads(state_schema_text())
     return data

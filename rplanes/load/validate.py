@@ -82,9 +82,7 @@ class Report:
 
     def sort(self) -> None:
         """Put the problems in file order, those with no line last."""
-        self.problems.sort(
-            key=lambda p: (math.inf if p.line is None else p.line, p.column or 0)
-        )
+        self.problems.sort(key=lambda p: (math.inf if p.line is None else p.line, p.column or 0))
 
     def raise_if_any(self) -> None:
         """Raise one ModelError with every problem recorded, if there is any."""
