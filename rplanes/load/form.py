@@ -155,7 +155,12 @@ def check_form(report: Report, root: yaml.Node, schema: FormSchema) -> Document:
     tree = _Tree(report)
     report.marks[()] = _position(root)
     typed, written = tree.convert(root, ())
-    for error in schema.errors(typed):
+    errors = list(schema.errors(typed))
+    # A value of the wrong type gets that said alone: a list is not told it lacks keys.
+    mistyped = {tuple(e.absolute_path) for e in errors if e.validator == "type"}
+    for error in errors:
+        if error.validator != "type" and tuple(error.absolute_path) in mistyped:
+            continue
         for key, message, fix in sentences(error, tree.spot, schema.schema):
             tree.problem(key, message, fix)
     return Document(typed, written, tree.nodes, frozenset(tree.tainted))

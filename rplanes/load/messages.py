@@ -83,10 +83,16 @@ def sentences(error: ValidationError, spot: Lookup, root: Mapping[str, Any]) -> 
     """Return the sentences that say `error`; `root` is the whole schema (for `$ref`s)."""
     schema: Mapping[str, Any] = error.schema if isinstance(error.schema, Mapping) else {}
     keyword = str(error.validator)
-    if keyword in ("anyOf", "oneOf") and error.context and not _own(schema, keyword):
-        return [s for branch in _best_branch(error) for s in sentences(branch, spot, root)]
     key: Key = tuple(error.absolute_path)
     here = spot(key)
+    if keyword in ("anyOf", "oneOf") and error.context and not _own(schema, keyword):
+        if all(
+            sub.validator == "type" and sub.absolute_path == error.absolute_path
+            for sub in error.context
+        ):  # fits no branch: say them all
+            kinds = " or ".join(dict.fromkeys(_expected(sub.schema) for sub in error.context))
+            return [(key, f"expected {kinds}, found {here.found()}", f"write {kinds}")]
+        return [s for branch in _best_branch(error) for s in sentences(branch, spot, root)]
     if "propertyNames" in error.absolute_schema_path:  # the error is about a key, not its value
         key = (*key, str(error.instance))
         here = Spot(key, yaml.ScalarNode("tag:yaml.org,2002:str", str(error.instance)))

@@ -197,13 +197,12 @@ class _StateReader:
         out: list[UnderWay] = []
         for i, _ in enumerate(self.doc.elements(("under-way",))):
             key: Key = ("under-way", i)
-            if not self.doc.ok(key):
-                continue
             arm = self.known_name((*key, "arm"), self.known.robot.arms, "arm")
+            if arm is None or not self.doc.ok(key):
+                continue  # reported
             ticks = int(self.doc.get((*key, "ticks"), typed=True))
             extra = {n: self.doc.get((*key, n)) for n in ("place", "part", "action", "tool")}
-            if arm is not None:
-                out.append(UnderWay(arm, ticks, self.doc.get((*key, "kind")), **extra))
+            out.append(UnderWay(arm, ticks, self.doc.get((*key, "kind")), **extra))
         return tuple(out)
 
     def consistent(
