@@ -81,7 +81,7 @@ Lookup = Callable[[Key], Spot]
 
 def sentences(error: ValidationError, spot: Lookup, root: Mapping[str, Any]) -> list[Sentence]:
     """Return the sentences that say `error`; `root` is the whole schema (for `$ref`s)."""
-    schema: Mapping[str, Any] = error.schema if isinstance(error.schema, Mapping) else {}
+    schema = _schema_of(error)
     keyword = str(error.validator)
     key: Key = tuple(error.absolute_path)
     here = spot(key)
@@ -90,7 +90,7 @@ def sentences(error: ValidationError, spot: Lookup, root: Mapping[str, Any]) -> 
             sub.validator == "type" and sub.absolute_path == error.absolute_path
             for sub in error.context
         ):  # fits no branch: say them all
-            kinds = " or ".join(dict.fromkeys(_expected(sub.schema) for sub in error.context))
+            kinds = " or ".join(dict.fromkeys(_expected(_schema_of(sub)) for sub in error.context))
             return [(key, f"expected {kinds}, found {here.found()}", f"write {kinds}")]
         return [s for branch in _best_branch(error) for s in sentences(branch, spot, root)]
     if "propertyNames" in error.absolute_schema_path:  # the error is about a key, not its value
@@ -118,6 +118,11 @@ def _fill(template: str, here: Spot) -> str:
     """
     fill = {"found": here.found(), "value": here.text() or here.found(), "key": here.last()}
     return _PLACEHOLDER.sub(lambda match: fill[match.group(1)], template)
+
+
+def _schema_of(error: ValidationError) -> Mapping[str, Any]:
+    """Return the schema whose keyword `error` is an error of (`{}` for a boolean schema)."""
+    return error.schema if isinstance(error.schema, Mapping) else {}
 
 
 def _own(schema: Mapping[str, Any], keyword: str) -> Mapping[str, str] | None:
