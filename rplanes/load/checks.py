@@ -1,7 +1,7 @@
 """Check what a model's draft means, before its `Model` is built.
 
 Each check names the key path of what it checks; the `Report` places it at the
-line and column the reader saw. `check_draft` runs them in the order that puts
+line and column the form check saw. `check_draft` runs them in the order that puts
 problems at one key in a stable order; the loader then sorts them by position.
 """
 

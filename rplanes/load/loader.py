@@ -3,7 +3,8 @@
 The format is docs/reference.md, The model file. Reading goes in three stages,
 each public so that `rplanes explain` can run them with fewer checks:
 `read_draft` (rplanes.load.reader) turns the YAML into a `Draft` of what was
-written, reporting problems of form; `check_draft` (rplanes.load.checks)
+written, its problems of form reported by the schema check of
+`rplanes.load.form`; `check_draft` (rplanes.load.checks)
 reports problems of reference and meaning, on the family fields merged under
 each unit's and spare's own; `build_model` sorts every problem into file
 order, raises them as one ModelError, or assembles the `Model`.
