@@ -15,7 +15,7 @@ import functools
 import json
 import math
 import re
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any
@@ -27,7 +27,7 @@ from jsonschema.protocols import Validator
 
 from rplanes.errors import Problem
 from rplanes.inputs import InputError, check_text, compose_yaml
-from rplanes.load.messages import Spot, sentences
+from rplanes.load.messages import Spot, resolve_ref, sentences
 from rplanes.load.validate import Key, Report
 
 __all__ = ["Document", "FormSchema", "check_form", "compose", "form_schema"]
@@ -68,9 +68,40 @@ class FormSchema:
 
     @classmethod
     def of(cls, name: str, schema: dict[str, Any]) -> FormSchema:
-        """Return the form schema of a JSON Schema (draft 2020-12) named `name`."""
-        _BASE.check_schema(schema)
-        return cls(name, schema, _Validator(schema))
+        """Return the form schema of a JSON Schema (draft 2020-12) named `name`.
+
+        The validator checks a copy with every local `$ref` written out in place:
+        the same schema, validated some seven times faster than by following
+        each `$ref` at each value of the file. The schema itself is not checked
+        against the metaschema here (a tenth of a second at each start): the
+        tests check the shipped ones.
+        """
+        return cls(name, schema, _Validator(_inlined(schema, schema, ())))
+
+
+# What a schema may say beside a `$ref` without changing what the `$ref` checks.
+_ANNOTATIONS = frozenset({"description", "title", "$comment", "default", "examples"})
+
+
+def _inlined(node: Any, root: Mapping[str, Any], through: tuple[str, ...]) -> Any:
+    """Return `node` with each local `$ref` replaced by what it names (not a recursive one).
+
+    The keywords written beside a `$ref` are kept: annotations (and `x-` sentences)
+    override those of what it names, any other keyword applies too (`allOf`).
+    """
+    if isinstance(node, list):
+        return [_inlined(item, root, through) for item in node]
+    if not isinstance(node, dict):
+        return node
+    ref = node.get("$ref")
+    if not (isinstance(ref, str) and ref.startswith("#/")) or ref in through:
+        return {key: _inlined(value, root, through) for key, value in node.items()}
+    named = _inlined(resolve_ref(root, ref), root, (*through, ref))
+    beside = {key: _inlined(value, root, through) for key, value in node.items() if key != "$ref"}
+    checks = {key for key in beside if key not in _ANNOTATIONS and not key.startswith("x-")}
+    if checks & set(named):
+        return {**beside, "allOf": [named]}
+    return {**named, **beside}
 
 
 @functools.cache

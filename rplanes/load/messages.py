@@ -28,7 +28,7 @@ from jsonschema.exceptions import ValidationError, relevance
 
 from rplanes.load.validate import Key, suggest
 
-__all__ = ["Sentence", "Spot", "sentences"]
+__all__ = ["Sentence", "Spot", "resolve_ref", "sentences"]
 
 Sentence = tuple[Key, str, str]  # key path, what is wrong, what would fix it
 
@@ -268,7 +268,7 @@ def _a(noun: str) -> str:
 
 def _words(here: Spot, schema: Mapping[str, Any], root: Mapping[str, Any]) -> list[Sentence]:
     """Say which word of a string of `x-words` is wrong (or that it has too few or many)."""
-    kinds = [_resolve(root, ref) for ref in schema["x-words"]]
+    kinds = [resolve_ref(root, ref) for ref in schema["x-words"]]
     text = here.text()
     words = (text or "").split()
     if text is None or len(words) != len(kinds):
@@ -286,7 +286,7 @@ def _words(here: Spot, schema: Mapping[str, Any], root: Mapping[str, Any]) -> li
     return out
 
 
-def _resolve(root: Mapping[str, Any], ref: str) -> Mapping[str, Any]:
+def resolve_ref(root: Mapping[str, Any], ref: str) -> Mapping[str, Any]:
     """Return the schema a local `$ref` (`#/$defs/name`) names."""
     node: Any = root
     for part in ref.removeprefix("#/").split("/"):
