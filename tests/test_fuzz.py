@@ -22,13 +22,16 @@ from hypothesis import strategies as st
 from test_cli import run_main
 from ui_util import serving
 
+from rplanes.batch.tasks import TasksFileError, load_tasks
 from rplanes.errors import ModelError
-from rplanes.load.loader import model_from_text
+from rplanes.load.loader import load_model, model_from_text
 from rplanes.load.schema import model_schema
+from rplanes.load.state import state_from_text
 from rplanes.ui import UiServer, make_server
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = str(ROOT / "facts" / "laser-station.yaml")
+LASER_MODEL = load_model(LASER)
 
 # The keys of a model file: those its schema lists, the one statement of its form.
 _SCHEMA = model_schema()
@@ -123,6 +126,61 @@ def _yaml_tree(tree: dict[Any, Any]) -> None:
 
 test_random_yaml_trees_give_a_model_or_its_problems = both(MODEL_TREES)(_yaml_tree)
 test_random_yaml_trees_long = long_(MODEL_TREES, _yaml_tree)
+
+
+STATE_KEYS = st.sampled_from(
+    "object tick arms parts stuck under-way right-arm screw1 holds place status after plugged "
+    "carries lost arm ticks kind part".split()
+)
+STATE_TREES = st.dictionaries(
+    STATE_KEYS,
+    st.recursive(
+        SCALARS | st.sampled_from(["stowed", "loose", "move", "stow", "screwdriver"]),
+        lambda inner: st.lists(inner, max_size=3) | st.dictionaries(STATE_KEYS, inner, max_size=4),
+        max_leaves=20,
+    ),
+    max_size=6,
+)
+TASK_TREES = st.dictionaries(
+    st.sampled_from(["tasks", "task"]),
+    st.lists(
+        st.dictionaries(
+            st.sampled_from(
+                ["model", "goals", "each", "time-limit", "serial", "first-choice", "formulation"]
+            ),
+            TREES,
+            max_size=5,
+        )
+        | TREES,
+        max_size=3,
+    )
+    | TREES,
+)
+
+
+def _state_tree(tree: dict[Any, Any]) -> None:
+    text = yaml.safe_dump(tree, allow_unicode=True)
+    try:
+        state_from_text(text, LASER_MODEL, "fuzz.yaml")
+    except ModelError as error:
+        assert error.problems and all(p.file == "fuzz.yaml" for p in error.problems)
+
+
+test_random_state_files_give_a_state_or_its_problems = both(STATE_TREES)(_state_tree)
+test_random_state_files_long = long_(STATE_TREES, _state_tree)
+
+
+def _tasks_tree(tmp_path_factory: pytest.TempPathFactory, tree: dict[Any, Any]) -> None:
+    path = tmp_path_factory.mktemp("tasks") / "tasks.yaml"
+    path.write_text(yaml.safe_dump(tree, allow_unicode=True), encoding="utf-8")
+    try:
+        load_tasks(path)
+    except TasksFileError as error:
+        assert error.problems and all(p.file == str(path) for p in error.problems)
+
+
+test_random_tasks_files_give_tasks_or_their_problems = both(TASK_TREES)(_tasks_tree)
+test_random_tasks_files_long = long_(TASK_TREES, _tasks_tree)
 
 
 def _plan_file(tmp_path_factory: pytest.TempPathFactory, data: dict[str, Any]) -> None:
