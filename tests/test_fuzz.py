@@ -129,8 +129,27 @@ test_random_yaml_trees_long = long_(MODEL_TREES, _yaml_tree)
 
 
 STATE_KEYS = st.sampled_from(
-    "object tick arms parts stuck under-way right-arm screw1 holds place status after plugged "
-    "carries lost arm ticks kind part".split()
+    [
+        "object",
+        "tick",
+        "arms",
+        "parts",
+        "stuck",
+        "under-way",
+        "right-arm",
+        "screw1",
+        "holds",
+        "place",
+        "status",
+        "after",
+        "plugged",
+        "carries",
+        "lost",
+        "arm",
+        "ticks",
+        "kind",
+        "part",
+    ]
 )
 STATE_TREES = st.dictionaries(
     STATE_KEYS,
