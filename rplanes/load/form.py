@@ -18,17 +18,18 @@ import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from importlib import resources
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import jsonschema
 import yaml
-from jsonschema.exceptions import ValidationError
-from jsonschema.protocols import Validator
 
 from rplanes.errors import Problem
 from rplanes.inputs import InputError, check_text, compose_yaml
 from rplanes.load.messages import Spot, resolve_ref, sentences
 from rplanes.load.validate import Key, Report
+
+if TYPE_CHECKING:
+    from jsonschema.exceptions import ValidationError
+    from jsonschema.protocols import Validator
 
 __all__ = ["Document", "FormSchema", "check_form", "compose", "form_schema"]
 
@@ -46,11 +47,18 @@ def _is_number(_: object, value: object) -> bool:
     return _is_integer(_, value) or (isinstance(value, float) and math.isfinite(value))
 
 
-_BASE = jsonschema.Draft202012Validator
-_Validator = jsonschema.validators.extend(  # type: ignore[no-untyped-call]
-    _BASE,
-    type_checker=_BASE.TYPE_CHECKER.redefine_many({"integer": _is_integer, "number": _is_number}),
-)
+@functools.cache
+def _validator_class() -> Any:
+    """Return draft 2020-12's validator with JSON's integer and number (above).
+
+    jsonschema is imported here, on the first file read, not with this module:
+    commands that read no YAML file need not pay its tenth of a second.
+    """
+    import jsonschema
+
+    base = jsonschema.Draft202012Validator
+    checker = base.TYPE_CHECKER.redefine_many({"integer": _is_integer, "number": _is_number})
+    return jsonschema.validators.extend(base, type_checker=checker)  # type: ignore[no-untyped-call]
 
 
 @dataclass(frozen=True)
@@ -76,7 +84,8 @@ class FormSchema:
         against the metaschema here (a tenth of a second at each start): the
         tests check the shipped ones.
         """
-        return cls(name, schema, _Validator(_inlined(schema, schema, ())))
+        validator: Validator = _validator_class()(_inlined(schema, schema, ()))
+        return cls(name, schema, validator)
 
 
 # What a schema may say beside a `$ref` without changing what the `$ref` checks.

@@ -21,12 +21,14 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
-from jsonschema.exceptions import ValidationError, relevance
 
 from rplanes.load.validate import Key, suggest
+
+if TYPE_CHECKING:
+    from jsonschema.exceptions import ValidationError
 
 __all__ = ["Sentence", "Spot", "resolve_ref", "sentences"]
 
@@ -139,6 +141,8 @@ def _best_branch(error: ValidationError) -> list[ValidationError]:
     further in (a list whose one item is wrong) fits better than one that fails
     at the value itself (not a string).
     """
+    from jsonschema.exceptions import relevance  # jsonschema is imported by then
+
     branches: dict[object, list[ValidationError]] = {}
     for sub in error.context or ():
         branches.setdefault(sub.relative_schema_path[0], []).append(sub)
