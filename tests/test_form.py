@@ -6,12 +6,15 @@ where that key is written; a schema's own `x-` sentences replace the generic one
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import pytest
+from test_loader import BASE
 
 from rplanes.errors import Problem
 from rplanes.load.form import Document, FormSchema, check_form, compose, form_schema
+from rplanes.load.loader import model_from_text
 from rplanes.load.validate import Report
 
 NAME = {"type": ["string", "number", "boolean"], "pattern": "\\S", "x-expected": "a name"}
@@ -213,3 +216,26 @@ def test_the_fix_of_a_wrong_list_quotes_what_is_written() -> None:
     assert said("name: a\nnames: {b: 1}\n") == [
         ("names", "expected a list, found a mapping", "write [a, b]")
     ]
+
+
+def test_an_alias_shares_a_value_as_if_written_out() -> None:
+    shared = model_from_text(
+        BASE.replace(
+            "      detach: [unscrew, outset]\n", "      detach: &undo [unscrew, outset]\n"
+        ).replace("      remove: [unscrew, outset]\n", "      remove: *undo\n")
+    )
+    assert shared == model_from_text(BASE)
+
+
+def test_an_alias_inside_what_it_names_is_a_problem_not_a_hang() -> None:
+    [problem] = [p for p in check("name: a\nnames: &x [b, *x]\n")[1] if "alias" in p.message]
+    assert (problem.key, problem.line) == ("names[1]", 2)  # placed at what it names
+
+
+def test_aliases_that_copy_without_end_are_refused_at_once() -> None:
+    lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+    lines += [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 9)]
+    start = time.monotonic()
+    [problem] = check("\n".join(lines) + "\n")[1]
+    assert "copy more than" in problem.message and problem.fix
+    assert time.monotonic() - start < 5

@@ -194,7 +194,15 @@ def check_form(report: Report, root: yaml.Node, schema: FormSchema) -> Document:
     """Return the `Document` of a node tree, every problem of form reported into `report`."""
     tree = _Tree(report)
     report.marks[()] = _position(root)
-    typed, written = tree.convert(root, ())
+    try:
+        typed, written = tree.convert(root, ())
+    except _TooMany:
+        report.add(
+            (),
+            f"its aliases (*name) copy more than {MAX_COPIES} values, more than any file needs",
+            "write the values out, or alias fewer of them",
+        )
+        return Document(None, None, {}, frozenset({()}))
     errors = list(schema.errors(typed))
     # A value of the wrong type gets that said alone: a list is not told it lacks keys.
     mistyped = {tuple(e.absolute_path) for e in errors if e.validator == "type"}
@@ -225,6 +233,16 @@ def _typed(node: yaml.ScalarNode) -> object:
     return text  # a string, `~` and `null` written out too: they are names in a model
 
 
+# The most values that aliases (*name) may copy into a file. Sharing an action
+# table between families copies some tens; an alias of an alias of a list,
+# nested (a "billion laughs"), would copy without end from a few hundred bytes.
+MAX_COPIES = 20_000
+
+
+class _TooMany(Exception):
+    """A file whose aliases copy more than MAX_COPIES values."""
+
+
 class _Tree:
     """Turn a node tree into the two views of a `Document`, noting where each key is."""
 
@@ -233,6 +251,10 @@ class _Tree:
         self.nodes: dict[Key, yaml.Node] = {}
         self.tainted: set[Key] = set()
         self.seen: set[tuple[Key, str, str]] = set()
+        self.inside: set[int] = set()  # the collections being converted, by id
+        self.done: set[int] = set()  # the collections converted, by id
+        self.copying = 0  # how many aliases the value being converted is inside
+        self.copies = 0
 
     def problem(self, key: Key, message: str, fix: str) -> None:
         """Report a problem at `key` once, and taint `key` and every key path above it."""
@@ -250,6 +272,27 @@ class _Tree:
     def convert(self, node: yaml.Node, key: Key) -> tuple[object, object]:
         """Return the typed and the written value of `node`, found at `key`."""
         self.nodes[key] = node
+        self.copies += self.copying > 0
+        if self.copies > MAX_COPIES:
+            raise _TooMany
+        if isinstance(node, yaml.ScalarNode):
+            typed_value = _typed(node)
+            return typed_value, None if typed_value is None else str(node.value)
+        if id(node) in self.inside:  # an alias inside what it names: `&a [*a]`
+            self.problem(key, "an alias (*name) inside what it names", "write the value out")
+            return None, None
+        copy = id(node) in self.done
+        self.copying += copy
+        self.inside.add(id(node))
+        try:
+            return self.collection(node, key)
+        finally:
+            self.inside.discard(id(node))
+            self.done.add(id(node))
+            self.copying -= copy
+
+    def collection(self, node: yaml.Node, key: Key) -> tuple[object, object]:
+        """Return the typed and the written value of a mapping or list node."""
         if isinstance(node, yaml.MappingNode):
             typed: dict[str, object] = {}
             written: dict[str, object] = {}
@@ -271,6 +314,4 @@ class _Tree:
                 self.report.marks[(*key, index)] = _position(item)
                 pairs.append(self.convert(item, (*key, index)))
             return [t for t, _ in pairs], [w for _, w in pairs]
-        assert isinstance(node, yaml.ScalarNode)
-        typed_value = _typed(node)
-        return typed_value, None if typed_value is None else str(node.value)
+        raise TypeError(f"not a YAML node: {node!r}")
