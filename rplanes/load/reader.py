@@ -5,6 +5,10 @@ checked by `rplanes.load.form` against `model.schema.json`, which places every
 problem at its line and column; this module only takes what the form check
 found readable into a `Draft`. `rplanes.load.checks` checks what a draft means,
 `rplanes.load.loader` builds its `Model`.
+
+A key added to the schema needs here only what puts its value into the draft:
+a family field added to `Fields` is taken by name (`put-back` as `put_back`); a
+value the schema types (a count, a flag) is read with `doc.get(key, typed=True)`.
 """
 
 from __future__ import annotations
