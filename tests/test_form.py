@@ -82,11 +82,11 @@ def said(text: str) -> list[tuple[str, str, str]]:
 
 
 def test_a_valid_file_gives_both_views() -> None:
-    doc, problems = check("name: no\ncount: 3\nnames: [1, on, ~]\nflag: yes\n")
+    doc, problems = check("name: no\ncount: 3\nnames: [1, on, ~, .nan]\nflag: yes\n")
     assert problems == [] and doc is not None
     assert doc.get(("name",)) == "no" and doc.get(("name",), typed=True) is False
     assert doc.get(("count",), typed=True) == 3 and doc.get(("count",)) == "3"
-    assert doc.get(("names",)) == ["1", "on", "~"]
+    assert doc.get(("names",)) == ["1", "on", "~", ".nan"]
     assert doc.get(("flag",), typed=True) is True
 
 

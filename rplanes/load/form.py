@@ -42,14 +42,9 @@ def _is_integer(_: object, value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
-def _is_number(_: object, value: object) -> bool:
-    """JSON's number: finite (JSON has no NaN nor infinity, nor has a time limit)."""
-    return _is_integer(_, value) or (isinstance(value, float) and math.isfinite(value))
-
-
 @functools.cache
 def _validator_class() -> Any:
-    """Return draft 2020-12's validator with JSON's integer and number (above).
+    """Return draft 2020-12's validator with JSON's integer (above).
 
     jsonschema is imported here, on the first file read, not with this module:
     commands that read no YAML file need not pay its tenth of a second.
@@ -57,7 +52,7 @@ def _validator_class() -> Any:
     import jsonschema
 
     base = jsonschema.Draft202012Validator
-    checker = base.TYPE_CHECKER.redefine_many({"integer": _is_integer, "number": _is_number})
+    checker = base.TYPE_CHECKER.redefine("integer", _is_integer)
     return jsonschema.validators.extend(base, type_checker=checker)  # type: ignore[no-untyped-call]
 
 
@@ -229,7 +224,8 @@ def _typed(node: yaml.ScalarNode) -> object:
     if kind == "int" and _DECIMAL.fullmatch(text):
         return int(text)
     if kind == "float":
-        return float(_CONSTRUCTOR.construct_yaml_float(node))
+        number = float(_CONSTRUCTOR.construct_yaml_float(node))
+        return number if math.isfinite(number) else text  # JSON has no NaN nor infinity
     return text  # a string, `~` and `null` written out too: they are names in a model
 
 

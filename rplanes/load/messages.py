@@ -88,13 +88,7 @@ def sentences(error: ValidationError, spot: Lookup, root: Mapping[str, Any]) -> 
     key: Key = tuple(error.absolute_path)
     here = spot(key)
     if keyword in ("anyOf", "oneOf") and error.context and not _own(schema, keyword):
-        if all(
-            sub.validator == "type" and sub.absolute_path == error.absolute_path
-            for sub in error.context
-        ):  # fits no branch: say them all
-            kinds = " or ".join(dict.fromkeys(_expected(_schema_of(sub)) for sub in error.context))
-            return [(key, f"expected {kinds}, found {here.found()}", f"write {kinds}")]
-        return [s for branch in _best_branch(error) for s in sentences(branch, spot, root)]
+        return _branches(error, here, spot, root)
     if "propertyNames" in error.absolute_schema_path:  # the error is about a key, not its value
         key = (*key, str(error.instance))
         here = Spot(key, yaml.ScalarNode("tag:yaml.org,2002:str", str(error.instance)))
@@ -132,6 +126,17 @@ def _own(schema: Mapping[str, Any], keyword: str) -> Mapping[str, str] | None:
     errors = schema.get("x-errors", {})
     found: Mapping[str, str] | None = errors.get(keyword) or errors.get("*")
     return found
+
+
+def _branches(
+    error: ValidationError, here: Spot, spot: Lookup, root: Mapping[str, Any]
+) -> list[Sentence]:
+    """Say an anyOf or oneOf error: by its best-matching branch, or all if none fits its type."""
+    context = error.context or []
+    if all(sub.validator == "type" and sub.absolute_path == error.absolute_path for sub in context):
+        kinds = " or ".join(dict.fromkeys(_expected(_schema_of(sub)) for sub in context))
+        return [(here.key, f"expected {kinds}, found {here.found()}", f"write {kinds}")]
+    return [s for branch in _best_branch(error) for s in sentences(branch, spot, root)]
 
 
 def _best_branch(error: ValidationError) -> list[ValidationError]:
