@@ -239,3 +239,13 @@ def test_aliases_that_copy_without_end_are_refused_at_once() -> None:
     [problem] = check("\n".join(lines) + "\n")[1]
     assert "copy more than" in problem.message and problem.fix
     assert time.monotonic() - start < 5
+
+
+@pytest.mark.parametrize(
+    ("written", "typed"),
+    [("3", 3), ("01", 1), ("+3", 3), ("1e3", 1000.0), ("1.5", 1.5), ("'3'", "3"), ("0x1F", "0x1F")],
+)
+def test_numbers_are_typed_as_an_editor_types_them(written: str, typed: object) -> None:
+    doc, _ = check(f"name: {written}\n")
+    assert doc is not None and doc.get(("name",), typed=True) == typed
+    assert doc.get(("name",)) == written.strip("'")

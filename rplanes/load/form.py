@@ -33,7 +33,10 @@ if TYPE_CHECKING:
 
 __all__ = ["Document", "FormSchema", "check_form", "compose", "form_schema"]
 
-_DECIMAL = re.compile(r"-?[0-9]+")
+_DECIMAL = re.compile(r"[-+]?[0-9]+")
+# A float as YAML 1.2 writes one and PyYAML's YAML 1.1 reads as a string (`1e3`): a
+# number to the schema, as to an editor's YAML 1.2 language server.
+_FLOAT_1_2 = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 _CONSTRUCTOR = yaml.constructor.SafeConstructor()
 
 
@@ -226,6 +229,8 @@ def _typed(node: yaml.ScalarNode) -> object:
     if kind == "float":
         number = float(_CONSTRUCTOR.construct_yaml_float(node))
         return number if math.isfinite(number) else text  # JSON has no NaN nor infinity
+    if kind == "str" and node.style is None and _FLOAT_1_2.fullmatch(text):
+        return float(text)
     return text  # a string, `~` and `null` written out too: they are names in a model
 
 
