@@ -18,7 +18,8 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     sub = add_command(
         commands,
         "schema",
-        "Print the JSON Schema (draft 2020-12) of model files, for editors.",
+        "Print the JSON Schema (draft 2020-12) of model files (or of state or tasks files): "
+        "the form rplanes checks every such file against, for editors.",
         "examples:\n"
         "  rplanes schema > model.schema.json\n"
         "  then put `# yaml-language-server: $schema=model.schema.json` atop a model file\n"
