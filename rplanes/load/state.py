@@ -94,6 +94,7 @@ class _StateReader:
         return out
 
     def read_state(self) -> StartState:
+        """Return the state the file says, the model's start where it says nothing."""
         model, doc = self.known, self.doc
         name = doc.get(("object",))
         if name is not None and name != model.name:
@@ -144,6 +145,7 @@ class _StateReader:
         carrying: dict[str, str],
         lost: set[str],
     ) -> None:
+        """Read where `arm` is, what it holds and carries, and whether it is lost."""
         key: Key = ("arms", arm)
         doc = self.doc
         place[arm] = doc.get((*key, "place")) or place[arm]
@@ -167,6 +169,7 @@ class _StateReader:
         after: dict[str, str],
         plugged: set[tuple[str, str]],
     ) -> None:
+        """Read a part's status, place, last action and plugs; check they fit together."""
         key: Key = ("parts", part)
         doc = self.doc
         status[part] = doc.get((*key, "status")) or status[part]
@@ -194,6 +197,7 @@ class _StateReader:
             plugged |= {(part, k) for k in mine}
 
     def ways(self) -> tuple[UnderWay, ...]:
+        """Return the primitives under way, each of a known arm."""
         out: list[UnderWay] = []
         for i, _ in enumerate(self.doc.elements(("under-way",))):
             key: Key = ("under-way", i)
