@@ -55,6 +55,7 @@ SCHEMA: dict[str, Any] = {
                 },
             ]
         },
+        "place": {"$ref": "#/$defs/name", "x-fix": "write where it is, e.g. rack"},
         "note": {
             "type": "string",
             "x-errors": {"type": {"message": "a note is text", "fix": "write - {text: T}"}},
@@ -158,6 +159,7 @@ def test_a_valid_file_gives_both_views() -> None:
         ),
         ("name: a\nnote: [1]\n", ("note", "a note is text", "write - {text: T}")),
         ("name: a\nname: b\n", ("name", "duplicate key name", "write each key once")),
+        ("name: a\nplace: [r]\n", ("place", "expected a name, found a list of 1", "write where")),
     ],
 )
 def test_each_keyword_has_its_sentence(text: str, expected: tuple[str, str, str]) -> None:

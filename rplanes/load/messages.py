@@ -10,6 +10,7 @@ is too vague, with annotations that validators ignore:
 - `x-errors`: `{KEYWORD or "*": {"message": ..., "fix": ...}}`, sentences for the
   errors of this schema, with `{found}` (what is written, described), `{value}` (its
   text) and `{key}` (the last key of its path) filled in;
+- `x-fix`: the fix of every error of this schema that `x-errors` gives none;
 - `x-words`: a string of words each from an `enum` (`["#/$defs/role", ...]`), so that
   a string that does not fit names the word that is wrong.
 
@@ -124,8 +125,10 @@ def _schema_of(error: ValidationError) -> Mapping[str, Any]:
 def _own(schema: Mapping[str, Any], keyword: str) -> Mapping[str, str] | None:
     """Return the sentences a schema gives for errors of `keyword`, if any."""
     errors = schema.get("x-errors", {})
-    found: Mapping[str, str] | None = errors.get(keyword) or errors.get("*")
-    return found
+    own = dict(errors.get(keyword) or errors.get("*") or {})
+    if "x-fix" in schema:
+        own.setdefault("fix", str(schema["x-fix"]))
+    return own or None
 
 
 def _branches(
