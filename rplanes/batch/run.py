@@ -22,26 +22,20 @@ recorded as `error` and is planned again by the next run.
 
 from __future__ import annotations
 
-import importlib
-import json
-import multiprocessing
-import os
-import signal
-import sys
-import threading
 import time
 import traceback
 from collections import Counter
-from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from contextlib import contextmanager
-from dataclasses import dataclass, field
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from typing import Any, TextIO
 
 from rplanes.batch.tasks import Task, goals_json, options_json
 from rplanes.check.checker import check_plan, format_violations
-from rplanes.errors import ModelError, NoPlanError, RplanesError
+from rplanes.errors import ModelError, NoPlanError
 from rplanes.load.loader import model_from_text
+from rplanes.parallel import results as parallel_results
+from rplanes.parallel.results import Record, Results, RunError
+from rplanes.parallel.streams import Runner, run_into
 from rplanes.plan import gap_ratio
 from rplanes.search.solve import solve_goals
 
@@ -55,11 +49,8 @@ OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT, ERROR = (
 DONE = frozenset({OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT})  # a rerun skips these
 PLANNED = frozenset({OPTIMAL, FEASIBLE})
 
-Record = dict[str, Any]
-
-
-class BatchError(RplanesError):
-    """A batch that cannot run: an unreadable results file, a missing Dask, no scheduler."""
+# A batch that cannot run: an unreadable results file, a missing Dask, no scheduler.
+BatchError = RunError
 
 
 # ---------------------------------------------------------------- one task (in a worker)
@@ -139,117 +130,14 @@ def _solve_into(task: Task, out: Record) -> None:
 # ---------------------------------------------------------------- the results file
 
 
-@dataclass
-class Results:
-    """What a results file already holds: the latest line of each task id, and where it ends."""
-
-    path: str
-    records: dict[str, Record] = field(default_factory=dict)
-    keep: int = 0  # bytes of whole lines; anything after is a truncated line
-    size: int = 0
-    needs_newline: bool = False  # the last line is whole but has no newline
-
-    def done(self) -> dict[str, Record]:
-        """Return the lines of the tasks a rerun skips."""
-        return {i: r for i, r in self.records.items() if r.get("status") in DONE}
-
-    def truncated(self) -> bool:
-        return self.keep < self.size
-
-
-def _parse(line: bytes) -> Record | None:
-    try:
-        data = json.loads(line.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError):
-        return None
-    if not isinstance(data, dict) or not isinstance(data.get("id"), str) or "status" not in data:
-        return None
-    return data
-
-
 def read_results(path: str) -> Results:
-    """Read the results file at `path` (none yet is fine).
-
-    A last line with no newline that is not a whole results line is what a
-    crash mid-write leaves: it is ignored (and cut off before appending). Any
-    other line that is not a results line raises BatchError naming it.
-    """
-    results = Results(path)
-    try:
-        with open(path, "rb") as handle:
-            data = handle.read()
-    except FileNotFoundError:
-        return results
-    except OSError as exc:
-        raise BatchError(f"{path}: cannot read the results file: {exc.strerror}") from exc
-    results.size = len(data)
-    lines = data.split(b"\n")
-    tail = lines.pop()  # b"" when the file ends with a newline
-    offset = 0
-    for number, line in enumerate(lines, 1):
-        offset += len(line) + 1
-        if not line.strip():
-            continue
-        record = _parse(line)
-        if record is None:
-            raise BatchError(
-                f"{path}:{number}: not a results line (a JSON object with an id and a status); "
-                "fix or delete that line, or write the results to another file with --out"
-            )
-        results.records[record["id"]] = record
-    results.keep = offset
-    if tail.strip():
-        record = _parse(tail)
-        if record is not None:
-            results.records[record["id"]] = record
-            results.keep = len(data)
-            results.needs_newline = True
-    return results
+    """Read the results file at `path` (rplanes.parallel.results); none yet is fine."""
+    return parallel_results.read_results(path, DONE)
 
 
 def open_results(path: str) -> tuple[TextIO, Results]:
-    """Open the results file to append lines; return it and what it already holds.
-
-    The file is locked (on POSIX) so that two batches cannot interleave their
-    lines in it, and a truncated last line is cut off before anything is appended.
-    """
-    directory = os.path.dirname(path)
-    try:
-        if directory:
-            os.makedirs(directory, exist_ok=True)
-        handle = open(path, "a", encoding="utf-8")  # noqa: SIM115 (closed by the caller)
-    except OSError as exc:
-        raise BatchError(f"{path}: cannot write the results file: {exc.strerror}") from exc
-    try:
-        _lock(handle, path)
-        results = read_results(path)
-        if results.truncated():
-            os.truncate(path, results.keep)
-        if results.needs_newline:
-            handle.write("\n")
-    except BaseException:
-        handle.close()
-        raise
-    return handle, results
-
-
-def _lock(handle: TextIO, path: str) -> None:
-    try:
-        import fcntl
-    except ImportError:  # not POSIX: no lock
-        return
-    try:
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        raise BatchError(
-            f"{path}: another rplanes batch is writing this results file; "
-            "wait for it to end, or give another --out"
-        ) from None
-
-
-def results_line(record: Record) -> str:
-    """Return a record as one line of the results file (with its newline)."""
-    return json.dumps(record, ensure_ascii=False, separators=(", ", ": ")) + "\n"
+    """Open the results file to append lines, locked; return it and what it already holds."""
+    return parallel_results.open_results(path, DONE, "rplanes batch")
 
 
 # ---------------------------------------------------------------- running
@@ -289,141 +177,11 @@ class Summary:
         return f"batch: {head}: {', '.join(parts)}; results in {self.out}"
 
 
-Stream = Callable[[list[Task]], Iterator[tuple[Task, Record]]]
-
-_HELD = {signal.SIGINT, signal.SIGTERM}
-
-
-@contextmanager
-def _signals_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back inside the block (main thread, POSIX), then deliver them."""
-    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not (
-        threading.main_thread()
-    ):
-        yield
-        return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
-
-
 def _crash(task: Task, exc: BaseException) -> Record:
     out = _record(task)
     out["status"] = ERROR
     out["error"] = f"the worker failed: {type(exc).__name__}: {exc}"
     return out
-
-
-# Seconds between a worker's looks at its parent: an orphaned worker ends this soon after.
-PARENT_POLL_SECONDS = 0.5
-
-
-def _worker_start(parent: int) -> None:
-    """Start a worker: only the parent handles Ctrl-C, and the worker dies with its parent.
-
-    The parent stops its workers itself (see local_stream) unless it is killed outright
-    (`kill -9`); then each worker sees that its parent changed and exits, instead of
-    running on for ever with its 130 MB.
-    """
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-    def watch() -> None:
-        while os.getppid() == parent:
-            time.sleep(PARENT_POLL_SECONDS)
-        os._exit(1)  # no clean-up to run: the parent that wanted the result is gone
-
-    threading.Thread(target=watch, name="rplanes-parent-watch", daemon=True).start()
-
-
-def _stop_workers(pool: ProcessPoolExecutor) -> None:
-    """Cancel the tasks not started and end the worker processes now."""
-    # No public way before Python 3.14 (terminate_workers); shutdown forgets them.
-    processes = list((getattr(pool, "_processes", None) or {}).values())
-    for process in processes:
-        process.terminate()
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
-        process.join(5)
-
-
-def local_stream(workers: int | None) -> Stream:
-    """Return a stream that solves tasks in `workers` processes (default: the CPU count)."""
-
-    def stream(tasks: list[Task]) -> Iterator[tuple[Task, Record]]:
-        count = max(1, min(workers or os.cpu_count() or 1, len(tasks)))
-        # spawn, not fork: the parent may run threads (the progress bar), and fork
-        # copies a process mid-thread; each worker imports rplanes once.
-        context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(
-            max_workers=count,
-            mp_context=context,
-            initializer=_worker_start,
-            initargs=(os.getpid(),),
-        )
-        finished = False
-        try:
-            futures: dict[Future[Record], Task] = {pool.submit(run_task, t): t for t in tasks}
-            for future in as_completed(futures):
-                task = futures[future]
-                try:
-                    yield task, future.result()
-                except Exception as exc:  # the worker process died (BrokenProcessPool)
-                    yield task, _crash(task, exc)
-            finished = True
-        finally:
-            # Interrupted (Ctrl-C) or failed: the tasks still running are dropped,
-            # unrecorded, so that the next run plans them.
-            if finished:
-                pool.shutdown(wait=True)
-            else:
-                _stop_workers(pool)
-
-    return stream
-
-
-def dask_stream(scheduler: Any) -> Stream:
-    """Return a stream that solves tasks on a Dask cluster.
-
-    `scheduler` is the scheduler's address (`tcp://host:port`) or a
-    `dask.distributed.Client`. dask is imported only here: the default path
-    does not need it.
-    """
-
-    def stream(tasks: list[Task]) -> Iterator[tuple[Task, Record]]:
-        try:
-            distributed: Any = importlib.import_module("dask.distributed")
-        except ImportError as exc:
-            raise BatchError(
-                "--scheduler needs dask.distributed, which is not installed: "
-                "pip install 'rplanes[dask]' (or drop --scheduler to use local processes)"
-            ) from exc
-        own = not isinstance(scheduler, distributed.Client)
-        if own:
-            try:
-                client = distributed.Client(scheduler, timeout="10s")
-            except (OSError, TimeoutError, ValueError) as exc:
-                raise BatchError(
-                    f"cannot reach the Dask scheduler at {scheduler}: {exc} "
-                    "(start one with `dask scheduler` and workers with `dask worker ADDRESS`)"
-                ) from exc
-        else:
-            client = scheduler
-        try:
-            futures = {client.submit(run_task, t, pure=False): t for t in tasks}
-            for future in distributed.as_completed(futures):
-                task = futures[future]
-                try:
-                    yield task, future.result()
-                except Exception as exc:  # the worker died, or the task was lost
-                    yield task, _crash(task, exc)
-            futures.clear()
-        finally:
-            if own:
-                client.close()
-
-    return stream
 
 
 def _unique(tasks: Iterable[Task]) -> tuple[list[Task], int]:
@@ -455,45 +213,16 @@ def run_batch(
     is written. A task that cannot be used (its `error` set) is recorded
     without being solved. The progress bar (tqdm) goes to stderr.
     """
-    from tqdm import tqdm  # here, so that importing rplanes.batch.run stays light
-
     unique, duplicates = _unique(tasks)
-    handle, results = open_results(out)
-    done = results.done()
-    records: dict[str, Record] = {t.id: done[t.id] for t in unique if t.id in done}
-    todo = [t for t in unique if t.id not in done]
-    skipped = len(records)
-    bar = tqdm(
-        total=len(unique),
-        initial=skipped,
-        unit="task",
-        file=sys.stderr,
-        disable=not progress,
-        dynamic_ncols=True,
+    runner = Runner(
+        work=run_task,
+        crash=_crash,
+        ident=lambda task: task.id,
+        finished=DONE,
+        writer="rplanes batch",
+        workers=workers,
+        scheduler=scheduler,
+        inline=lambda task: task.error is not None,  # recorded without being solved
     )
-    counts: Counter[str] = Counter()
-
-    def write(record: Record) -> None:
-        line = results_line(record)
-        with _signals_held():  # a Ctrl-C or SIGTERM lands after the whole line
-            handle.write(line)
-            handle.flush()
-        records[record["id"]] = record
-        counts[record["status"]] += 1
-        bar.set_postfix_str(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
-        bar.update(1)
-        if on_record is not None:
-            on_record(record)
-
-    try:
-        for task in [t for t in todo if t.error is not None]:
-            write(run_task(task))
-        solvable = [t for t in todo if t.error is None]
-        if solvable:
-            stream = dask_stream(scheduler) if scheduler is not None else local_stream(workers)
-            for _task, record in stream(solvable):
-                write(record)
-    finally:
-        handle.close()
-        bar.close()
-    return Summary(out, records, skipped, len(todo), duplicates)
+    ran = run_into(runner, unique, out, progress, on_record)
+    return Summary(out, ran.records, ran.skipped, ran.ran, duplicates)
