@@ -18,6 +18,7 @@ from importlib import metadata
 
 from rplanes.cli import (
     batch,
+    campaign,
     check,
     explain,
     facts,
@@ -116,6 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     show.add(commands)
     render.add(commands)
     batch.add(commands)
+    campaign.add(commands)
     explain.add(commands)
     schema.add(commands)
     ui.add(commands)

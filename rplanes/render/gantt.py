@@ -39,6 +39,7 @@ from rplanes.render.pictures import (
     picture_style,
     write_picture,
 )
+from rplanes.render.strips import Strip, draw_strips, strips_inches
 
 TITLE_CHARS_PER_INCH = 11  # a replan's title lines are wrapped to the chart's width
 EXECUTED_ALPHA = 0.3  # the steps a replan kept from before its tick, greyed out
@@ -126,25 +127,37 @@ def label_lines(step: Step) -> tuple[str, str]:
     return step.verb or step.action or step.kind, step.unit or ""
 
 
-def gantt_svg(plan: Plan, arms: Sequence[str] = ()) -> str:
+def gantt_svg(plan: Plan, arms: Sequence[str] = (), strips: Sequence[Strip] = ()) -> str:
     """Return the Gantt chart of `plan` as SVG text (lanes: `arms` first, then any other)."""
     with picture_style():
-        figure, tags = draw_gantt(plan, arms)
+        figure, tags = draw_gantt(plan, arms, strips)
         return figure_bytes(figure, "svg", tags).decode("utf-8")
 
 
-def write_gantt(plan: Plan, path: str | Path, arms: Sequence[str] = ()) -> None:
-    """Write the Gantt chart of `plan` to `path`, SVG or PNG by its suffix.
+def write_gantt(
+    plan: Plan,
+    path: str | Path,
+    arms: Sequence[str] = (),
+    strips: Sequence[Strip] = (),
+    strip_legend: Sequence[tuple[str, str]] = (),
+) -> None:
+    """Write the Gantt chart of `plan` to `path`, SVG or PNG by its suffix, with
+    `strips` under it (rplanes.render.strips) and their legend.
 
     Raises PictureError for another suffix or a file that cannot be written.
     """
     fmt = picture_format(path)
     with picture_style():
-        figure, tags = draw_gantt(plan, arms)
+        figure, tags = draw_gantt(plan, arms, strips, strip_legend)
         write_picture(figure, path, fmt, tags)
 
 
-def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
+def draw_gantt(
+    plan: Plan,
+    arms: Sequence[str] = (),
+    strips: Sequence[Strip] = (),
+    strip_legend: Sequence[tuple[str, str]] = (),
+) -> tuple[Figure, Tags]:
     """Return the chart's figure and the SVG attributes of its tagged elements.
 
     Raises PictureLimitError for a plan of more than MAX_BOXES steps or MAX_LANES arms:
@@ -164,9 +177,10 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
     span = max(plan.makespan, max((s.end for s in plan.steps), default=0), 1)
     tick = min(TICK_INCHES, MAX_WIDTH_INCHES / span)
     width, height = (span + 0.6) * tick, max(len(names), 1) * LANE_INCHES
-    figure = new_figure(LEFT + width + RIGHT, TOP + height + BOTTOM)
-    total_w, total_h = LEFT + width + RIGHT, TOP + height + BOTTOM
-    axes = figure.add_axes((LEFT / total_w, BOTTOM / total_h, width / total_w, height / total_h))
+    bottom = BOTTOM + strips_inches(strips)
+    figure = new_figure(LEFT + width + RIGHT, TOP + height + bottom)
+    total_w, total_h = LEFT + width + RIGHT, TOP + height + bottom
+    axes = figure.add_axes((LEFT / total_w, bottom / total_h, width / total_w, height / total_h))
     axes.set_xlim(0, span + 0.6)  # room for the makespan line at the right end
     axes.set_ylim(max(len(names), 1) - 0.5, -0.5)  # first arm on top
     tags: Tags = {}
@@ -264,6 +278,7 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
     _axes_dressing(axes, names, span)
     _title(figure, plan)
     _legend(axes, makespan, -0.62 / height)
+    draw_strips(figure, strips, strip_legend, span, (LEFT, 0.1, width), tags)
     _fit_labels(figure, labels)
     return figure, tags
 
