@@ -38,6 +38,7 @@ from rplanes.render.text import (
     render_plan,
 )
 from rplanes.search.optional import goal_text
+from rplanes.search.robust import solve_robust
 from rplanes.search.solve import FORMULATION_NAMES, SolveOptions, SolveResult, solve_goals
 from rplanes.search.strategy import BIG_DIVISOR, LNS_SECONDS, TOP_DOWN_GAP
 
@@ -144,6 +145,20 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         type=picture_arg,
         help="also draw the plan as a Gantt chart into OUT (.svg or .png)",
     )
+    sub.add_argument(
+        "--robust",
+        action="store_true",
+        help="among the plans of least makespan, the one with the fewest ticks at which a "
+        "lost arm would hold a carried part (no safe end then; docs/replan.md)",
+    )
+    sub.add_argument(
+        "--slack",
+        metavar="N",
+        type=whole_arg,
+        default=0,
+        help="with --robust: the makespan may be up to N ticks over the least for fewer "
+        "such ticks (default: 0)",
+    )
 
 
 @contextmanager
@@ -182,6 +197,10 @@ def _solve(args: argparse.Namespace) -> int:
         return usage_error(args, f"--gantt {problem}")  # before a solve that may be long
     if args.deadline is not None and args.deadline < 0:
         return usage_error(args, f"--deadline must be a tick, 0 or more, not {args.deadline}")
+    if (args.slack and not args.robust) or args.slack < 0:
+        return usage_error(args, f"--slack {args.slack}: give 0 or more ticks, with --robust")
+    if args.robust and (args.deadline is not None or args.optional):
+        return usage_error(args, "--robust takes no --deadline and no --optional")
     model = load_model(args.model)
     resolved = resolve(model, [*goals, *args.optional])  # goals[i] in the order given
     options = SolveOptions(
@@ -199,7 +218,13 @@ def _solve(args: argparse.Namespace) -> int:
     progress = None if args.quiet else say
     stop = threading.Event()
     with stop_on_signals(stop):  # Ctrl-C or SIGTERM: the best plan so far, as a time limit
-        result = solve_goals(model, resolved[: len(goals)], options, progress, stop)
+        if args.robust:
+            robust = solve_robust(model, resolved, options, args.slack, progress, stop)
+            result = robust.result
+            if not args.quiet:
+                say(robust.words())
+        else:
+            result = solve_goals(model, resolved[: len(goals)], options, progress, stop)
     if not args.quiet and result.reason:
         say(result.reason)
     if result.stopped and not args.quiet:

@@ -36,6 +36,8 @@ DOMINANCE_FILES = ("nogap.lp",)
 DEADLINE_FILES = ("deadline.lp",)
 # `#program horizon(h).`: the makespan objective of the fixed-horizon formulation.
 HORIZON_FILES = ("makespan.lp",)
+# `rplanes solve --robust`: fewest ticks at which a lost arm would hold a carried part.
+ROBUST_FILES = ("robust.lp",)
 # `rplanes explain`: the model's statements as assumptions, for unsatisfiable cores.
 EXPLAIN_FILES = ("assumptions.lp",)
 
