@@ -12,7 +12,9 @@ locally or on Dask, exactly as `rplanes batch`)::
 the plan), `restored` (some goals dropped, the object put back in a safe
 state), `no-safe-end` (proven: no way back; `reason` says why in the model's
 words), `unknown` (no timeline found within the time limit, not proven
-impossible), or `error` (the worker failed; done again by the next run). The
+impossible), or `error` (the worker failed; done again by the next run). A timeline
+the checker rejects (here, or already at the replan's own gate) is a bug of
+rplanes: `valid` is false and `error` names the rules broken. The
 line holds no times and no steps: a replan proven optimal has one makespan
 however fast the machine, so the same campaign gives the same lines locally
 and on a cluster (`proven` says which lines that holds for). `valid` is the
@@ -29,6 +31,7 @@ from typing import Any
 
 from rplanes.campaign.cases import Case
 from rplanes.check.checker import check_plan, format_violations
+from rplanes.check.gate import InvalidPlanError
 from rplanes.errors import NoPlanError
 from rplanes.explain.words import goal_words
 from rplanes.load.loader import model_from_text
@@ -105,6 +108,10 @@ def _replan_into(case: Case, out: Record) -> None:
     )
     try:
         result = replan(model, plan, case.tick, case.faults(), options)
+    except InvalidPlanError as exc:  # the replan's own gate refused its timeline: a bug
+        out["valid"] = False
+        out["error"] = str(exc)
+        return
     except NoPlanError as exc:
         out["status"] = NO_SAFE_END if exc.proven else UNKNOWN
         out["proven"] = exc.proven

@@ -22,6 +22,7 @@ import clingo
 from clingo import Number, Symbol
 
 from rplanes.bounds.compute import compute_bounds
+from rplanes.check.gate import gate
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.ground.encodings import ROBUST_FILES, encoding_paths
 from rplanes.ground.facts import build_facts
@@ -118,6 +119,14 @@ def solve_robust(
     optimal = exhausted and max((s.end for s in steps), default=0) == plain.plan.makespan
     plan = Plan(model.name, list(goals), steps, optimal=optimal)
     after = run.best_cost[0]
+    # no plan leaves unchecked (rplanes.check.gate)
+    gate(
+        model,
+        plan,
+        serial=options.serial,
+        first_choice=options.first_choice,
+        start=options.start,
+    )
     result = SolveResult(
         status=Status.OPTIMAL if plan.optimal else Status.FEASIBLE,
         plan=plan,
