@@ -94,7 +94,9 @@ def tables(args: argparse.Namespace) -> str:
     command += f" --every {args.every}" if args.every != 1 else ""
     return "\n".join(
         [
-            f"`{command} --write` ({Path(path).name}, {every}, {args.time_limit:g} s per replan):",
+            f"`{command} --write` ({Path(path).name}, {every}, {args.time_limit:g} s per "
+            f"replan; seconds: the wall time of the plain optimum's campaign on "
+            f"{args.workers} workers):",
             "",
             *outcomes,
             "",

@@ -10,6 +10,11 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 import xml.etree.ElementTree as ET
 from dataclasses import replace
 from pathlib import Path
@@ -180,9 +185,9 @@ def test_local_and_dask_campaigns_give_the_same_lines(
     records = [json.loads(line) for line in lines(local)]
     assert len(records) == len(cases_of(laser, door_plan, 3))
     assert {r["status"] for r in records} <= set(OUTCOMES)
-    # small goals: every timeline proven optimal, every refusal proven, but where the
-    # replan's mid-work quick plan bounds the search (an unknown, the same everywhere)
-    assert all(r["proven"] or r["status"] == UNKNOWN for r in records)
+    # small goals: every timeline proven optimal, every refusal proven
+    assert all(r["proven"] for r in records)
+    assert UNKNOWN not in {r["status"] for r in records}
     # every timeline was checked, and passed
     assert all(r["valid"] is True for r in records if r["status"] in (KEPT, RESTORED))
     assert {KEPT, RESTORED, NO_SAFE_END} <= {r["status"] for r in records}
@@ -256,3 +261,53 @@ def test_bad_input_exits_2_with_a_reason(tmp_path: Path, laser: Model, door_plan
     bad = Plan(door_plan.object, door_plan.goals, steps)
     code, _, err = run_main(["campaign", str(LASER), str(write_plan(bad, tmp_path / "b.json"))])
     assert code == 2 and "no valid plan" in err
+
+
+# ---------------------------------------------------------------- interrupting
+
+
+def test_sigterm_stops_the_campaign_between_lines_and_a_rerun_goes_on(
+    tmp_path: Path, door_plan: Plan
+) -> None:
+    plan = write_plan(door_plan, tmp_path / "door.json")
+    out = tmp_path / "c.jsonl"
+    argv = [sys.executable, "-m", "rplanes", "campaign", str(LASER), str(plan)]
+    argv += ["--out", str(out), "--workers", "1", "--quiet"]
+    proc = subprocess.Popen(
+        argv, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while not (out.exists() and out.read_text(encoding="utf-8").count("\n") >= 2):
+            assert time.monotonic() < deadline and proc.poll() is None
+            time.sleep(0.05)
+        os.killpg(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130 and "interrupted" in err
+    text = out.read_text(encoding="utf-8")
+    assert text.endswith("\n")  # whole lines only
+    done = len(text.splitlines())
+    assert 2 <= done < 88
+    code, _, err = run_main(
+        [
+            "campaign",
+            str(LASER),
+            str(plan),
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+            "--faults",
+            "stuck",
+        ]
+    )
+    assert code == 0, err
+    code, _, err = run_main(
+        ["campaign", str(LASER), str(plan), "--out", str(out), "--workers", "2"]
+    )
+    assert code == 0 and f"88 faults ({len(lines(out)) - 0}" not in err
+    assert len({json.loads(line)["id"] for line in lines(out)}) == 88

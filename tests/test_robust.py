@@ -144,8 +144,13 @@ def lost_arm_dead_ends(model: Model, plan: Plan) -> int:
 def test_the_robust_plan_leaves_fewer_dead_ends_when_an_arm_is_lost(laser: Model) -> None:
     asked = goals(laser, "swap", "blanket")
     plain = solve_goals(laser, asked).plan
-    robust = solve_robust(laser, asked).result.plan
-    assert lost_arm_dead_ends(laser, robust) < lost_arm_dead_ends(laser, plain)
+    robust = solve_robust(laser, asked)
+    before, after = lost_arm_dead_ends(laser, plain), lost_arm_dead_ends(laser, robust.result.plan)
+    assert after < before
+    # every exposed tick is a dead end when its arm is lost (one more here: a spare
+    # out of storage, which the measure does not count)
+    assert robust.plain_exposed is not None and robust.exposed is not None
+    assert robust.plain_exposed <= before and robust.exposed <= after
 
 
 # ---------------------------------------------------------------- the command

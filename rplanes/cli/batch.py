@@ -4,12 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
 import sys
-import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
-from types import FrameType
 
 from rplanes.cli.args import (
     seconds_arg,
@@ -20,6 +15,7 @@ from rplanes.cli.common import (
     add_command,
     say,
 )
+from rplanes.cli.signals import sigterm_interrupts
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -77,24 +73,6 @@ def default_results_path(tasks: str) -> str:
     return (root if ext in (".yaml", ".yml") else tasks) + ".jsonl"
 
 
-@contextmanager
-def _sigterm_interrupts() -> Iterator[None]:
-    """Inside the block SIGTERM interrupts as Ctrl-C does: the line being written is
-    finished, the workers are stopped, and the command exits 130 (rplanes.cli.main)."""
-
-    def interrupt(signum: int, _frame: FrameType | None) -> None:
-        raise KeyboardInterrupt
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGTERM, interrupt)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
 def _batch(args: argparse.Namespace) -> int:
     """Plan the tasks of a tasks file and stream the results into a JSON Lines file."""
     from rplanes.batch.run import read_results, run_batch
@@ -115,7 +93,7 @@ def _batch(args: argparse.Namespace) -> int:
             what = goals or f"each {task.each}"
             say(f"{task.id}  {state:9}  {task.model}  {what}", sys.stdout)
         return EXIT_OK
-    with _sigterm_interrupts():
+    with sigterm_interrupts():
         summary = run_batch(
             listing.tasks,
             out,

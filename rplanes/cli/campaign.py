@@ -7,8 +7,8 @@ import os
 import sys
 
 from rplanes.cli.args import count_arg, picture_arg, seconds_arg, workers_arg
-from rplanes.cli.batch import _sigterm_interrupts
 from rplanes.cli.common import EXIT_BAD, EXIT_NO, EXIT_OK, add_command, read_plan, say, usage_error
+from rplanes.cli.signals import sigterm_interrupts
 from rplanes.render.pictures import path_problem
 
 FAULTS_HELP = "lost-arm, stuck, or both: lost-arm,stuck"
@@ -93,7 +93,8 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "--gantt",
         metavar="OUT",
         type=picture_arg,
-        help="draw the plan's Gantt chart with a strip per fault kind under it (.svg or .png)",
+        help="draw the plan's Gantt chart with a strip of outcomes per arm lost and one for "
+        "a unit stuck under it (.svg or .png)",
     )
     sub.add_argument("--quiet", action="store_true", help="no progress bar or counts on stderr")
 
@@ -135,7 +136,7 @@ def _campaign(args: argparse.Namespace) -> int:
     )
     cases = campaign_cases(model, text, name, plan, args.every, args.faults, options)
     out = args.out or default_results_path(args.plan)
-    with _sigterm_interrupts():
+    with sigterm_interrupts():
         ran = run_campaign(
             cases, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet
         )

@@ -1,4 +1,5 @@
-"""SIGINT and SIGTERM on a long command (solve, replan): stop it as a time limit would."""
+"""SIGINT and SIGTERM on a long command: stop a solve or replan as a time limit would;
+interrupt a batch or campaign between two lines of its results file."""
 
 from __future__ import annotations
 
@@ -34,3 +35,22 @@ def stop_on_signals(stop: threading.Event) -> Iterator[None]:
     finally:
         for number, old in previous.items():
             signal.signal(number, old)
+
+
+@contextmanager
+def sigterm_interrupts() -> Iterator[None]:
+    """Inside the block SIGTERM interrupts as Ctrl-C does: the line being written is
+    finished, the workers are stopped, and the command exits 130 (rplanes.cli.main).
+    For the commands whose workers run in other processes (batch, campaign)."""
+
+    def interrupt(signum: int, _frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
