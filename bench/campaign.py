@@ -3,7 +3,9 @@
 Usage: python bench/campaign.py [--model FILE] [--goals "SCRIPT UNIT [SPARE]" ...]
        [--every K] [--workers N] [--time-limit S] [--write]
 
-For each goal: solve it (the plain optimum) and `rplanes solve --robust` it,
+For each goal: solve it (the plain optimum, found by a search whose path does
+not depend on the machine's speed: `--formulation fixed --lns 0`) and
+`rplanes solve --robust` it the same way,
 then run the fault campaign (`rplanes campaign`: each arm lost, each unit the
 plan acts on from the tick stuck, at every K-th tick) on both plans. It prints
 two Markdown tables: the plain optimum's outcomes (kept, restored, no safe
@@ -31,12 +33,17 @@ from rplanes.load.loader import resolve_goals
 from rplanes.model import Model
 from rplanes.parallel.results import Record
 from rplanes.plan import Plan
+from rplanes.search.options import SolveOptions
 from rplanes.search.robust import solve_robust
 from rplanes.search.solve import solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "replan.md"
 BEGIN, END = "<!-- bench/campaign.py: begin -->", "<!-- bench/campaign.py: end -->"
+# The plain optimum as `rplanes solve --formulation fixed --lns 0` finds it: one branch
+# and bound from the quick plan, whose path (so which optimal plan) does not depend on
+# the machine's speed, as the default's timed neighbourhood search does.
+PLAIN = SolveOptions(formulation="fixed", lns=0.0)
 SMALL = ["adjust-in screw1", "swap door1 new-door", "swap blanket new-blanket", "stow door1"]
 
 
@@ -71,8 +78,8 @@ def tables(args: argparse.Namespace) -> str:
     ]
     for written in args.goals:
         goals = resolve_goals(model, [parse_goal(written)])
-        plain = solve_goals(model, goals).plan
-        robust = solve_robust(model, goals)
+        plain = solve_goals(model, goals, PLAIN).plan
+        robust = solve_robust(model, goals, PLAIN)
         records, seconds = campaign(model, text, path, plain, args)
         count = Counter(r["status"] for r in records)
         invalid = sum(r["valid"] is False for r in records)

@@ -47,7 +47,7 @@ from rplanes.load.loader import resolve_goals
 from rplanes.model import Goal, Model
 from rplanes.plan import Plan
 from rplanes.render.gantt import gantt_svg
-from rplanes.search.solve import solve_goals
+from rplanes.search.solve import SolveOptions, solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = ROOT / "facts" / "laser-station.yaml"
@@ -65,8 +65,13 @@ def laser() -> Model:
     return load_model(LASER)
 
 
+# one branch and bound from the quick plan: the same optimal plan however loaded the
+# machine (the default's timed neighbourhood search may find another of the optima)
+FIXED = SolveOptions(formulation="fixed", lns=0.0)
+
+
 def solved(model: Model, *goal: str) -> Plan:
-    return solve_goals(model, resolve_goals(model, [Goal(*goal)])).plan
+    return solve_goals(model, resolve_goals(model, [Goal(*goal)]), FIXED).plan
 
 
 @pytest.fixture(scope="module")

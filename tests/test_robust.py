@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -24,7 +25,7 @@ from rplanes.load.loader import resolve_goals
 from rplanes.model import Goal, Model
 from rplanes.plan import Plan, plan_from_json
 from rplanes.search.robust import solve_robust
-from rplanes.search.solve import solve_goals
+from rplanes.search.solve import SolveOptions, solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = ROOT / "facts" / "laser-station.yaml"
@@ -37,6 +38,11 @@ def laser() -> Model:
 
 def goals(model: Model, *goal: str) -> list[Goal]:
     return resolve_goals(model, [Goal(*goal)])
+
+
+# one branch and bound from the quick plan: the same optimal plans however loaded the
+# machine (the default's timed neighbourhood search may find another of the optima)
+FIXED = SolveOptions(formulation="fixed", lns=0.0)
 
 
 def run_main(argv: list[str]) -> tuple[int, str, str]:
@@ -105,8 +111,8 @@ def test_robust_keeps_the_makespan_with_fewer_exposed_ticks(
     laser: Model, goal: tuple[str, str], fewer: bool
 ) -> None:
     asked = goals(laser, *goal)
-    plain = solve_goals(laser, asked).plan
-    robust = solve_robust(laser, asked)
+    plain = solve_goals(laser, asked, FIXED).plan
+    robust = solve_robust(laser, asked, FIXED)
     plan = robust.result.plan
     assert robust.note == ""
     assert plan.makespan == plain.makespan and plan.optimal
@@ -118,8 +124,8 @@ def test_robust_keeps_the_makespan_with_fewer_exposed_ticks(
 
 def test_slack_trades_makespan_for_exposure_and_every_plan_is_checked(laser: Model) -> None:
     asked = goals(laser, "swap", "door1")
-    tight = solve_robust(laser, asked)
-    loose = solve_robust(laser, asked, slack=3)
+    tight = solve_robust(laser, asked, FIXED)
+    loose = solve_robust(laser, asked, FIXED, slack=3)
     plan = loose.result.plan
     assert check_plan(laser, plan) == []
     assert tight.result.plan.makespan <= plan.makespan <= tight.result.plan.makespan + 3
@@ -128,7 +134,7 @@ def test_slack_trades_makespan_for_exposure_and_every_plan_is_checked(laser: Mod
 
 
 def test_solve_robust_counts_the_plain_optimum_pinned(laser: Model) -> None:
-    door = solve_robust(laser, goals(laser, "swap", "door1"))
+    door = solve_robust(laser, goals(laser, "swap", "door1"), FIXED)
     assert door.plain_exposed == door.exposed == 19  # no room at the optimum: both 19
 
 
@@ -143,8 +149,8 @@ def lost_arm_dead_ends(model: Model, plan: Plan) -> int:
 
 def test_the_robust_plan_leaves_fewer_dead_ends_when_an_arm_is_lost(laser: Model) -> None:
     asked = goals(laser, "swap", "blanket")
-    plain = solve_goals(laser, asked).plan
-    robust = solve_robust(laser, asked)
+    plain = solve_goals(laser, asked, FIXED).plan
+    robust = solve_robust(laser, asked, FIXED)
     before, after = lost_arm_dead_ends(laser, plain), lost_arm_dead_ends(laser, robust.result.plan)
     assert after < before
     # every exposed tick is a dead end when its arm is lost (one more here: a spare
@@ -159,7 +165,8 @@ def test_the_robust_plan_leaves_fewer_dead_ends_when_an_arm_is_lost(laser: Model
 def test_solve_robust_prints_a_plan_the_checker_accepts(tmp_path: Path, laser: Model) -> None:
     code, out, err = run_main(["solve", str(LASER), "swap", "door1", "--robust", "--json"])
     assert code == 0, err
-    assert "robust: 19 exposed ticks (the plain optimum: 19)" in err
+    said = re.search(r"robust: (\d+) exposed ticks \(the plain optimum: (\d+)\)", err)
+    assert said is not None and int(said[1]) <= int(said[2])
     plan = plan_from_json(json.loads(out))
     assert plan.makespan == 20 and check_plan(laser, plan) == []
     path = tmp_path / "p.json"
