@@ -3,7 +3,8 @@
 The format is docs/reference.md, The model file. Reading goes in three stages,
 each public so that `rplanes explain` can run them with fewer checks:
 `read_draft` (rplanes.load.reader) turns the YAML into a `Draft` of what was
-written, reporting problems of form; `check_draft` (rplanes.load.checks)
+written, its problems of form reported by the schema check of
+`rplanes.load.form`; `check_draft` (rplanes.load.checks)
 reports problems of reference and meaning, on the family fields merged under
 each unit's and spare's own; `build_model` sorts every problem into file
 order, raises them as one ModelError, or assembles the `Model`.
@@ -11,7 +12,6 @@ order, raises them as one ModelError, or assembles the `Model`.
 
 from __future__ import annotations
 
-import math
 import os
 from typing import Any, TypeVar
 
@@ -73,14 +73,9 @@ def build_model(report: Report, draft: Draft | None) -> Model:
         raise ModelError(
             [Problem(report.file, "", "the file is empty", "write a model: see docs/reference.md")]
         )
-    report.problems.sort(key=_reading_order)
+    report.sort()
     report.raise_if_any()
     return _build(draft, report.file)
-
-
-def _reading_order(problem: Problem) -> tuple[float, int]:
-    """Return a sort key that puts problems in file order, those with no line last."""
-    return (math.inf if problem.line is None else problem.line, problem.column or 0)
 
 
 def _need(value: T | None) -> T:
