@@ -21,6 +21,7 @@ from importlib import metadata
 from rplanes.check.gate import InvalidPlanError
 from rplanes.cli import (
     batch,
+    campaign,
     check,
     explain,
     facts,
@@ -124,6 +125,7 @@ def build_parser() -> argparse.ArgumentParser:
     show.add(commands)
     render.add(commands)
     batch.add(commands)
+    campaign.add(commands)
     explain.add(commands)
     schema.add(commands)
     ui.add(commands)
