@@ -66,7 +66,7 @@ from rplanes.search.strategy import (
     LNS_SECONDS,
     Strategy,
 )
-from rplanes.stopping import Stopped, watching
+from rplanes.stopping import Stopped, interruptible, watching
 
 # The most of the time limit the bound worker's destructive bound takes.
 DESTRUCTIVE_SHARE = 0.1
@@ -199,6 +199,17 @@ class _BoundRun(Run):
         self.best_cost = list(model.cost)
 
 
+def _control(
+    options: SolveOptions, strategy: Strategy, known: list[Symbol], stop: threading.Event
+) -> clingo.Control | None:
+    """Return a control with the encodings loaded and `known` added; None on a stop (the
+    loading, thousands of facts on a big task, cannot be interrupted: rplanes.stopping)."""
+    try:
+        return interruptible(lambda: control(options, strategy, known), stop)
+    except Stopped:
+        return None
+
+
 def _plan_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     """Improve the incumbent until it meets the bound, the time is up or `stop`."""
     deadline = task.deadline()
@@ -240,14 +251,10 @@ def _neighbourhood_phase(
     settings = replace(task.strategy, formulation=BISECT)  # one grounding, many horizons
     known = [*task.facts, *bound_facts(task.bounds), ceiling(makespan)]
     measure = functools.partial(makespan_of_starts, graph)
-    run = Run(
-        control(replace(task.options, threads=1), settings, known),
-        deadline,
-        task.began,
-        lambda _message: None,
-        measure,
-        stop,
-    )
+    ctl = _control(replace(task.options, threads=1), settings, known, stop)
+    if ctl is None:
+        return
+    run = Run(ctl, deadline, task.began, lambda _message: None, measure, stop)
     try:
         run.ground([("base", [])])
         run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
@@ -320,9 +327,10 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
         return
     settings = replace(task.strategy, formulation=INCREMENTAL, lns_seconds=0.0, lns_rounds=None)
     threads = max(1, options.threads - 1)
-    ctl = control(
-        replace(options, threads=threads), settings, [*task.facts, *bound_facts(task.bounds)]
-    )
+    known = [*task.facts, *bound_facts(task.bounds)]
+    ctl = _control(replace(options, threads=threads), settings, known, stop)
+    if ctl is None:
+        return
     measure = functools.partial(makespan_of_starts, graph)
     run = _BoundRun(ctl, task.deadline(), task.began, lambda _message: None, measure, stop)
     run.shared = shared
@@ -358,14 +366,10 @@ def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
         starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
         narrowed = band(task.bounds, job_starts(starts), makespan, radius)
         known = [*task.facts, *bound_facts(narrowed), ceiling(makespan)]
-        run = Run(
-            control(replace(options, threads=1), settings, known),
-            deadline,
-            task.began,
-            lambda _message: None,
-            measure,
-            stop,
-        )
+        ctl = _control(replace(options, threads=1), settings, known, stop)
+        if ctl is None:
+            return
+        run = Run(ctl, deadline, task.began, lambda _message: None, measure, stop)
         try:
             run.ground([("base", [])])
             run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
