@@ -38,9 +38,9 @@ from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import destructive_bound, narrowed
 from rplanes.decode.replay import plan_starts
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import Model, StartState, default_start
 from rplanes.quick.list_schedule import list_plan
 from rplanes.search.solve import ground_estimate

@@ -30,9 +30,9 @@ from run import ROOT, machine  # bench/run.py, beside this script
 from rplanes import Goal, Plan, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.destructive import narrowed
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import Model, default_start
 from rplanes.search import solve as solving
 from rplanes.search.session import bound_facts, ceiling, control

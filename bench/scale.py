@@ -43,9 +43,9 @@ from run import machine  # bench/run.py, beside this script
 
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.load.loader import dismantle_set
 from rplanes.model import Model, default_start
 from rplanes.search.solve import solve_goals

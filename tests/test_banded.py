@@ -8,9 +8,9 @@ from clingo import Function, Number
 
 from rplanes import SolveOptions, Status, check_plan, plan, resolve_goals
 from rplanes.bounds.compute import Bounds, compute_bounds
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 from rplanes.plan import Plan
 from rplanes.quick.list_schedule import list_plan

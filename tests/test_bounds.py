@@ -30,9 +30,9 @@ from rplanes.bounds.graph import number_jobs
 from rplanes.bounds.tools import tool_precedences
 from rplanes.check.checker import format_violations
 from rplanes.decode.replay import plan_starts
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import Model, default_start
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan

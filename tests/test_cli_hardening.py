@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from test_cli import run_main
 
-from rplanes.load.generate import generate_yaml
+from rplanes.generate.satellite import generate_yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = str(ROOT / "facts" / "laser-station.yaml")

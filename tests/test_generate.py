@@ -1,4 +1,4 @@
-"""Tests of the model generator (`rplanes.load.generate`, `rplanes generate`)."""
+"""Tests of the model generator (`rplanes.generate.satellite`, `rplanes generate`)."""
 
 from __future__ import annotations
 
@@ -12,9 +12,7 @@ import pytest
 from rplanes import Goal, SolveOptions, Status, check_plan, plan
 from rplanes.bounds.compute import compute_bounds
 from rplanes.cli.main import main
-from rplanes.ground.facts import build_facts
-from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import (
+from rplanes.generate.satellite import (
     MAX_DEPTH,
     MIN_DEPTH,
     GenerateError,
@@ -22,6 +20,8 @@ from rplanes.load.generate import (
     generate_model,
     generate_yaml,
 )
+from rplanes.ground.facts import build_facts
+from rplanes.ground.tasks import build_task_graph
 from rplanes.load.loader import dismantle_set, load_model, model_from_text, resolve_goals
 from rplanes.model import BARE, Model, default_start
 from rplanes.plan import Plan

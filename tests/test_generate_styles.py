@@ -6,15 +6,15 @@ import pytest
 from test_generate import depth_of
 
 from rplanes import Goal, SolveOptions, check_plan, plan
-from rplanes.load.generate import GenerateError, generate_model, generate_yaml
-from rplanes.load.loader import dismantle_set, model_from_text
-from rplanes.load.styles import (
+from rplanes.generate.satellite import GenerateError, generate_model, generate_yaml
+from rplanes.generate.styles import (
     DEEP_MAX_DEPTH,
     MAX_BAYS,
     MIN_DEPTH,
     STYLES,
     style_depth,
 )
+from rplanes.load.loader import dismantle_set, model_from_text
 from rplanes.model import BARE, Model
 
 NAMES = sorted(STYLES)

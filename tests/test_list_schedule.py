@@ -12,9 +12,9 @@ from bench.list_improvers import FIRST_RULES, IMPROVERS, balanced_score
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.check.checker import format_violations
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import Model, StartState, default_start
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import RULES, Choice, ListScheduler, list_plan, noisy_rule

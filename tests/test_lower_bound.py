@@ -16,7 +16,7 @@ from test_cli import run_main
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan, resolve_goals
 from rplanes.check.bound import disprove_bound
-from rplanes.load.generate import generate_yaml
+from rplanes.generate.satellite import generate_yaml
 from rplanes.plan import Plan, gap_ratio
 from rplanes.quick.whole import quick_plan
 

@@ -21,9 +21,9 @@ from rplanes import (
     resolve_goals,
 )
 from rplanes.bounds.compute import compute_bounds
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 from rplanes.quick.list_search import improve_list_plan
 from rplanes.search.solve import ground_estimate, quick_steps

@@ -18,7 +18,7 @@ import pytest
 
 from rplanes import check_plan
 from rplanes.errors import NoPlanError
-from rplanes.load.generate import generate_model
+from rplanes.generate.satellite import generate_model
 from rplanes.model import Goal
 from rplanes.search.solve import SolveOptions, solve_goals
 from rplanes.stopping import Stopped, interruptible

@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 
 from rplanes import Goal, SolveOptions, Status, check_plan, load_model, plan, resolve_goals
-from rplanes.load.generate import generate_model
+from rplanes.generate.satellite import generate_model
 from rplanes.model import Model
 from rplanes.search import formulations, lns, session
 from rplanes.search import solve as solve_module

@@ -14,8 +14,8 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
-from rplanes.load.generate import GenerateError, generate_model
-from rplanes.load.styles import STANDARD, STYLES
+from rplanes.generate.satellite import GenerateError, generate_model
+from rplanes.generate.styles import STANDARD, STYLES
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

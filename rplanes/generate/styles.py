@@ -17,7 +17,7 @@ MIN_DEPTH = 4  # a screw, a door, a blanket and one inner layer before the core
 MAX_DEPTH = 8  # the deepest a standard satellite grows (at 140 units and more)
 DEEP_MAX_DEPTH = 12  # the deepest a `deep` satellite, or any `--depth`, may be
 MAX_BAYS = 12
-# The standard satellite's tools and durations (rplanes.load.generate writes them).
+# The standard satellite's tools and durations (rplanes.generate.satellite writes them).
 TOOLS = ("screwdriver", "hex-key")
 DURATIONS: Mapping[str, int] = {"unbolt": 2, "bolt": 2}  # bolts take longer than the rest
 

@@ -1,0 +1,6 @@
+"""A tool, not a stage: invents satellite models of any size for tests and benchmarks.
+
+`satellite` writes the YAML of a generated model (`rplanes generate`) and loads it
+through the loading stage like any file; `styles` holds the named variants
+(`--style`) and their tools and durations.
+"""
