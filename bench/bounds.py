@@ -1,6 +1,6 @@
 """Measure the lower bound: today's (`rplanes.bounds.compute`) and the destructive one on top.
 
-Usage: python bench/bounds.py [--sizes 10,25,50,100,200] [--seeds 1,2,3]
+Usage: python -m bench.bounds [--sizes 10,25,50,100,200] [--seeds 1,2,3]
        [--models laser-station,simple-satellite] [--repeat 3] [--seconds 2]
 
 Instances: every goal of the bundled models that bench/run.py plans (with its
@@ -32,8 +32,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from run import ROOT, Task, machine, tasks  # bench/run.py, beside this script
-
+from bench.run import ROOT, Task, machine, tasks
 from rplanes import Goal, Plan, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import destructive_bound, narrowed

@@ -14,8 +14,8 @@ arm's own release, so a horizon it refutes has no plan.
 from __future__ import annotations
 
 from ortools.sat.python import cp_model
-from relaxation import Ticks, shared_tools  # bench/relaxation.py
 
+from bench.relaxation import Ticks, shared_tools
 from rplanes.bounds.compute import Bounds
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import StartState

@@ -1,6 +1,6 @@
 """What deadlines and optional goals cost (docs/deadlines.md).
 
-Usage: python bench/deadlines.py [--time-limit S]
+Usage: python -m bench.deadlines [--time-limit S]
 
 Deadlines: for each goal, a solve with no deadline, one at the optimum and one a
 tick below it (refuted, then the shortest plan searched without the deadline),
@@ -17,8 +17,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from run import machine  # bench/run.py, beside this script
-
+from bench.run import machine
 from rplanes import DeadlineError, Goal, Model, SolveOptions, check_plan, load_model, plan
 from rplanes.search.optional import goal_text
 

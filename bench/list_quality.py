@@ -1,6 +1,6 @@
 """Benchmark the two-arm list scheduler's improvers side by side.
 
-Usage: python bench/list_quality.py [--sizes 25,50,100,200] [--seeds 1,2,3]
+Usage: python -m bench.list_quality [--sizes 25,50,100,200] [--seeds 1,2,3]
        [--methods noisy,search,balance] [--seconds 10] [--passes N]
        [--no-laser] [--workers 1] [--markdown FILE]
 
@@ -32,10 +32,9 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from list_improvers import FIRST_RULES, IMPROVERS  # bench/list_improvers.py, beside this script
-from run import machine  # bench/run.py, beside this script
-from scale import LASER_GOALS, instance  # bench/scale.py, beside this script
-
+from bench.list_improvers import FIRST_RULES, IMPROVERS
+from bench.run import machine
+from bench.scale import LASER_GOALS, instance
 from rplanes import Goal, Plan, check_plan
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.ground.facts import build_facts
@@ -151,7 +150,7 @@ def main() -> int:
         f", the searches {args.passes} passes" if args.passes is not None else ""
     )
     lines = [
-        f"`python bench/list_quality.py {' '.join(sys.argv[1:])}`",
+        f"`python -m bench.list_quality {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}. {budget}.",
         "",

@@ -1,6 +1,6 @@
 """Solve with the windows narrowed under the quick plan's makespan and without, side by side.
 
-Usage: python bench/narrowed.py [--time-limit 30] [--sizes 10,25,50] [--seeds 1]
+Usage: python -m bench.narrowed [--time-limit 30] [--sizes 10,25,50] [--seeds 1]
        [--goals "swap radar-antenna,swap comm-receiver-transmitter"] [--ground-only]
        [--repeat 1]
 
@@ -25,8 +25,8 @@ import argparse
 import time
 
 from clingo import Number
-from run import ROOT, machine  # bench/run.py, beside this script
 
+from bench.run import ROOT, machine
 from rplanes import Goal, Plan, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.destructive import narrowed

@@ -1,6 +1,6 @@
 """Three formulations side by side on the proof of optimality: time steps, difference logic, CP-SAT.
 
-Usage: python bench/refute.py [--instances laser:swap radar-antenna gen:10/1 ...]
+Usage: python -m bench.refute [--instances laser:swap radar-antenna gen:10/1 ...]
        [--time-limit S] [--markdown FILE]
 (instance names as in bench/scale.py; needs `pip install '.[formulations]'`)
 
@@ -35,14 +35,14 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import clingo
-import cpsat_relaxation  # bench/cpsat_relaxation.py
 from clingo import Function, Number, String, Symbol
 from clingo.ast import ProgramBuilder, parse_files
 from clingodl import ClingoDLTheory
-from relaxation import Ticks, shared_tools  # bench/relaxation.py
-from run import machine  # bench/run.py, beside this script
-from scale import instance  # bench/scale.py
 
+from bench import cpsat_relaxation
+from bench.relaxation import Ticks, shared_tools
+from bench.run import machine
+from bench.scale import instance
 from rplanes import SolveOptions
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.ground.facts import build_facts

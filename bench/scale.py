@@ -1,6 +1,6 @@
 """Benchmark rplanes as structures grow: generated satellites, variants side by side.
 
-Usage: python bench/scale.py [--sizes 10,25,50,100,200] [--seeds 1,2,3]
+Usage: python -m bench.scale [--sizes 10,25,50,100,200] [--seeds 1,2,3]
        [--styles standard,deep,...] [--variants incremental,bisect,auto+lns0]
        [--time-limit 60] [--memory-gib 2] [--laser] [--markdown FILE]
 
@@ -39,8 +39,7 @@ import time
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
-from run import machine  # bench/run.py, beside this script
-
+from bench.run import machine
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
 from rplanes.generate.satellite import generate_model
@@ -146,7 +145,7 @@ def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Ro
     def limit_memory() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
 
-    command = [sys.executable, __file__, "--worker", name, variant, str(limit)]
+    command = [sys.executable, "-m", "bench.scale", "--worker", name, variant, str(limit)]
     try:
         done = subprocess.run(
             command,
@@ -154,6 +153,7 @@ def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Ro
             text=True,
             timeout=limit + 120,
             preexec_fn=limit_memory,
+            cwd=ROOT,  # where `-m bench.scale` finds the package
             check=False,
         )
     except subprocess.TimeoutExpired:
@@ -211,7 +211,7 @@ def main() -> int:
         if s
     ]
     lines = [
-        f"`python bench/scale.py {' '.join(sys.argv[1:])}`",
+        f"`python -m bench.scale {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}. Time limit {args.time_limit:g} s, memory cap "
         f"{args.memory_gib:g} GiB per run.",

@@ -11,10 +11,7 @@ against their proven optima.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
-from types import ModuleType
 
 import clingo
 import pytest
@@ -30,25 +27,10 @@ from rplanes.model import StartState, default_start
 pytest.importorskip("clingodl", reason="clingo-dl is missing: pip install '.[formulations]'")
 pytest.importorskip("ortools", reason="OR-Tools is missing: pip install '.[formulations]'")
 
+from bench import cpsat_relaxation as cpsat
+from bench import refute
+
 ROOT = Path(__file__).resolve().parent.parent
-BENCH = ROOT / "bench"
-
-
-def _bench_refute() -> ModuleType:
-    sys.path.insert(0, str(BENCH))  # bench/refute.py imports its neighbours by name
-    try:
-        spec = importlib.util.spec_from_file_location("bench_refute", BENCH / "refute.py")
-        assert spec is not None and spec.loader is not None
-        module = importlib.util.module_from_spec(spec)
-        sys.modules["bench_refute"] = module  # dataclasses look their module up by name
-        spec.loader.exec_module(module)
-        return module
-    finally:
-        sys.path.remove(str(BENCH))
-
-
-refute = _bench_refute()
-cpsat = sys.modules["cpsat_relaxation"]  # imported by bench/refute.py
 
 
 def _ask(facts: list[Symbol]) -> tuple[bool, dict[str, int]]:
