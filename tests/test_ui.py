@@ -30,7 +30,7 @@ from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
 from rplanes.ui import UiServer, make_server
 from rplanes.ui import jobs as ui_jobs
-from rplanes.ui.server import MAX_RUNNING
+from rplanes.ui.app import MAX_RUNNING
 
 ROOT = Path(__file__).resolve().parent.parent
 LASER = ROOT / "facts" / "laser-station.yaml"
@@ -322,7 +322,7 @@ def test_upload_a_good_model_and_plan_on_it(server: UiServer) -> None:
         ("GET", "/nothing", None, 404, "no page"),
         ("GET", "/api/nothing", None, 404, "no endpoint"),
         ("GET", "/api/jobs/job999", None, 404, "no job"),
-        ("PUT", "/api/models", None, 405, "takes POST"),
+        ("PUT", "/api/models", None, 405, "takes GET or POST"),
         ("OPTIONS", "/api/plan", None, 405, "takes POST"),
         ("DELETE", "/api/models/laser-station", None, 405, "takes GET"),
         ("GET", "/api/plan", None, 405, "takes POST"),
@@ -376,6 +376,17 @@ def test_bad_requests_get_4xx_with_a_message(
 ) -> None:
     got, data, _ = call(server, method, path, body)
     assert got == status and words in data["error"], data
+
+
+def test_a_method_a_path_does_not_take_is_405_with_the_methods_it_does(server: UiServer) -> None:
+    status, data, head = call(server, "PUT", "/api/models")
+    assert status == 405 and head["Allow"] == "GET, POST, HEAD", head
+    status, data, head = call(server, "POST", "/api/jobs/job999/plan.json")
+    assert status == 405 and head["Allow"] == "GET, HEAD" and "takes GET, not POST" in data["error"]
+    status, data, head = call(server, "GET", "/api/jobs/job999/stop")
+    assert status == 405 and head["Allow"] == "POST"
+    status, data, _ = call(server, "POST", "/")
+    assert status == 405 and "/ takes GET" in data["error"]
 
 
 def test_bad_bodies(server: UiServer) -> None:
