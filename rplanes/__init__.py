@@ -24,6 +24,7 @@ from dataclasses import replace
 from rplanes.check.checker import Violation, check_plan
 from rplanes.errors import (
     DeadlineError,
+    InternalError,
     ModelError,
     NoPlanError,
     PlanFileError,
@@ -32,6 +33,7 @@ from rplanes.errors import (
 )
 from rplanes.load.loader import load_model, model_from_text, resolve_goals
 from rplanes.model import Faults, Goal, Model, StartState, default_start
+from rplanes.outcome import Outcome
 from rplanes.plan import Dropped, Plan, Step, load_plan
 from rplanes.replan.core import replan
 from rplanes.replan.state import state_at
@@ -42,9 +44,11 @@ __all__ = [
     "Dropped",
     "Faults",
     "Goal",
+    "InternalError",
     "Model",
     "ModelError",
     "NoPlanError",
+    "Outcome",
     "Plan",
     "PlanFileError",
     "Problem",
@@ -76,10 +80,12 @@ def plan(
 ) -> SolveResult:
     """Check `goals` against `model`, then return the best plan the solver finds.
 
-    Raises ModelError for goals that conflict with the model and NoPlanError
-    when no plan exists (or none is found in time; DeadlineError when none ends by
-    `options.deadline`). The optional goals of `options` are checked with the goals.
-    Setting `stop` from another thread ends the search early with the best plan so far.
+    The result's `status` is its Outcome: optimal, feasible or stopped. Raises
+    ModelError for goals that conflict with the model and NoPlanError when no plan
+    exists (or none is found in time; DeadlineError when none ends by
+    `options.deadline`); every RplanesError's `outcome` says which outcome it is.
+    The optional goals of `options` are checked with the goals. Setting `stop` from
+    another thread ends the search early with the best plan so far.
     """
     options = options or SolveOptions()
     resolved = resolve_goals(model, [*goals, *options.optional])

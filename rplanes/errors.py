@@ -4,9 +4,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from rplanes.outcome import Outcome
+
 
 class RplanesError(Exception):
     """Root of every error rplanes raises on purpose."""
+
+    @property
+    def outcome(self) -> Outcome:
+        """Return how the request ended: bad input, unless a subclass says otherwise."""
+        return Outcome.BAD_INPUT
 
 
 @dataclass(frozen=True)
@@ -54,6 +61,11 @@ class NoPlanError(RplanesError):
         self.proven = proven
         super().__init__(reason)
 
+    @property
+    def outcome(self) -> Outcome:
+        """Return infeasible when proven, else no plan within the limit."""
+        return Outcome.INFEASIBLE if self.proven else Outcome.NO_PLAN
+
 
 class DeadlineError(NoPlanError):
     """No plan ends by the deadline; `lower` and `best` say what the shortest plan takes.
@@ -69,3 +81,12 @@ class DeadlineError(NoPlanError):
         self.deadline = deadline
         self.lower = lower
         self.best = best
+
+
+class InternalError(RplanesError):
+    """A defect, not a user's mistake: an answer failed rplanes' own checks (exit 3)."""
+
+    @property
+    def outcome(self) -> Outcome:
+        """Return internal error."""
+        return Outcome.INTERNAL_ERROR

@@ -10,6 +10,7 @@ from typing import Any
 from rplanes.errors import PlanFileError
 from rplanes.inputs import InputError, load_json, read_text
 from rplanes.model import PRIMITIVE_KINDS, Faults, Goal
+from rplanes.outcome import PLAN_OUTCOMES, Outcome, plan_outcome
 
 # Which optional fields each kind of step carries in the plan file, in print order.
 FIELDS_BY_KIND: Mapping[str, tuple[str, ...]] = {
@@ -64,6 +65,9 @@ class Plan:
     steps: list[Step]
     optimal: bool = False
     makespan: int = field(default=-1)
+    # not proven optimal because the caller's stop (a signal, the page's stop button)
+    # ended the search first, rather than a time limit
+    stopped: bool = False
     # the largest makespan proven a lower bound (the makespan itself when optimal);
     # None: not known (a plan file written before the field)
     lower_bound: int | None = None
@@ -77,12 +81,18 @@ class Plan:
         if self.makespan < 0:
             self.makespan = max((s.end for s in self.steps), default=0)
 
+    @property
+    def outcome(self) -> Outcome:
+        """Return how the solve that made the plan ended: optimal, feasible or stopped."""
+        return plan_outcome(self.optimal, self.stopped)
+
     def to_json(self) -> dict[str, Any]:
         """Return the plan file object (docs/reference.md, The plan file)."""
         out: dict[str, Any] = {
             "object": self.object,
             "goals": [_goal_json(g) for g in self.goals],
             "makespan": self.makespan,
+            "outcome": self.outcome.value,
             "optimal": self.optimal,
             **({} if self.lower_bound is None else {"lower_bound": self.lower_bound}),
         }
@@ -126,6 +136,34 @@ def _optimal(data: Mapping[str, Any], source: str) -> bool:
     if not isinstance(value, bool):
         raise PlanFileError(f"{source}: 'optimal' must be true or false, not {value!r}")
     return value
+
+
+def _outcome(data: Mapping[str, Any], source: str) -> tuple[bool, bool]:
+    """Return `optimal` and `stopped` of a plan file, from `outcome` and `optimal`.
+
+    A file without `outcome` (written before the field) means what it meant:
+    optimal when `optimal` is true, else feasible.
+    """
+    if "outcome" not in data:
+        return _optimal(data, source), False
+    words = ", ".join(o.value for o in Outcome if o in PLAN_OUTCOMES)
+    try:
+        outcome = Outcome(data["outcome"])
+    except (ValueError, TypeError):
+        outcome = None
+    if outcome not in PLAN_OUTCOMES:
+        raise PlanFileError(
+            f"{source}: 'outcome' must be one of {words}, not {data['outcome']!r} "
+            "(a plan file holds a plan)"
+        )
+    optimal = outcome is Outcome.OPTIMAL
+    if "optimal" in data and _optimal(data, source) != optimal:
+        raise PlanFileError(
+            f"{source}: 'outcome' is {outcome.value!r} but 'optimal' is "
+            f"{str(data['optimal']).lower()}: they disagree; set 'optimal' to "
+            f"{str(optimal).lower()}, or leave it out"
+        )
+    return optimal, outcome is Outcome.STOPPED
 
 
 def _lower_bound(data: Mapping[str, Any], makespan: int, optimal: bool, source: str) -> int | None:
@@ -188,13 +226,14 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
             )
         )
     makespan = _field(data, "makespan", int, source)
-    optimal = _optimal(data, source)
+    optimal, stopped = _outcome(data, source)
     return Plan(
         object=_field(data, "object", str, source),
         goals=goals,
         steps=steps,
         optimal=optimal,
         makespan=makespan,
+        stopped=stopped,
         lower_bound=_lower_bound(data, makespan, optimal, source),
         dropped=_dropped(data, source),
         **_replan_fields(data, source),

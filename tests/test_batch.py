@@ -21,8 +21,9 @@ from typing import Any
 
 import pytest
 
-from rplanes import check_plan, load_model
-from rplanes.batch.run import BatchError, Record, open_results, read_results, run_batch
+import rplanes.batch.run
+from rplanes import Violation, check_plan, load_model
+from rplanes.batch.run import BatchError, Record, open_results, read_results, run_batch, run_task
 from rplanes.batch.tasks import TasksFileError, load_tasks
 from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
@@ -194,7 +195,7 @@ def test_batch_records_every_outcome_and_goes_on(tmp_path: Path) -> None:
         "tasks[3] adjust-in knob1",
         "tasks[4]",
     ]
-    assert by_task["tasks[0]"]["status"] == "optimal"
+    assert by_task["tasks[0]"]["outcome"] == "optimal"
     assert by_task["tasks[0]"]["makespan"] == by_task["tasks[0]"]["lower_bound"]
     assert by_task["tasks[0]"]["ratio"] == 1.0
     assert by_task["tasks[0]"]["plan"]["lower_bound"] == by_task["tasks[0]"]["makespan"]
@@ -206,20 +207,20 @@ def test_batch_records_every_outcome_and_goes_on(tmp_path: Path) -> None:
     assert by_task["tasks[1]"]["plan"]["goals"] == by_task["tasks[1]"]["goals"]
     assert by_task["tasks[2]"]["options"]["time-limit"] == 20
     knob = by_task["tasks[3] adjust-in knob1"]
-    assert (knob["status"], knob["plan"], knob["valid"]) == ("no-plan", None, None)
+    assert (knob["outcome"], knob["plan"], knob["valid"]) == ("infeasible", None, None)
     assert (knob["lower_bound"], knob["ratio"]) == (None, None)
     assert knob["error"].startswith("proven impossible")
     bad = by_task["tasks[4]"]
-    assert bad["status"] == "bad-input" and "cycle" in bad["error"]
+    assert bad["outcome"] == "bad-input" and "cycle" in bad["error"]
     for record in records:
-        assert set(record) >= {"id", "model", "goals", "status", "makespan", "lower_bound"}
+        assert set(record) >= {"id", "model", "goals", "outcome", "makespan", "lower_bound"}
+        assert "status" not in record  # the one vocabulary's name for it is `outcome`
         if record["plan"] is not None:  # the plan is at most `ratio` times the optimum
             assert record["ratio"] == round(record["makespan"] / record["lower_bound"], 4)
         assert set(record) >= {"seconds", "valid", "plan", "error"}
         assert record["seconds"] >= 0
     assert_plans_pass_the_checker(records, DATA)  # model paths are relative to it
-    assert "batch: 5 tasks (0 already done, 5 run): 3 optimal" in err
-    assert "1 no-plan, 1 bad-input" in err
+    assert "batch: 5 tasks (0 already done, 5 run): 3 optimal, 1 infeasible, 1 bad-input;" in err
     assert "tasks[4]: bad-input:" in err
 
 
@@ -230,7 +231,7 @@ def test_every_task_planned_exits_0_and_default_out_is_next_to_the_tasks(
     code, _, err = run_main(["batch", str(path), "--workers", "2", "--quiet"])
     assert (code, err) == (0, "")
     records = lines(tmp_path / "quick.jsonl")
-    assert [r["status"] for r in records] == ["optimal"] * 3
+    assert [r["outcome"] for r in records] == ["optimal"] * 3
     assert_plans_pass_the_checker(records, tmp_path)
 
 
@@ -308,7 +309,41 @@ def test_a_worker_error_line_is_planned_again(tmp_path: Path) -> None:
     out.write_text(json.dumps(failed) + "\n", encoding="utf-8")
     summary = run_batch([first], str(out), progress=False)
     assert summary.ran == 1
-    assert [r["status"] for r in lines(out)] == ["error", "optimal"]
+    assert [r.get("outcome", r.get("status")) for r in lines(out)] == ["error", "optimal"]
+
+
+def test_a_plan_that_breaks_a_rule_is_an_internal_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(*_args: Any, **_kwargs: Any) -> list[Violation]:
+        return [Violation("R1", 3, "left-arm", "two primitives at once")]
+
+    monkeypatch.setattr(rplanes.batch.run, "check_plan", broken)
+    record = run_task(load_tasks(quick(tmp_path)).tasks[0])
+    assert (record["outcome"], record["valid"]) == ("internal-error", False)
+    assert record["plan"] is not None and "R1" in record["error"]
+
+
+def test_results_lines_before_outcome_are_read_as_the_outcome_they_meant(tmp_path: Path) -> None:
+    path = quick(tmp_path)
+    out = tmp_path / "r.jsonl"
+    first, second, third = load_tasks(path).tasks
+    old = [
+        {"id": first.id, "task": first.key, "status": "no-plan", "error": "proven impossible"},
+        {"id": second.id, "task": second.key, "status": "optimal", "valid": True},
+        {"id": third.id, "task": third.key, "outcome": "internal-error", "error": "a defect"},
+    ]
+    out.write_text("".join(json.dumps(r) + "\n" for r in old), encoding="utf-8")
+    results = read_results(str(out))
+    assert {r["task"]: r["outcome"] for r in results.records.values()} == {
+        first.key: "no-plan",
+        second.key: "optimal",
+        third.key: "internal-error",
+    }
+    assert sorted(results.done()) == sorted([first.id, second.id])
+    summary = run_batch([first, second, third], str(out), progress=False)
+    assert (summary.skipped, summary.ran) == (2, 1)  # an internal error is planned again
+    assert lines(out)[-1]["outcome"] == "optimal"
 
 
 def test_the_same_task_twice_is_planned_once(tmp_path: Path) -> None:
@@ -349,7 +384,7 @@ def test_lines_stream_as_tasks_finish(tmp_path: Path) -> None:
     order = [r["task"] for r in lines(out)]
     assert order[-1] == "tasks[0]", order  # the slow one last, though written first
     slow = lines(out)[-1]
-    assert slow["status"] == "feasible" and slow["lower_bound"] < slow["makespan"]
+    assert slow["outcome"] == "feasible" and slow["lower_bound"] < slow["makespan"]
     assert summary.exit_code() == 0  # a plan not proven optimal is still a plan
     assert_plans_pass_the_checker(lines(out), tmp_path)
 

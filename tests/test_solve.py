@@ -727,8 +727,9 @@ def test_a_stop_from_another_thread_ends_the_solve_with_the_best_plan_so_far() -
     result = plan(
         model, [Goal("swap", "radar-antenna")], stop=stop, progress=stop_after_the_quick_plan
     )
-    assert result.status is Status.FEASIBLE and result.stopped
+    assert result.status is Status.STOPPED and result.stopped
     assert result.plan is not None and not result.plan.optimal
+    assert result.plan.to_json()["outcome"] == "stopped"  # the plan file says it too
     assert "before the stop" in result.reason and "time limit" not in result.reason
     assert check_plan(model, result.plan) == []
 

@@ -25,7 +25,7 @@ from typing import Any
 import pytest
 from ui_util import serving
 
-from rplanes import NoPlanError, check_plan, load_model
+from rplanes import InternalError, NoPlanError, check_plan, load_model
 from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
 from rplanes.ui import UiServer, make_server
@@ -157,7 +157,7 @@ def test_unknown_model_is_404(server: UiServer) -> None:
 def test_plan_a_goal(server: UiServer) -> None:
     job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
     assert job["state"] == "done", job
-    assert job["makespan"] == 30 and job["optimal"] and job["status"] == "optimal"
+    assert job["makespan"] == 30 and job["optimal"] and job["outcome"] == "optimal"
     assert job["makespan_line"] == "makespan 30, proven optimal (makespan / lower bound = 1.00)"
     assert job["lower_bound"] == 30 and job["ratio"] == 1.0
     assert not job["stopped"] and job["violations"] == []
@@ -193,7 +193,7 @@ def test_conflicts_for_bad_goals(server: UiServer) -> None:
             {"script": "adjust-in", "target": "radar-power-cable"},
         ],
     )
-    assert job["state"] == "conflict" and job["kind"] == "goals"  # no solve was started
+    assert job["state"] == "done" and job["outcome"] == "bad-input"  # no solve was started
     keys = [p["key"] for p in job["problems"]]
     assert "goals[1].target" in keys
     texts = " ".join(p["text"] for p in job["problems"])
@@ -203,7 +203,7 @@ def test_conflicts_for_bad_goals(server: UiServer) -> None:
 
 def test_unknown_unit_gets_a_suggestion(server: UiServer) -> None:
     job = plan_job(server, [{"script": "stow", "target": "radar-rt-cabel"}])
-    assert job["state"] == "conflict"
+    assert job["outcome"] == "bad-input"
     assert "radar-rt-cable" in job["problems"][0]["text"]
 
 
@@ -213,9 +213,35 @@ def test_no_plan_shows_the_reason(server: UiServer, monkeypatch: pytest.MonkeyPa
 
     monkeypatch.setattr(ui_jobs, "solve_plan", no_plan)
     job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
-    assert job["state"] == "conflict" and job["kind"] == "no-plan"
-    assert job["proven"] and "quick plan's 44 ticks" in job["reason"]
+    assert job["state"] == "done" and job["outcome"] == "infeasible"
+    assert "quick plan's 44 ticks" in job["reason"] and not job["stopped"]
     assert job["conflicts"] == []  # explain finds a plan: it has no conflict to show
+
+
+def test_no_plan_within_the_limit_is_its_own_outcome(
+    server: UiServer, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def none_in_time(*_args: Any, **_kwargs: Any) -> Any:
+        raise NoPlanError("the time limit ran out before the first plan", proven=False)
+
+    monkeypatch.setattr(ui_jobs, "solve_plan", none_in_time)
+    job = plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}], time_limit=1)
+    job = wait(server, job["id"])
+    assert job["outcome"] == "no-plan" and "time limit" in job["reason"], job
+
+
+def test_an_internal_error_rplanes_caught_is_shown_as_one(
+    server: UiServer, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def defect(*_args: Any, **_kwargs: Any) -> Any:
+        raise InternalError("lower bound 31 above a found plan's makespan 30")
+
+    monkeypatch.setattr(ui_jobs, "solve_plan", defect)
+    job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
+    assert job["outcome"] == "internal-error" and "lower bound 31" in job["error"], job
+    assert call(server, "GET", f"/api/jobs/{job['id']}/plan.json")[1]["error"] == (
+        f"job {job['id']} has no plan (internal-error)"
+    )
 
 
 def test_no_plan_in_first_choice_mode_shows_the_conflict(server: UiServer) -> None:
@@ -230,8 +256,8 @@ def test_no_plan_in_first_choice_mode_shows_the_conflict(server: UiServer) -> No
     status, job, _ = call(server, "POST", "/api/plan", body)
     assert status == 202
     job = wait(server, job["id"])
-    assert job["state"] == "conflict" and job["kind"] == "no-plan", job
-    assert job["proven"] and "no plan can do" in job["reason"]
+    assert job["outcome"] == "infeasible", job
+    assert "no plan can do" in job["reason"]
     assert job["progress"][-1].startswith("no plan: looking for the conflicting statements")
     kinds = [c["kind"] for c in job["conflicts"]]
     assert "arm" in kinds and "goal" in kinds
@@ -251,7 +277,7 @@ def test_a_bug_in_a_solve_is_shown_not_raised(
 
     monkeypatch.setattr(ui_jobs, "solve_plan", broken)
     job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
-    assert job["state"] == "failed" and "ZeroDivisionError: oops" in job["error"]
+    assert job["outcome"] == "internal-error" and "ZeroDivisionError: oops" in job["error"]
     assert call(server, "GET", "/api/models")[0] == 200
 
 
@@ -272,7 +298,7 @@ def test_stop_a_running_solve_keeps_the_best_plan(server: UiServer) -> None:
     done = wait(server, job["id"], timeout=30)
     assert time.monotonic() - stopped_at < 10
     assert done["state"] == "done", done
-    assert done["stopped"] and not done["optimal"] and done["status"] == "feasible"
+    assert done["stopped"] and not done["optimal"] and done["outcome"] == "stopped"
     assert "not proven optimal" in done["makespan_line"]
     assert done["violations"] == []
     # the deepest swap's proven optimum is 70 (docs/benchmarks.md): a bound never above it
@@ -526,7 +552,7 @@ def test_replan_with_no_safe_end_shows_the_reason(server: UiServer) -> None:
     status, again, _ = call(server, "POST", f"/api/jobs/{job['id']}/replan", body)
     assert status == 202
     again = wait(server, again["id"])
-    assert again["state"] == "conflict" and "no safe end" in again["reason"]
+    assert again["outcome"] == "infeasible" and "no safe end" in again["reason"]
     assert "left-arm" in again["reason"]
 
 

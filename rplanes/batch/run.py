@@ -11,13 +11,16 @@ One line per task::
 
     {"id": "3f2a...", "task": "tasks[0]", "model": "facts/laser-station.yaml",
      "object": "laser-station", "goals": [...], "options": {...},
-     "status": "optimal", "makespan": 30, "lower_bound": 30, "ratio": 1.0, "seconds": 0.71,
+     "outcome": "optimal", "makespan": 30, "lower_bound": 30, "ratio": 1.0, "seconds": 0.71,
      "valid": true, "plan": {...the plan file...}, "error": null}
 
-`status` is optimal, feasible (a plan not proven optimal in the time limit),
-no-plan (proven impossible or none found in time) or bad-input (the model or
-goals cannot be used). A task whose worker failed for any other reason is
-recorded as `error` and is planned again by the next run.
+`outcome` is one of rplanes.outcome.Outcome (docs/reference.md, Outcomes):
+optimal, feasible (a plan not proven optimal in the time limit), infeasible
+(proven impossible), no-plan (none found in time) or bad-input (the model or
+goals cannot be used); internal-error when the worker failed for any other
+reason or its plan broke a rule (a defect), and such a task is planned again
+by the next run. A results file written before `outcome` has `status` instead,
+read as the outcome it meant.
 """
 
 from __future__ import annotations
@@ -42,18 +45,16 @@ from rplanes.batch.tasks import Task, goals_json, options_json
 from rplanes.check.checker import check_plan, format_violations
 from rplanes.errors import ModelError, NoPlanError, RplanesError
 from rplanes.load.loader import model_from_text
+from rplanes.outcome import PLAN_OUTCOMES, Outcome
 from rplanes.plan import gap_ratio
 from rplanes.search.solve import solve_goals
 
-OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT, ERROR = (
-    "optimal",
-    "feasible",
-    "no-plan",
-    "bad-input",
-    "error",
-)
-DONE = frozenset({OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT})  # a rerun skips these
-PLANNED = frozenset({OPTIMAL, FEASIBLE})
+# The outcomes a rerun skips: all but an internal error, which a fixed rplanes may not meet.
+DONE = frozenset(o.value for o in Outcome if o is not Outcome.INTERNAL_ERROR)
+PLANNED = frozenset(o.value for o in PLAN_OUTCOMES)
+# The `status` of a results line written before `outcome`, as an outcome: "no-plan" then
+# also meant proven impossible, and is kept as no-plan (a rerun skips both alike).
+OLD_STATUS = {"error": Outcome.INTERNAL_ERROR.value}
 
 Record = dict[str, Any]
 
@@ -75,7 +76,7 @@ def _record(task: Task) -> Record:
         "goals": goals_json(task.goals),
         **({"each": task.each} if task.each is not None and not task.goals else {}),
         "options": options_json(task.options),
-        "status": BAD_INPUT,
+        "outcome": Outcome.BAD_INPUT.value,
         "makespan": None,
         "lower_bound": None,
         "ratio": None,
@@ -97,7 +98,7 @@ def run_task(task: Task) -> Record:
     try:
         _solve_into(task, out)
     except Exception as exc:  # a bug, or a worker out of memory: record it, retry next run
-        out["status"] = ERROR
+        out["outcome"] = Outcome.INTERNAL_ERROR.value
         out["error"] = "".join(traceback.format_exception_only(type(exc), exc)).strip()
     out["seconds"] = round(time.perf_counter() - began, 3)
     return out
@@ -119,12 +120,12 @@ def _solve_into(task: Task, out: Record) -> None:
         out["error"] = str(exc)
         return
     except NoPlanError as exc:
-        out["status"] = NO_PLAN
+        out["outcome"] = exc.outcome.value  # infeasible, or no plan within the limit
         proof = "proven impossible" if exc.proven else "none found (not proven impossible)"
         out["error"] = f"{proof}: {exc.reason}"
         return
     plan = result.plan
-    out["status"] = result.status.value  # optimal or feasible
+    out["outcome"] = result.status.value  # optimal, feasible or stopped
     out["makespan"] = plan.makespan
     out["lower_bound"] = result.lower_bound
     out["ratio"] = round(gap_ratio(plan.makespan, result.lower_bound), 4)
@@ -132,7 +133,8 @@ def _solve_into(task: Task, out: Record) -> None:
     opts = task.options
     violations = check_plan(model, plan, serial=opts.serial, first_choice=opts.first_choice)
     out["valid"] = not violations
-    if violations:
+    if violations:  # the solver's answer failed the checker: a defect, planned again next run
+        out["outcome"] = Outcome.INTERNAL_ERROR.value
         out["error"] = "the plan breaks rules:\n" + format_violations(violations)
 
 
@@ -151,7 +153,7 @@ class Results:
 
     def done(self) -> dict[str, Record]:
         """Return the lines of the tasks a rerun skips."""
-        return {i: r for i, r in self.records.items() if r.get("status") in DONE}
+        return {i: r for i, r in self.records.items() if r.get("outcome") in DONE}
 
     def truncated(self) -> bool:
         return self.keep < self.size
@@ -162,9 +164,12 @@ def _parse(line: bytes) -> Record | None:
         data = json.loads(line.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError):
         return None
-    if not isinstance(data, dict) or not isinstance(data.get("id"), str) or "status" not in data:
+    if not isinstance(data, dict) or not isinstance(data.get("id"), str):
         return None
-    return data
+    if "outcome" not in data and "status" in data:  # written before `outcome`
+        status = data["status"]
+        data["outcome"] = OLD_STATUS.get(status, status) if isinstance(status, str) else None
+    return data if "outcome" in data else None
 
 
 def read_results(path: str) -> Results:
@@ -193,7 +198,7 @@ def read_results(path: str) -> Results:
         record = _parse(line)
         if record is None:
             raise BatchError(
-                f"{path}:{number}: not a results line (a JSON object with an id and a status); "
+                f"{path}:{number}: not a results line (a JSON object with an id and an outcome); "
                 "fix or delete that line, or write the results to another file with --out"
             )
         results.records[record["id"]] = record
@@ -266,14 +271,14 @@ class Summary:
     duplicates: int = 0
 
     def counts(self) -> Counter[str]:
-        return Counter(str(r.get("status")) for r in self.records.values())
+        return Counter(str(r.get("outcome")) for r in self.records.values())
 
     def failed(self) -> list[Record]:
         """Return the lines of the tasks with no valid plan."""
         return [
             r
             for r in self.records.values()
-            if r.get("status") not in PLANNED or r.get("valid") is not True
+            if r.get("outcome") not in PLANNED or r.get("valid") is not True
         ]
 
     def exit_code(self) -> int:
@@ -282,7 +287,9 @@ class Summary:
 
     def text(self) -> str:
         counts = self.counts()
-        parts = [f"{counts[s]} {s}" for s in (OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT, ERROR)]
+        known = [o.value for o in Outcome]  # in the vocabulary's order, then any other
+        parts = [f"{counts[s]} {s}" for s in [*known, *sorted(set(counts) - set(known))]]
+        parts = [p for p in parts if not p.startswith("0 ")] or ["nothing"]
         invalid = sum(1 for r in self.records.values() if r.get("valid") is False)
         parts += [f"{invalid} invalid plan{'s' * (invalid != 1)}"] if invalid else []
         head = f"{len(self.records)} tasks ({self.skipped} already done, {self.ran} run)"
@@ -311,7 +318,7 @@ def _signals_held() -> Iterator[None]:
 
 def _crash(task: Task, exc: BaseException) -> Record:
     out = _record(task)
-    out["status"] = ERROR
+    out["outcome"] = Outcome.INTERNAL_ERROR.value
     out["error"] = f"the worker failed: {type(exc).__name__}: {exc}"
     return out
 
@@ -479,7 +486,7 @@ def run_batch(
             handle.write(line)
             handle.flush()
         records[record["id"]] = record
-        counts[record["status"]] += 1
+        counts[record["outcome"]] += 1
         bar.set_postfix_str(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
         bar.update(1)
         if on_record is not None:

@@ -34,8 +34,9 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "  rplanes batch examples/contingency.yaml --scheduler tcp://10.0.0.5:8786\n\n"
         "Each line of the results file is one task as it finished; a rerun skips the\n"
         "tasks already recorded. The tasks file format is in docs/batch.md.\n"
+        "Each line's `outcome` is one of docs/reference.md's outcomes.\n"
         "exit codes: 0 every task planned, 1 some task has no (valid) plan or bad input,\n"
-        "2 a bad tasks file or option.",
+        "2 a bad tasks file or option, 130 interrupted (Ctrl-C or SIGTERM).",
         _batch,
     )
     sub.add_argument("tasks", metavar="TASKS.yaml", help="the tasks file (see docs/batch.md)")
@@ -108,12 +109,12 @@ def _batch(args: argparse.Namespace) -> int:
     if args.list:
         done = read_results(out).done()
         for task in listing.tasks:
-            state = done[task.id]["status"] if task.id in done else "to-do"
+            state = done[task.id]["outcome"] if task.id in done else "to-do"
             goals = ", ".join(
                 " ".join(w for w in (g.script, g.target, g.replacement) if w) for g in task.goals
             )
             what = goals or f"each {task.each}"
-            say(f"{task.id}  {state:9}  {task.model}  {what}", sys.stdout)
+            say(f"{task.id}  {state:10}  {task.model}  {what}", sys.stdout)
         return EXIT_OK
     with _sigterm_interrupts():
         summary = run_batch(
@@ -128,6 +129,6 @@ def _batch(args: argparse.Namespace) -> int:
             say(f"batch: {summary.duplicates} tasks written twice were planned once")
         for record in summary.failed():
             first = str(record.get("error") or "").split("\n")[0]
-            say(f"{record['task']}: {record['status']}: {first}")
+            say(f"{record['task']}: {record['outcome']}: {first}")
         say(summary.text())
     return summary.exit_code()

@@ -12,11 +12,15 @@ from rplanes.errors import DeadlineError, ModelError, NoPlanError, PlanFileError
 from rplanes.inputs import MAX_BYTES, InputError, check_text, decode, load_json
 from rplanes.load.loader import resolve_goals
 from rplanes.model import Goal, Model
+from rplanes.outcome import Outcome
 from rplanes.plan import Plan, load_plan, plan_from_json
 
-EXIT_OK = 0
-EXIT_NO = 1  # no plan, or a plan that breaks a rule
-EXIT_BAD = 2  # bad input
+# The exit codes of the outcomes (rplanes.outcome), and two of the process's own.
+EXIT_OK = Outcome.OPTIMAL.exit_code  # a plan (any plan outcome), or the command's job done
+EXIT_NO = Outcome.NO_PLAN.exit_code  # no plan (infeasible too), or a plan that breaks a rule
+EXIT_BAD = Outcome.BAD_INPUT.exit_code
+EXIT_INTERNAL = Outcome.INTERNAL_ERROR.exit_code  # a defect: an answer failed our own checks
+EXIT_INTERRUPTED = 130  # a second Ctrl-C, or a batch's first (128 + SIGINT, as a shell says)
 EXIT_PIPE = 141  # stdout closed by the reader (128 + SIGPIPE, as a shell reports it)
 
 Command = Callable[[argparse.Namespace], int]

@@ -14,6 +14,7 @@ import argparse
 import io
 import os
 import sys
+import traceback
 from importlib import metadata
 
 from rplanes.cli import (
@@ -33,6 +34,8 @@ from rplanes.cli import (
 )
 from rplanes.cli.common import (
     EXIT_BAD,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
     EXIT_NO,
     EXIT_OK,
     EXIT_PIPE,
@@ -41,7 +44,7 @@ from rplanes.cli.common import (
     print_problems,
     say,
 )
-from rplanes.errors import ModelError, NoPlanError, RplanesError
+from rplanes.errors import InternalError, ModelError, NoPlanError, RplanesError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -67,6 +70,9 @@ def main(argv: list[str] | None = None) -> int:
     except NoPlanError as error:
         say(no_plan_text(error, getattr(args, "time_limit", None)))
         return EXIT_NO
+    except InternalError as error:  # a defect: say so, and that it is not the input
+        say(f"rplanes: internal error (a defect of rplanes, not of the input): {error}")
+        return EXIT_INTERNAL
     except RplanesError as error:  # PlanFileError, and any other error rplanes reports
         say(f"rplanes: {error}")
         return EXIT_BAD
@@ -78,7 +84,11 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD
     except KeyboardInterrupt:
         say("rplanes: interrupted")
-        return 130
+        return EXIT_INTERRUPTED
+    except Exception as error:  # a bug: its traceback is for the report, exit 3 says it is one
+        traceback.print_exc(file=sys.stderr)
+        say(f"rplanes: internal error (a defect of rplanes, please report it): {error!r}")
+        return EXIT_INTERNAL
 
 
 def _exit_code(stop: SystemExit) -> int:
@@ -103,7 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="rplanes",
         description="Optimal two-arm robotic servicing plans with answer set programming "
         "(after NASA's RPLANES, 1988).",
-        epilog="exit codes: 0 done, 1 no plan or an invalid plan, 2 bad input. "
+        epilog="exit codes: 0 done, 1 no plan or an invalid plan, 2 bad input, "
+        "3 internal error (an answer failed rplanes' own checks). "
         "Run `rplanes COMMAND --help` for each command.",
     )
     parser.add_argument("--version", action="version", version=f"rplanes {_version()}")

@@ -73,7 +73,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "then the new steps; goals that can no longer be done are dropped, with their\n"
         "reason, and what they took out is put back (docs/replan.md).\n"
         "exit codes: 0 a plan, 1 no plan or no safe end (the reason names the fault),\n"
-        "2 bad input.",
+        "2 bad input, 3 internal error.",
         _replan,
     )
     add_faults(sub)

@@ -61,8 +61,9 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "plan takes and exits 1. Optional goals are done only if they fit by the deadline,\n"
         "the first given first: it outranks all later ones together, and all of them\n"
         "outrank the makespan. With no deadline every goal fits, so all are done.\n"
-        "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
-        "1 no plan, 2 bad input.",
+        "exit codes: 0 a plan (optimal, or feasible after --time-limit, or stopped by a\n"
+        "signal), 1 no plan (infeasible, or none within the limit), 2 bad input,\n"
+        "3 internal error. The plan file's `outcome` says which (docs/reference.md).",
         _solve,
     )
     add_goals(sub)

@@ -71,6 +71,7 @@ def continue_cut(
         list(result.plan.goals),
         [*cut.prefix, *shifted],
         optimal=result.plan.optimal,
+        stopped=result.plan.stopped,
         replanned_at=cut.at,
         faults=faults,
         dropped=[*sorted_out.dropped, *result.plan.dropped],

@@ -4,20 +4,19 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from enum import Enum
 
+from rplanes.errors import InternalError
 from rplanes.model import Goal, StartState
+from rplanes.outcome import Outcome
 from rplanes.plan import Dropped, Plan
 from rplanes.search.strategy import GROUND_LIMIT, Strategy
 
 Progress = Callable[[str], None]
 
-
-class Status(Enum):
-    """How a solve that found a plan ended; no plan at all raises NoPlanError."""
-
-    OPTIMAL = "optimal"  # every objective level proven optimal
-    FEASIBLE = "feasible"  # a plan, not proven optimal (time limit)
+# The outcome of a solve that found a plan (optimal, feasible or stopped); no plan at
+# all raises NoPlanError, whose `outcome` says infeasible or no plan within the limit.
+# `Status` is the name the API gave it before the one vocabulary.
+Status = Outcome
 
 
 @dataclass(frozen=True)
@@ -55,7 +54,7 @@ class SolveOptions:
 class SolveResult:
     """A plan with what was proven and what it cost; no plan is a NoPlanError instead."""
 
-    status: Status
+    status: Outcome  # optimal, feasible or stopped: see __post_init__
     plan: Plan
     lower_bound: int
     quick_makespan: int
@@ -70,6 +69,11 @@ class SolveResult:
     done: list[Goal] = field(default_factory=list)  # the optional goals the plan does
     dropped: list[Dropped] = field(default_factory=list)  # the optional goals it does not
 
+    def __post_init__(self) -> None:
+        """A plan not proven optimal because the caller's stop came first is `stopped`."""
+        if self.stopped and self.status is Outcome.FEASIBLE:
+            self.status = Outcome.STOPPED
+
     def certify(self) -> SolveResult:
         """Write the proven lower bound into the plan file, and return the result.
 
@@ -81,8 +85,9 @@ class SolveResult:
         if plan.optimal:
             self.lower_bound = max(self.lower_bound, plan.makespan)
         if self.lower_bound > plan.makespan:
-            raise AssertionError(
+            raise InternalError(
                 f"lower bound {self.lower_bound} above a found plan's makespan {plan.makespan}"
             )
         plan.lower_bound = plan.makespan if plan.optimal else self.lower_bound
+        plan.stopped = self.status is Outcome.STOPPED
         return self

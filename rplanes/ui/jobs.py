@@ -1,10 +1,11 @@
 """Plan jobs: one solve in a thread, its progress, its result, and a stop button.
 
-A job starts in state `running` (or `conflict` at once when the goals fail the
-goal checks) and ends in `done` (a plan: optimal, or the best one found before
-its time limit or a stop), `conflict` (the goals conflict with the model, or no
-plan exists) or `failed` (an error rplanes did not expect; the page shows it,
-the server goes on).
+A job is `running`, then `done` with an outcome (rplanes.outcome,
+docs/reference.md): optimal, feasible or stopped with a plan; infeasible or
+no-plan with the reason and the conflicting statements `explain` finds;
+bad-input with the goal checks' problems (at once, before any solve); or
+internal-error (an error rplanes did not expect, or a plan that broke a rule:
+the page shows it, the server goes on).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from rplanes.errors import ModelError, NoPlanError, RplanesError
 from rplanes.explain.conflicts import UndecidedError, conflicts, why
 from rplanes.load.validate import dismantle_set, resolve_goals
 from rplanes.model import Faults, Goal, Model
+from rplanes.outcome import Outcome, plan_outcome
 from rplanes.plan import Plan, gap_ratio
 from rplanes.render.gantt import gantt_svg
 from rplanes.render.graph import structure_svg
@@ -31,7 +33,7 @@ from rplanes.replan.core import replan
 from rplanes.search.solve import SolveOptions, SolveResult
 from rplanes.ui.menus import problem_json
 
-RUNNING, DONE, CONFLICT, FAILED = "running", "done", "conflict", "failed"
+RUNNING, DONE = "running", "done"
 # matplotlib's rc_context (render.pictures) sets global parameters: draw one picture at a time
 PICTURES = threading.Lock()
 EXPLAIN_SECONDS = 60.0  # how long explain may look for the conflict when the solve had no limit
@@ -80,10 +82,11 @@ class Job:
     options: SolveOptions
     stop: threading.Event = field(default_factory=threading.Event)
     state: str = RUNNING
+    outcome: Outcome | None = None  # how it ended; None while it runs
     progress: list[str] = field(default_factory=list)
     began: float = field(default_factory=time.monotonic)
     ended: float | None = None
-    outcome: dict[str, Any] = field(default_factory=dict)
+    shown: dict[str, Any] = field(default_factory=dict)  # what the page shows of the end
     plan_text: str | None = None
     lock: threading.Lock = field(default_factory=threading.Lock)
     # a replan job: the plan under way, the tick and the faults (docs/replan.md)
@@ -94,10 +97,10 @@ class Job:
         with self.lock:
             self.progress.append(message)
 
-    def finish(self, state: str, outcome: dict[str, Any], plan_text: str | None = None) -> None:
-        """End the job in `state` with what the page shows."""
+    def finish(self, outcome: Outcome, shown: dict[str, Any], plan_text: str | None = None) -> None:
+        """End the job with its outcome and what the page shows."""
         with self.lock:
-            self.state, self.outcome, self.plan_text = state, outcome, plan_text
+            self.state, self.outcome, self.shown, self.plan_text = DONE, outcome, shown, plan_text
             self.ended = time.monotonic()
 
     def view(self) -> dict[str, Any]:
@@ -108,11 +111,12 @@ class Job:
                 "id": self.id,
                 "model": self.model_id,
                 "state": self.state,
+                "outcome": None if self.outcome is None else self.outcome.value,
                 "goals": [goal_json(g) for g in self.goals],
                 "progress": list(self.progress),
                 "seconds": round(end - self.began, 2),
                 "stop_requested": self.stop.is_set(),
-                **self.outcome,
+                **self.shown,
             }
 
     def check_goals(self) -> bool:
@@ -120,10 +124,7 @@ class Job:
         try:
             self.goals = resolve_goals(self.model, self.goals)
         except ModelError as error:
-            self.finish(
-                CONFLICT,
-                {"kind": "goals", "problems": [problem_json(p) for p in error.problems]},
-            )
+            self.finish(Outcome.BAD_INPUT, {"problems": [problem_json(p) for p in error.problems]})
             return False
         return True
 
@@ -137,23 +138,22 @@ class Job:
                 result = solve_plan(self.model, self.goals, self.options, self.say, self.stop)
         except ModelError as error:
             problems = [problem_json(p) for p in error.problems]
-            self.finish(CONFLICT, {"kind": "goals", "problems": problems})
+            self.finish(Outcome.BAD_INPUT, {"problems": problems})
         except NoPlanError as error:
-            self.finish(CONFLICT, self.no_plan(error))
-        except RplanesError as error:
-            self.finish(FAILED, {"error": str(error)})
+            self.finish(error.outcome, self.no_plan(error))
+        except RplanesError as error:  # bad input, or an internal error rplanes caught
+            self.finish(error.outcome, {"error": str(error)})
         except Exception as error:  # a bug: show it on the page, keep the server up
             traceback.print_exc(file=sys.stderr)
-            self.finish(FAILED, {"error": f"internal error: {type(error).__name__}: {error}"})
+            message = f"internal error: {type(error).__name__}: {error}"
+            self.finish(Outcome.INTERNAL_ERROR, {"error": message})
         else:
             self.done(result)
 
     def no_plan(self, error: NoPlanError) -> dict[str, Any]:
         """Return why there is no plan, with the conflicting statements `explain` finds."""
         outcome: dict[str, Any] = {
-            "kind": "no-plan",
             "reason": error.reason,
-            "proven": error.proven,
             "stopped": self.stop.is_set(),
             "conflicts": None,
         }
@@ -189,8 +189,8 @@ class Job:
         targets = [g.target for g in self.goals]
         stopped = result.stopped or (self.stop.is_set() and not plan.optimal)
         reason = result.reason  # the solver's own: it names the stop or the time limit
+        violations = [str(v) for v in check_plan(model, plan)]
         outcome: dict[str, Any] = {
-            "status": result.status.value,
             "optimal": plan.optimal,
             "stopped": stopped,
             "makespan": plan.makespan,
@@ -203,7 +203,7 @@ class Job:
             "goals": [goal_json(g) for g in self.goals],
             "dismantle": {t: dismantle_set(model, t) for t in targets},
             "arms": arm_lists(plan, model.robot.arms),
-            "violations": [str(v) for v in check_plan(model, plan)],
+            "violations": violations,
             "gantt_svg": gantt_picture(plan, model.robot.arms),
             "replanned_at": plan.replanned_at,
             "dropped": [{**goal_json(d.goal), "reason": d.reason} for d in plan.dropped],
@@ -214,7 +214,9 @@ class Job:
             outcome["why"] = why(model, self.goals)
         except RplanesError as failure:  # the goals are resolved: this is not expected
             outcome["why_error"] = str(failure)
-        self.finish(DONE, outcome, plan.dumps())
+        # a plan that breaks a rule is the solver's defect: shown, with its violations
+        ended = Outcome.INTERNAL_ERROR if violations else plan_outcome(plan.optimal, stopped)
+        self.finish(ended, outcome, plan.dumps())
 
 
 def start(job: Job) -> None:

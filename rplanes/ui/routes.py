@@ -13,10 +13,11 @@ with an `Allow` header), or 500 for a bug:
   through `model_from_text`, so a bad one answers 422 with every problem.
 - ``POST /api/plan`` ``{"model": ID, "goals": [{"script", "target",
   "replacement"?}, ...], "serial"?, "first_choice"?, "time_limit"?}``: start a
-  job; answers 202 with the job (already `conflict` if the goals fail the goal
-  checks).
-- ``GET /api/jobs/ID``: the job: state, progress lines, and when it ends the
-  plan (makespan, optimality, primitives per arm, pictures) or the conflicts.
+  job; answers 202 with the job (already done, outcome `bad-input`, if the
+  goals fail the goal checks).
+- ``GET /api/jobs/ID``: the job: state (`running`, `done`), progress lines, and
+  when it is done its outcome (docs/reference.md, Outcomes) with the plan
+  (makespan, primitives per arm, pictures) or why there is none.
 - ``POST /api/jobs/ID/stop``: end the solve early, keeping the best plan so far.
 - ``GET /api/jobs/ID/plan.json``: the plan file (docs/reference.md), to save.
 - ``POST /api/jobs/ID/replan`` ``{"at": T, "lost_arm"?: ARM, "stuck"?: UNIT}``:
@@ -42,7 +43,7 @@ from rplanes.search.solve import SolveOptions
 from rplanes.ui.app import App
 from rplanes.ui.forms import plan_request, replan_request, upload_request
 from rplanes.ui.http_error import HttpError
-from rplanes.ui.jobs import Job
+from rplanes.ui.jobs import RUNNING, Job
 from rplanes.ui.menus import problem_json
 
 # The page runs only its own script: no inline script, no event handler attributes
@@ -212,7 +213,8 @@ def _plan_file(app: App, request: Request, args: tuple[str, ...]) -> Answer:
     job: Job = app.job(args[0])
     text = job.plan_text
     if text is None:
-        raise HttpError(HTTPStatus.CONFLICT, f"job {job.id} has no plan ({job.state})")
+        ended = RUNNING if job.outcome is None else job.outcome.value
+        raise HttpError(HTTPStatus.CONFLICT, f"job {job.id} has no plan ({ended})")
     name = re.sub(r"[^A-Za-z0-9._-]+", "-", job.model.name) or "plan"
     return Answer(
         HTTPStatus.OK,

@@ -252,26 +252,27 @@ function show(job) {
   }
   running(false);
   $("result").hidden = false;
-  if (job.state === "done") showPlan(job);
-  else if (job.state === "conflict") showConflict(job);
-  else {
+  // the outcomes of docs/reference.md: a plan (optimal, feasible, stopped; or one that
+  // broke a rule, internal-error), none (infeasible, no-plan), or bad input
+  if (job.makespan !== undefined) showPlan(job);
+  else if (job.outcome === "infeasible" || job.outcome === "no-plan") showNoPlan(job);
+  else if (job.problems) {
+    $("plan-result").hidden = true;
+    showProblems($("conflicts"), "The goals conflict with the model",
+      job.problems.map((p) => p.text));
+    status("bad input: the goals conflict with the model");
+  } else {
     $("plan-result").hidden = true;
     showProblems($("conflicts"), "The solve failed", [job.error || "unknown error"]);
-    status("failed");
+    status(job.outcome === "internal-error" ? "failed: internal error" : "failed: bad input");
   }
 }
 
-function showConflict(job) {
+function showNoPlan(job) {
   $("plan-result").hidden = true;
-  if (job.kind === "goals") {
-    showProblems($("conflicts"), "The goals conflict with the model",
-      job.problems.map((p) => p.text));
-    status("conflict");
-    return;
-  }
   const lines = [];
-  const how = job.proven ? "proven impossible" : job.stopped ? "stopped before a plan was found"
-    : "none found (not proven impossible)";
+  const how = job.outcome === "infeasible" ? "proven impossible"
+    : job.stopped ? "stopped before a plan was found" : "none found (not proven impossible)";
   lines.push(`no plan: ${how}: ${job.reason}`);
   if (job.conflicts && job.conflicts.length) {
     lines.push("these statements of the model cannot all hold (a minimal conflict):");
@@ -280,7 +281,7 @@ function showConflict(job) {
     lines.push(`(explain found no conflict: ${job.conflicts_error})`);
   }
   showProblems($("conflicts"), "No plan", lines);
-  status("no plan");
+  status(job.outcome === "infeasible" ? "no plan: infeasible" : "no plan within the limit");
 }
 
 function insertSvg(box, svgText, missing) {
@@ -354,7 +355,8 @@ function showPlan(job) {
     }
     arms.append(table);
   }
-  status(job.stopped ? "stopped: best plan so far" : `done in ${job.seconds.toFixed(1)} s`);
+  if (job.outcome === "stopped") status("stopped: best plan so far");
+  else status(`${job.outcome}: done in ${job.seconds.toFixed(1)} s`);
 }
 
 // ---------------------------------------------------------------- replanning
