@@ -152,7 +152,7 @@ class Job:
 
     def no_plan(self, error: NoPlanError) -> dict[str, Any]:
         """Return why there is no plan, with the conflicting statements `explain` finds."""
-        outcome: dict[str, Any] = {
+        shown: dict[str, Any] = {
             "reason": error.reason,
             "stopped": self.stop.is_set(),
             "conflicts": None,
@@ -160,7 +160,7 @@ class Job:
         if self.stop.is_set() or self.replan_of is not None:
             # stopped before any plan, or a replan (its reason names the fault): no model
             # statement to explain
-            return outcome
+            return shown
         limit = self.options.time_limit or EXPLAIN_SECONDS
         self.say(f"no plan: looking for the conflicting statements (at most {limit:g} s)")
         try:
@@ -172,13 +172,13 @@ class Job:
                 serial=self.options.serial,
             )
         except UndecidedError as undecided:
-            outcome["conflicts_error"] = str(undecided)
+            shown["conflicts_error"] = str(undecided)
         except Exception as failure:  # explain is a help, never the reason the page fails
             traceback.print_exc(file=sys.stderr)
-            outcome["conflicts_error"] = f"{type(failure).__name__}: {failure}"
+            shown["conflicts_error"] = f"{type(failure).__name__}: {failure}"
         else:
-            outcome["conflicts"] = [{"text": c.text, "kind": c.kind} for c in found]
-        return outcome
+            shown["conflicts"] = [{"text": c.text, "kind": c.kind} for c in found]
+        return shown
 
     def done(self, result: SolveResult) -> None:
         """Record a plan and everything the page draws from it."""
@@ -190,7 +190,7 @@ class Job:
         stopped = result.stopped or (self.stop.is_set() and not plan.optimal)
         reason = result.reason  # the solver's own: it names the stop or the time limit
         violations = [str(v) for v in check_plan(model, plan)]
-        outcome: dict[str, Any] = {
+        shown: dict[str, Any] = {
             "optimal": plan.optimal,
             "stopped": stopped,
             "makespan": plan.makespan,
@@ -211,12 +211,12 @@ class Job:
             "why": None,
         }
         try:
-            outcome["why"] = why(model, self.goals)
+            shown["why"] = why(model, self.goals)
         except RplanesError as failure:  # the goals are resolved: this is not expected
-            outcome["why_error"] = str(failure)
+            shown["why_error"] = str(failure)
         # a plan that breaks a rule is the solver's defect: shown, with its violations
         ended = Outcome.INTERNAL_ERROR if violations else plan_outcome(plan.optimal, stopped)
-        self.finish(ended, outcome, plan.dumps())
+        self.finish(ended, shown, plan.dumps())
 
 
 def start(job: Job) -> None:
