@@ -54,6 +54,7 @@ def test_optimum_costs_are_unchanged(name: str, script: str, unit: str) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.deep
 @pytest.mark.parametrize(("name", "script", "unit"), sorted(SLOW))
 def test_optimum_costs_are_unchanged_on_deep_goals(name: str, script: str, unit: str) -> None:
     assert _solve(name, script, unit) == SLOW[(name, script, unit)]

@@ -363,7 +363,8 @@ def goal_cases(refused: bool) -> Iterator[Any]:
                 if bool(lacking(model, script, unit)) != refused:
                     continue
                 key = (name, script, unit)
-                marks = [] if key in FAST or refused else [pytest.mark.slow]
+                # the deep goals: slow, and `deep`, the set CI runs with --slow -m deep
+                marks = [] if key in FAST or refused else [pytest.mark.slow, pytest.mark.deep]
                 yield pytest.param(name, script, unit, id=f"{name}-{script}-{unit}", marks=marks)
 
 
