@@ -25,7 +25,7 @@ from typing import Any
 import pytest
 from ui_util import serving
 
-from rplanes import InternalError, NoPlanError, check_plan, load_model
+from rplanes import InternalError, NoPlanError, Violation, check_plan, load_model
 from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
 from rplanes.ui import UiServer, make_server
@@ -242,6 +242,18 @@ def test_an_internal_error_rplanes_caught_is_shown_as_one(
     assert call(server, "GET", f"/api/jobs/{job['id']}/plan.json")[1]["error"] == (
         f"job {job['id']} has no plan (internal-error)"
     )
+
+
+def test_a_plan_that_breaks_a_rule_is_an_internal_error_shown_with_its_violations(
+    server: UiServer, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(*_args: Any, **_kwargs: Any) -> list[Violation]:
+        return [Violation("R1", 3, "left-arm", "two primitives at once")]
+
+    monkeypatch.setattr(ui_jobs, "check_plan", broken)
+    job = wait(server, plan_job(server, [{"script": "stow", "target": "screw1"}])["id"])
+    assert job["outcome"] == "internal-error" and job["makespan"] == 7, job
+    assert job["violations"] and "R1" in job["violations"][0]
 
 
 def test_no_plan_in_first_choice_mode_shows_the_conflict(server: UiServer) -> None:
