@@ -84,7 +84,10 @@ class DeadlineError(NoPlanError):
 
 
 class InternalError(RplanesError):
-    """A defect, not a user's mistake: an answer failed rplanes' own checks (exit 3)."""
+    """A defect, not a user's mistake: an answer failed rplanes' own checks (exit 3).
+
+    Its message begins "internal error:" and says what failed.
+    """
 
     @property
     def outcome(self) -> Outcome:

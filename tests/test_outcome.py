@@ -25,6 +25,7 @@ from rplanes import (
     SolveResult,
     Status,
 )
+from rplanes.check.gate import InvalidPlanError
 from rplanes.cli.main import main
 from rplanes.outcome import PLAN_OUTCOMES, plan_outcome
 
@@ -67,7 +68,8 @@ def test_every_error_says_its_outcome() -> None:
     assert NoPlanError("the time limit ran out", proven=False).outcome is Outcome.NO_PLAN
     assert DeadlineError("none by 20", True, 20, 30, 30).outcome is Outcome.INFEASIBLE
     assert DeadlineError("none by 20 yet", False, 20, 18, None).outcome is Outcome.NO_PLAN
-    assert InternalError("a bound above the plan").outcome is Outcome.INTERNAL_ERROR
+    assert InternalError("internal error: a bound").outcome is Outcome.INTERNAL_ERROR
+    assert issubclass(InvalidPlanError, InternalError)  # the checker gate's refusal
 
 
 def _plan(makespan: int = 30) -> Plan:
@@ -83,7 +85,7 @@ def test_a_result_the_stop_cut_short_is_stopped_and_its_plan_file_says_so() -> N
 
 
 def test_a_lower_bound_above_the_plan_is_an_internal_error() -> None:
-    with pytest.raises(InternalError, match="lower bound 31 above"):
+    with pytest.raises(InternalError, match="internal error: the lower bound 31 is above"):
         SolveResult(Outcome.FEASIBLE, _plan(30), 31, 30).certify()
 
 
@@ -97,7 +99,7 @@ def test_the_cli_writes_the_outcome_into_the_plan_file() -> None:
     [
         (NoPlanError("a cycle", proven=True), 1, "no plan: proven impossible: a cycle"),
         (NoPlanError("no schedule", proven=False), 1, "not proven impossible"),
-        (InternalError("a plan broke R1"), 3, "internal error (a defect of rplanes"),
+        (InternalError("internal error: a plan broke R1"), 3, "rplanes: internal error: a plan"),
         (ZeroDivisionError("oops"), 3, "please report it): ZeroDivisionError('oops')"),
     ],
 )

@@ -234,7 +234,7 @@ def test_an_internal_error_rplanes_caught_is_shown_as_one(
     server: UiServer, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     def defect(*_args: Any, **_kwargs: Any) -> Any:
-        raise InternalError("lower bound 31 above a found plan's makespan 30")
+        raise InternalError("internal error: lower bound 31 above the plan's makespan 30")
 
     monkeypatch.setattr(ui_jobs, "solve_plan", defect)
     job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
@@ -556,6 +556,17 @@ def test_replan_a_plan_from_a_tick_after_a_fault(server: UiServer) -> None:
     assert " executed" in again["gantt_svg"] and 'class="replanned"' in again["gantt_svg"]
     status, text, _ = call(server, "GET", f"/api/jobs/{again['id']}/plan.json")
     assert status == 200 and check_plan(load_model(LASER), plan_from_json(text)) == []
+
+
+def test_a_replanned_timeline_is_not_replanned_again(server: UiServer) -> None:
+    job = wait(server, plan_job(server, [{"script": "stow", "target": "radar-rt-cable"}])["id"])
+    body = {"at": 5, "lost_arm": "left-arm"}
+    status, again, _ = call(server, "POST", f"/api/jobs/{job['id']}/replan", body)
+    again = wait(server, again["id"])
+    assert again["state"] == "done", again
+    body = {"at": 10, "stuck": "door1"}
+    status, data, _ = call(server, "POST", f"/api/jobs/{again['id']}/replan", body)
+    assert status == 409 and "replanned" in data["error"]
 
 
 def test_replan_with_no_safe_end_shows_the_reason(server: UiServer) -> None:

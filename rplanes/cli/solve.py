@@ -3,12 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
-from types import FrameType
 
 from rplanes.cli.args import (
     GOAL_HELP,
@@ -30,6 +26,7 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
+from rplanes.cli.signals import stop_on_signals
 from rplanes.load.loader import load_model
 from rplanes.load.state import load_state
 from rplanes.render.pictures import path_problem
@@ -61,9 +58,11 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "plan takes and exits 1. Optional goals are done only if they fit by the deadline,\n"
         "the first given first: it outranks all later ones together, and all of them\n"
         "outrank the makespan. With no deadline every goal fits, so all are done.\n"
+        "Every plan printed has passed the independent checker (rplanes check).\n"
         "exit codes: 0 a plan (optimal, or feasible after --time-limit, or stopped by a\n"
         "signal), 1 no plan (infeasible, or none within the limit), 2 bad input,\n"
-        "3 internal error. The plan file's `outcome` says which (docs/reference.md).",
+        "3 internal error (a plan found that the checker rejects, never printed).\n"
+        "The plan file's `outcome` says which plan outcome (docs/reference.md).",
         _solve,
     )
     add_goals(sub)
@@ -145,33 +144,6 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         type=picture_arg,
         help="also draw the plan as a Gantt chart into OUT (.svg or .png)",
     )
-
-
-@contextmanager
-def stop_on_signals(stop: threading.Event) -> Iterator[None]:
-    """Inside the block, SIGINT and SIGTERM set `stop` (a second one ends at once).
-
-    The solver looks at `stop` within half a second in every phase (rplanes.stopping)
-    and returns the best plan so far; without one it raises NoPlanError (exit 1).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield  # signals reach only the main thread
-        return
-    signals = (signal.SIGINT, signal.SIGTERM)
-
-    def handler(signum: int, _frame: FrameType | None) -> None:
-        stop.set()
-        for number in previous:  # the second signal acts as it would without this block
-            signal.signal(number, previous[number])
-
-    # A signal ignored on the way in (a shell's background job, nohup) stays ignored.
-    ignored = [n for n in signals if signal.getsignal(n) == signal.SIG_IGN]
-    previous = {n: signal.signal(n, handler) for n in signals if n not in ignored}
-    try:
-        yield
-    finally:
-        for number, old in previous.items():
-            signal.signal(number, old)
 
 
 def _solve(args: argparse.Namespace) -> int:

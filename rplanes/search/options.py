@@ -86,7 +86,9 @@ class SolveResult:
             self.lower_bound = max(self.lower_bound, plan.makespan)
         if self.lower_bound > plan.makespan:
             raise InternalError(
-                f"lower bound {self.lower_bound} above a found plan's makespan {plan.makespan}"
+                f"internal error: the lower bound {self.lower_bound} is above the makespan "
+                f"{plan.makespan} of a plan found; the plan is not returned (please report it, "
+                "with the model and the command)"
             )
         plan.lower_bound = plan.makespan if plan.optimal else self.lower_bound
         plan.stopped = self.status is Outcome.STOPPED

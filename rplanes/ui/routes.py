@@ -204,6 +204,12 @@ def _replan(app: App, request: Request, args: tuple[str, ...]) -> Answer:
         raise HttpError(HTTPStatus.CONFLICT, f"job {job.id} has no plan to replan")
     at, faults = replan_request(request.body(), job.model)
     base = plan_from_json(json.loads(job.plan_text), f"job {job.id}")
+    if base.replanned_at is not None:  # docs/replan.md, Limits: replan the plan it continues
+        raise HttpError(
+            HTTPStatus.CONFLICT,
+            f"job {job.id}'s plan was itself replanned at tick {base.replanned_at}; "
+            "replan the plan it continues",
+        )
     options = SolveOptions(serial=job.options.serial, first_choice=job.options.first_choice)
     new = app.start(job.model_id, list(base.goals), options, (base, at, faults))
     return json_answer(new.view(), HTTPStatus.ACCEPTED)
