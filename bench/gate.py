@@ -1,6 +1,6 @@
 """What the answer gate costs: the checker's time on each plan against the solve's.
 
-Usage: python bench/gate.py [--time-limit S] [--models laser-station] [--scripts stow,swap]
+Usage: python -m bench.gate [--time-limit S] [--models laser-station] [--scripts stow,swap]
 
 Every plan `solve_goals` returns has passed the independent checker
 (rplanes.check.gate). For each goal of bench/run.py's list this solves once
@@ -13,12 +13,8 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from run import ROOT, SCRIPTS, tasks  # bench/run.py, beside this script
-
+from bench.run import ROOT, SCRIPTS, tasks
 from rplanes import check_plan, load_model, resolve_goals
 from rplanes.search.solve import SolveOptions, solve_goals
 
