@@ -23,7 +23,15 @@ import pytest
 
 import rplanes.batch.run
 from rplanes import Violation, check_plan, load_model
-from rplanes.batch.run import BatchError, Record, open_results, read_results, run_batch, run_task
+from rplanes.batch.run import (
+    BatchError,
+    Record,
+    open_results,
+    outcome_of,
+    read_results,
+    run_batch,
+    run_task,
+)
 from rplanes.batch.tasks import TasksFileError, load_tasks
 from rplanes.cli.main import main
 from rplanes.plan import plan_from_json
@@ -335,7 +343,7 @@ def test_results_lines_before_outcome_are_read_as_the_outcome_they_meant(tmp_pat
     ]
     out.write_text("".join(json.dumps(r) + "\n" for r in old), encoding="utf-8")
     results = read_results(str(out))
-    assert {r["task"]: r["outcome"] for r in results.records.values()} == {
+    assert {r["task"]: outcome_of(r) for r in results.records.values()} == {
         first.key: "no-plan",
         second.key: "optimal",
         third.key: "internal-error",

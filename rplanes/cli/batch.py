@@ -4,12 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
 import sys
-import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
-from types import FrameType
 
 from rplanes.cli.args import (
     seconds_arg,
@@ -20,6 +15,7 @@ from rplanes.cli.common import (
     add_command,
     say,
 )
+from rplanes.cli.signals import sigterm_interrupts
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -78,27 +74,9 @@ def default_results_path(tasks: str) -> str:
     return (root if ext in (".yaml", ".yml") else tasks) + ".jsonl"
 
 
-@contextmanager
-def _sigterm_interrupts() -> Iterator[None]:
-    """Inside the block SIGTERM interrupts as Ctrl-C does: the line being written is
-    finished, the workers are stopped, and the command exits 130 (rplanes.cli.main)."""
-
-    def interrupt(signum: int, _frame: FrameType | None) -> None:
-        raise KeyboardInterrupt
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGTERM, interrupt)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
 def _batch(args: argparse.Namespace) -> int:
     """Plan the tasks of a tasks file and stream the results into a JSON Lines file."""
-    from rplanes.batch.run import read_results, run_batch
+    from rplanes.batch.run import outcome_of, read_results, run_batch
     from rplanes.batch.tasks import load_tasks
 
     out = args.out or default_results_path(args.tasks)
@@ -109,14 +87,14 @@ def _batch(args: argparse.Namespace) -> int:
     if args.list:
         done = read_results(out).done()
         for task in listing.tasks:
-            state = done[task.id]["outcome"] if task.id in done else "to-do"
+            state = outcome_of(done[task.id]) if task.id in done else "to-do"
             goals = ", ".join(
                 " ".join(w for w in (g.script, g.target, g.replacement) if w) for g in task.goals
             )
             what = goals or f"each {task.each}"
             say(f"{task.id}  {state:10}  {task.model}  {what}", sys.stdout)
         return EXIT_OK
-    with _sigterm_interrupts():
+    with sigterm_interrupts():
         summary = run_batch(
             listing.tasks,
             out,
@@ -129,6 +107,6 @@ def _batch(args: argparse.Namespace) -> int:
             say(f"batch: {summary.duplicates} tasks written twice were planned once")
         for record in summary.failed():
             first = str(record.get("error") or "").split("\n")[0]
-            say(f"{record['task']}: {record['outcome']}: {first}")
+            say(f"{record['task']}: {outcome_of(record)}: {first}")
         say(summary.text())
     return summary.exit_code()

@@ -21,6 +21,7 @@ from importlib import metadata
 
 from rplanes.cli import (
     batch,
+    campaign,
     check,
     explain,
     facts,
@@ -129,6 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     show.add(commands)
     render.add(commands)
     batch.add(commands)
+    campaign.add(commands)
     explain.add(commands)
     schema.add(commands)
     ui.add(commands)
