@@ -16,9 +16,9 @@ import argparse
 import io
 import os
 import sys
+import traceback
 from importlib import metadata
 
-from rplanes.check.gate import InvalidPlanError
 from rplanes.cli import (
     batch,
     campaign,
@@ -38,6 +38,7 @@ from rplanes.cli import (
 from rplanes.cli.common import (
     EXIT_BAD,
     EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
     EXIT_NO,
     EXIT_OK,
     EXIT_PIPE,
@@ -46,7 +47,7 @@ from rplanes.cli.common import (
     print_problems,
     say,
 )
-from rplanes.errors import ModelError, NoPlanError, RplanesError
+from rplanes.errors import InternalError, ModelError, NoPlanError, RplanesError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -72,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     except NoPlanError as error:
         say(no_plan_text(error, getattr(args, "time_limit", None)))
         return EXIT_NO
-    except InvalidPlanError as error:  # a plan the checker rejects is never printed
+    except InternalError as error:  # a defect (InvalidPlanError: a plan the checker rejects)
         say(f"rplanes: {error}")
         return EXIT_INTERNAL
     except RplanesError as error:  # PlanFileError, and any other error rplanes reports
@@ -86,7 +87,11 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD
     except KeyboardInterrupt:
         say("rplanes: interrupted")
-        return 130
+        return EXIT_INTERRUPTED
+    except Exception as error:  # a bug: its traceback is for the report, exit 3 says it is one
+        traceback.print_exc(file=sys.stderr)
+        say(f"rplanes: internal error (a defect of rplanes, please report it): {error!r}")
+        return EXIT_INTERNAL
 
 
 def _exit_code(stop: SystemExit) -> int:
