@@ -40,7 +40,7 @@ from pathlib import Path
 from run import SCRIPTS, machine, tasks  # bench/run.py, beside this script
 
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
-from rplanes.load.generate import generate_model
+from rplanes.generate.satellite import generate_model
 from rplanes.model import Model
 from rplanes.search.portfolio import cores
 from rplanes.search.solve import solve_goals

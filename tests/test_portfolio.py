@@ -18,9 +18,9 @@ from rplanes import Goal, SolveOptions, Status, check_plan, load_model, resolve_
 from rplanes.bounds.compute import compute_bounds
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.errors import NoPlanError
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 from rplanes.plan import Plan
 from rplanes.search.neighbourhoods import KINDS, Neighbourhoods, Tally, bays
