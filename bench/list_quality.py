@@ -43,7 +43,8 @@ from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Model, StartState, default_start
 from rplanes.plan import Step
 from rplanes.quick.list_schedule import RULES, list_plan
-from rplanes.quick.list_search import improve_list_plan
+from rplanes.quick.list_search import Budget, improve_list_plan
+from rplanes.quick.list_search import Task as ListTask
 
 
 @dataclass
@@ -88,12 +89,10 @@ def run_method(task: Task, method: str, seconds: float, passes: int | None) -> O
     quick = list_plan(*args, rules=rules)
     left = max(0.0, seconds - (time.process_time() - began))
     best, done = improve_list_plan(
-        *args,
+        ListTask(*args),
         quick,
-        left,
-        passes=passes,
+        Budget(left, passes=passes, clock=time.process_time),
         improver=IMPROVERS[method],
-        clock=time.process_time,
     )
     cpu = time.process_time() - began
     return Outcome(

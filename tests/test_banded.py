@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 from clingo import Function, Number
 
 from rplanes import SolveOptions, Status, check_plan, plan, resolve_goals
@@ -16,6 +14,7 @@ from rplanes.plan import Plan
 from rplanes.quick.list_schedule import list_plan
 from rplanes.search.banded import band, banded_search, job_starts, radius_for
 from rplanes.search.strategy import plan_strategy
+from rplanes.search.task import Clock, Search, Task
 
 
 def test_a_band_cuts_each_window_around_the_start_and_never_widens_it() -> None:
@@ -58,10 +57,10 @@ def test_the_band_search_shortens_a_plan_and_keeps_it_valid() -> None:
     options = SolveOptions(ground_limit=1200, lns=1.0)
     strategy = plan_strategy(10**6, 0, options)  # over the limit: bands
     assert strategy.bands
-    deadline = time.perf_counter() + 60
-    found = banded_search(
-        graph, facts, bounds, start, first, options, strategy, deadline, None, print, 0.0
-    )
+    assert strategy.search_until is not None  # the bands end then, seconds from now
+    task = Task(made.model, tuple(goals), options, start, tuple(facts), graph)
+    search = Search(task, Clock.now(print, None), bounds, first, first.makespan, strategy)
+    found = banded_search(search, first)
     shorter = Plan(made.model.name, goals, found.steps)
     assert check_plan(made.model, shorter) == []
     assert bounds.lower <= shorter.makespan < first.makespan

@@ -18,7 +18,7 @@ from rplanes.load.generate import generate_model
 from rplanes.model import Model, StartState, default_start
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import RULES, Choice, ListScheduler, list_plan, noisy_rule
-from rplanes.quick.list_search import improve_list_plan, summed_score
+from rplanes.quick.list_search import Budget, Task, improve_list_plan, summed_score
 
 ROOT = Path(__file__).resolve().parent.parent
 FACTS = ROOT / "facts"
@@ -123,7 +123,7 @@ def test_any_order_of_the_pairs_replays_to_a_valid_plan() -> None:
 def test_the_search_gives_checked_plans_no_worse_than_its_start(name: str, goal: Goal) -> None:
     model, goals, graph, bounds, start = task_of(name, goal)
     first = list_plan(model, graph, bounds, start)
-    best, passes = improve_list_plan(model, graph, bounds, start, first, 0, passes=300)
+    best, passes = improve_list_plan(Task(model, graph, bounds, start), first, Budget(passes=300))
     plan = Plan(model.name, goals, best)
     assert check_plan(model, plan) == [], format_violations(check_plan(model, plan))
     assert bounds.lower <= plan.makespan <= max(s.end for s in first)
@@ -134,7 +134,7 @@ def test_the_search_shortens_the_deepest_laser_swap() -> None:
     # measured: 76 from list_plan, 71 after 2000 passes (the optimum is 70)
     model, goals, graph, bounds, start = task_of("laser-station", Goal("swap", "radar-antenna"))
     first = list_plan(model, graph, bounds, start)
-    best, _ = improve_list_plan(model, graph, bounds, start, first, 0, passes=2000)
+    best, _ = improve_list_plan(Task(model, graph, bounds, start), first, Budget(passes=2000))
     assert max(s.end for s in best) < max(s.end for s in first)
     assert check_plan(model, Plan(model.name, goals, best)) == []
 
@@ -145,7 +145,11 @@ def test_a_generated_task_is_improved_the_same_way_twice(method: str) -> None:
     first = list_plan(model, graph, bounds, start)
     runs = [
         improve_list_plan(
-            model, graph, bounds, start, first, 0, passes=40, seed=3, improver=IMPROVERS[method]
+            Task(model, graph, bounds, start),
+            first,
+            Budget(passes=40),
+            seed=3,
+            improver=IMPROVERS[method],
         )
         for _ in range(2)
     ]
@@ -163,7 +167,7 @@ def test_the_search_on_a_generated_task_beats_the_independent_passes() -> None:
     first = list_plan(model, graph, bounds, start)
     made = {
         method: improve_list_plan(
-            model, graph, bounds, start, first, 0, passes=100, improver=IMPROVERS[method]
+            Task(model, graph, bounds, start), first, Budget(passes=100), improver=IMPROVERS[method]
         )
         for method in ("noisy", "search")
     }

@@ -25,7 +25,7 @@ from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
 from rplanes.load.generate import generate_model
 from rplanes.model import default_start
-from rplanes.quick.list_search import improve_list_plan
+from rplanes.quick.list_search import Budget, Task, improve_list_plan
 from rplanes.search.solve import ground_estimate, quick_steps
 
 LASER = load_model(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")
@@ -49,7 +49,7 @@ def test_more_list_scheduling_passes_never_give_a_worse_plan() -> None:
     graph = build_task_graph(build_facts(LASER, goals, start))
     bounds = compute_bounds(graph, start)
     first = quick_steps(LASER, graph, bounds, start, serial=False)
-    best, passes = improve_list_plan(LASER, graph, bounds, start, first, seconds=0.5)
+    best, passes = improve_list_plan(Task(LASER, graph, bounds, start), first, Budget(0.5))
     assert passes > 0
     assert max(s.end for s in best) <= max(s.end for s in first)
     assert check_plan(LASER, Plan(LASER.name, goals, best)) == []

@@ -241,7 +241,7 @@ class Spy:
         )
 
         def listed(*args: Any, **kwargs: Any) -> Any:
-            self.list_seconds.append(args[5])  # improve_list_plan(..., steps, seconds)
+            self.list_seconds.append(args[2].seconds)  # improve_list_plan(task, steps, budget)
             return improve(*args, **kwargs)
 
         def shortened(*args: Any) -> Any:

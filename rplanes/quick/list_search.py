@@ -11,6 +11,7 @@ limit only decides how many passes run.
 
 from __future__ import annotations
 
+import functools
 import random
 import time
 from collections.abc import Callable
@@ -32,24 +33,48 @@ from rplanes.quick.list_schedule import (
 )
 from rplanes.stopping import watching
 
-__all__ = ["Improver", "More", "Task", "improve_list_plan", "improve_search", "summed_score"]
+__all__ = [
+    "Budget",
+    "Improver",
+    "More",
+    "Task",
+    "improve_list_plan",
+    "improve_search",
+    "summed_score",
+]
 
 
-@dataclass
+@dataclass(frozen=True)
 class Task:
-    """What every scheduler of one search shares; the numbered jobs are made on first use."""
+    """What every scheduler of one search shares: the task, its bounds and start state."""
 
     model: Model
     graph: TaskGraph
     bounds: Bounds
     start: StartState
-    numbered: Numbered | None = None
+
+    @functools.cached_property
+    def numbered(self) -> Numbered:
+        """The jobs numbered for the schedulers, made on first use and shared by all."""
+        return Numbered.of(self.graph, self.bounds)
 
     def scheduler(self, rule: Rule = RULES["start"]) -> ListScheduler:
         """Return an empty scheduler of the task, placing by `rule`."""
-        if self.numbered is None:
-            self.numbered = Numbered.of(self.graph, self.bounds)
         return ListScheduler(self.model, self.graph, self.bounds, self.start, rule, self.numbered)
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How long `improve_list_plan` searches: `seconds` on `clock`, or `passes` passes.
+
+    `stop()` ends it between passes; so does a plan at the lower bound.
+    """
+
+    seconds: float = 0.0
+    passes: int | None = None  # if given, counts instead of `seconds`
+    stop: Callable[[], bool] = lambda: False
+    # a benchmark on a shared machine may pass `time.process_time`
+    clock: Callable[[], float] = time.perf_counter
 
 
 More = Callable[[int, int], bool]  # (passes done, best makespan) -> run another pass?
@@ -143,38 +168,30 @@ def _neighbour(task: Task, current: ListScheduler, rng: random.Random) -> ListSc
 
 
 def improve_list_plan(
-    model: Model,
-    graph: TaskGraph,
-    bounds: Bounds,
-    start: StartState,
+    task: Task,
     best: list[Step],
-    seconds: float,
-    stop: Callable[[], bool] = lambda: False,
+    budget: Budget,
     progress: Callable[[int], None] = lambda makespan: None,
-    passes: int | None = None,
     seed: int = 0,
     improver: Improver = improve_search,
-    clock: Callable[[], float] = time.perf_counter,
 ) -> tuple[list[Step], int]:
-    """Improve `best` for `seconds` (or `passes` passes); return the best plan and passes.
+    """Improve `best` within `budget`; return the best plan and the passes run.
 
     For tasks too big to ground. `improver` is the search of the module
     docstring unless a benchmark passes another (bench/list_improvers.py). A
-    pass that meets the lower bound (or `stop()`) ends it. The same `seed` and
-    number of passes give the same plan. `seconds` are read on `clock` (a
-    benchmark on a shared machine may pass `time.process_time`); `passes`, if
-    given, counts instead.
+    pass that meets the lower bound (or `budget.stop()`) ends it. The same
+    `seed` and number of passes give the same plan.
     """
-    began = clock()
+    began = budget.clock()
 
     def more(done: int, makespan: int) -> bool:
-        if makespan <= bounds.lower or stop():
+        if makespan <= task.bounds.lower or budget.stop():
             return False
-        if passes is not None:
-            return done < passes
-        return clock() - began < seconds
+        if budget.passes is not None:
+            return done < budget.passes
+        return budget.clock() - began < budget.seconds
 
     # A pass is not cut short (that would lose the best plan): `stop()` ends the search
     # between passes, each a fraction of a second, so the checkpoints are off here.
     with watching(None):
-        return improver(Task(model, graph, bounds, start), best, more, progress, seed)
+        return improver(task, best, more, progress, seed)

@@ -15,7 +15,6 @@ bound stays the computed one.
 from __future__ import annotations
 
 import functools
-import threading
 import time
 from dataclasses import dataclass, replace
 
@@ -24,13 +23,19 @@ from clingo import Number, Symbol
 from rplanes.bounds.compute import Bounds
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.ground.tasks import TaskGraph
-from rplanes.model import StartState
 from rplanes.plan import Plan, Step
 from rplanes.search import lns
 from rplanes.search.formulations import neighbourhoods
-from rplanes.search.options import Progress, SolveOptions
-from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
-from rplanes.search.strategy import BISECT, Strategy
+from rplanes.search.session import (
+    Run,
+    Shortening,
+    bound_facts,
+    ceiling,
+    control,
+    makespan_of_starts,
+)
+from rplanes.search.strategy import BISECT
+from rplanes.search.task import Search
 from rplanes.stopping import Stopped
 
 
@@ -63,48 +68,41 @@ def job_starts(atoms: list[Symbol]) -> dict[Symbol, int]:
     return {a.arguments[1]: a.arguments[2].number for a in lns.starts_of(atoms)}
 
 
-def banded_search(
-    graph: TaskGraph,
-    facts: list[Symbol],
-    bounds: Bounds,
-    start: StartState,
-    plan: Plan,
-    options: SolveOptions,
-    strategy: Strategy,
-    deadline: float,
-    stop: threading.Event | None,
-    report: Progress,
-    began: float,
-) -> Banded:
-    """Shorten `plan` band by band until a band saves nothing or `deadline`."""
-    assert options.ground_limit is not None
-    radius = radius_for(graph, options.ground_limit)
+def banded_search(search: Search, plan: Plan) -> Banded:
+    """Shorten `plan` band by band until a band saves nothing or the strategy's `search_until`."""
+    task, bounds, strategy = search.task, search.bounds, search.strategy
+    assert task.options.ground_limit is not None
+    deadline = search.clock.at(strategy.search_until)
+    assert deadline is not None
+    radius = radius_for(task.graph, task.options.ground_limit)
     result = Banded(plan.steps, radius=radius)
     # each band is one grounding asked many horizons, as the bisecting search's
     settings = replace(strategy, formulation=BISECT)
-    measure = functools.partial(makespan_of_starts, graph)
-    starts = plan_starts(plan, graph)
+    measure = functools.partial(makespan_of_starts, task.graph)
+    starts = plan_starts(plan, task.graph)
     makespan = measure(starts)
     while makespan > bounds.lower and time.perf_counter() < deadline:
-        if stop is not None and stop.is_set():
+        if search.clock.stopped():
             break
         narrowed = band(bounds, job_starts(starts), makespan, radius)
-        known = [*facts, *bound_facts(narrowed), ceiling(makespan)]
-        run = Run(control(options, settings, known), deadline, began, report, measure, stop)
-        run.best_makespan = makespan
-        run.lower = bounds.lower  # a band's refutations prove nothing of the whole
+        known = [*task.facts, *bound_facts(narrowed), ceiling(makespan)]
+        ctl = control(task.options, settings, known)
+        # a band's refutations prove nothing of the whole: its lower bound is the computed one
+        run = Run(ctl, search.clock, deadline, measure, lower=bounds.lower, best_makespan=makespan)
         try:
             run.ground([("base", [])])
             run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
         except Stopped:  # keep the best plan of the bands before
             break
         run.horizon = makespan
-        found = neighbourhoods(run, starts, makespan, bounds.lower, strategy.lns_seconds)
+        found = neighbourhoods(
+            run, Shortening(starts, strategy.lns_seconds), makespan, bounds.lower
+        )
         result.bands += 1
         result.ground_seconds += run.ground_seconds
         result.solve_seconds += run.solve_seconds
         if found.makespan >= makespan:
             break
         starts, makespan = found.starts, found.makespan
-        result.steps = decode_starts(starts, graph, start)
+        result.steps = decode_starts(starts, task.graph, task.start)
     return result

@@ -12,10 +12,10 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable
 
-from clingo import Number, Symbol
+from clingo import Number
 
 from rplanes.search import lns
-from rplanes.search.session import Run, ask, ask_fixed, grounded, opt_mode, query
+from rplanes.search.session import Run, Shortening, ask, ask_fixed, grounded, opt_mode, query
 
 
 def _fixed(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
@@ -70,30 +70,29 @@ def _incremental(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:
         run.ground([("step", [Number(h)])])
 
 
-def neighbourhoods(
-    run: Run, starts: list[Symbol], makespan: int, lower: int, seconds: float
-) -> lns.Found:
-    """Run the large-neighbourhood search (`lns`) from `starts` on `run`'s grounding."""
+def neighbourhoods(run: Run, shortening: Shortening, makespan: int, lower: int) -> lns.Found:
+    """Run the large-neighbourhood search (`lns`) from `shortening.starts` on `run`'s grounding."""
     end = run.deadline if run.deadline is not None else float("inf")
     return lns.shorten(
-        starts,
+        shortening.starts,
         makespan,
         lower,
         functools.partial(ask_fixed, run),
         run.measure,
         end,
-        seconds,
+        shortening.seconds,
         functools.partial(grounded, run),
-        run.lns_rounds,
+        shortening.rounds,
         run.stopped,
     )
 
 
 def _shorten(run: Run, lower: int, upper: int) -> int:
     """Shorten the quick plan by large-neighbourhood search; return its makespan."""
-    if run.lns_call <= 0 or not run.quick_starts:
+    wanted = run.shortening
+    if wanted is None or wanted.seconds <= 0 or not wanted.starts:
         return upper
-    return neighbourhoods(run, run.quick_starts, upper, lower, run.lns_call).makespan
+    return neighbourhoods(run, wanted, upper, lower).makespan
 
 
 def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:

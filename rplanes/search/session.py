@@ -7,7 +7,6 @@ some starts fixed (`ask_fixed`, for the large-neighbourhood search).
 
 from __future__ import annotations
 
-import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -26,32 +25,44 @@ from rplanes.ground.encodings import (
 )
 from rplanes.ground.tasks import TaskGraph
 from rplanes.plan import gap_ratio
-from rplanes.search.options import Progress, SolveOptions
+from rplanes.search.options import SolveOptions
 from rplanes.search.strategy import INCREMENTAL, Strategy
+from rplanes.search.task import Clock
 from rplanes.stopping import interruptible
+
+
+@dataclass(frozen=True)
+class Shortening:
+    """The large-neighbourhood search a session runs before its formulation (rplanes.search.lns)."""
+
+    starts: list[Symbol]  # the plan to shorten, as start atoms
+    seconds: float  # per neighbourhood
+    rounds: int | None = None  # rounds of windows at most; None: until they stop saving
 
 
 @dataclass
 class Run:
-    """The state of one solve: control, clock, best answer so far."""
+    """One session of the schedule encoding: its control and what its search has found so far.
+
+    Changing is its job: each answer, refutation, grounding and solve call
+    updates the best answer, the lower bound proven, the horizon assumed and
+    the seconds spent. What it is given (control, clock, deadline, the
+    neighbourhood search to run) is given when it is built.
+    """
 
     ctl: clingo.Control
-    deadline: float | None
-    began: float
-    progress: Progress
+    clock: Clock
+    deadline: float | None  # of the call under way (`ask_fixed` narrows it for one call)
     measure: Callable[[list[Symbol]], int]  # the makespan of an answer's starts
-    stop: threading.Event | None = None  # set by the caller: end now, keep the best plan
+    shortening: Shortening | None = None  # None: no neighbourhood search before the formulation
+    upper: int | None = None  # the makespan of the plan the search started from
+    lower: int = 0  # the largest makespan proven a lower bound so far
+    best_makespan: int | None = None
     best_atoms: list[Symbol] | None = None
     best_cost: list[int] = field(default_factory=list)
     ground_seconds: float = 0.0
     solve_seconds: float = 0.0
-    horizon: int = 0
-    best_makespan: int | None = None
-    quick_starts: list[Symbol] = field(default_factory=list)  # the quick plan, as start atoms
-    lns_call: float = 0.0  # seconds per neighbourhood of the large-neighbourhood search; 0: off
-    lns_rounds: int | None = None  # at most this many rounds of windows (rplanes.search.lns)
-    lower: int = 0  # the largest makespan proven a lower bound so far
-    upper: int | None = None  # the makespan of the plan the search started from
+    horizon: int = 0  # the horizon whose query/1 is assumed
 
     def ratio(self, makespan: int) -> str:
         return f"makespan / lower bound = {gap_ratio(makespan, self.lower):.2f}"
@@ -61,17 +72,19 @@ class Run:
         if bound <= self.lower:
             return
         self.lower = bound
-        elapsed = time.perf_counter() - self.began
+        elapsed = self.clock.elapsed()
         best = self.best_makespan if self.best_makespan is not None else self.upper
         rest = "" if best is None else f"; best makespan {best}, {self.ratio(best)}"
-        self.progress(f"lower bound {bound} at {elapsed:.2f} s (horizon {bound - 1} refuted{rest})")
+        self.clock.report(
+            f"lower bound {bound} at {elapsed:.2f} s (horizon {bound - 1} refuted{rest})"
+        )
 
     def remaining(self) -> float | None:
         return None if self.deadline is None else max(0.0, self.deadline - time.perf_counter())
 
     def ground(self, parts: Sequence[tuple[str, Sequence[Symbol]]]) -> None:
         began = time.perf_counter()
-        interruptible(lambda: self.ctl.ground(parts), self.stop)  # Stopped on a stop
+        interruptible(lambda: self.ctl.ground(parts), self.clock.stop)  # Stopped on a stop
         self.ground_seconds += time.perf_counter() - began
 
     def on_model(self, model: clingo.Model) -> None:
@@ -80,11 +93,11 @@ class Run:
         makespan = self.measure(self.best_atoms)
         if self.best_makespan is None or makespan < self.best_makespan:
             self.best_makespan = makespan
-            elapsed = time.perf_counter() - self.began
-            self.progress(f"makespan {makespan} at {elapsed:.2f} s ({self.ratio(makespan)})")
+            elapsed = self.clock.elapsed()
+            self.clock.report(f"makespan {makespan} at {elapsed:.2f} s ({self.ratio(makespan)})")
 
     def stopped(self) -> bool:
-        return self.stop is not None and self.stop.is_set()
+        return self.clock.stopped()
 
     def _wait(self, handle: clingo.SolveHandle) -> bool:
         """Wait for the search to end, the deadline or the caller's stop; True if it ended."""

@@ -34,11 +34,8 @@ from __future__ import annotations
 
 import functools
 import threading
-import time
 from collections.abc import Sequence
 from dataclasses import replace
-
-from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import narrowed, raised
@@ -47,16 +44,25 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
-from rplanes.plan import Plan, Step, gap_ratio
+from rplanes.plan import Step, gap_ratio
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
-from rplanes.quick.list_search import improve_list_plan
+from rplanes.quick.list_search import Budget, improve_list_plan
+from rplanes.quick.list_search import Task as ListTask
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.deadline import deadline_upper, refuted, solve_within
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
-from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
-from rplanes.search.strategy import AUTO, LIST, Strategy, plan_strategy
+from rplanes.search.session import (
+    Run,
+    Shortening,
+    bound_facts,
+    ceiling,
+    control,
+    makespan_of_starts,
+)
+from rplanes.search.strategy import AUTO, LIST, plan_strategy
+from rplanes.search.task import Clock, Search, Task
 from rplanes.stopping import Stopped, interruptible, stop_requested, watching
 
 __all__ = [
@@ -91,51 +97,31 @@ def quick_steps(
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
 
 
-def _too_big(
-    model: Model,
-    goals: Sequence[Goal],
-    facts: list[Symbol],
-    graph: TaskGraph,
-    bounds: Bounds,
-    start: StartState,
-    quick: Plan,
-    options: SolveOptions,
-    strategy: Strategy,
-    began: float,
-    stop: threading.Event | None,
-    report: Progress,
-    why: str,
-) -> SolveResult:
+def _too_big(search: Search, why: str) -> SolveResult:
     """Return the best plan found in the time left for a task too big to ground whole.
 
     The time goes to list scheduling (two-arm plans only) until the strategy's
     `list_until`, then, with `bands`, to large-neighbourhood search in bands
     around the best plan (rplanes.search.banded).
     """
-    steps, passes = quick.steps, 0
+    strategy = search.strategy
+    steps, passes = search.plan.steps, 0
     if strategy.list_seconds > 0:
-        share = strategy.list_share(time.perf_counter() - began)
-        steps, passes = _improve(model, graph, bounds, start, quick, share, began, stop, report)
+        steps, passes = _improve(search)
     how = f"the best of {passes + 1} list-scheduled plans"
     found = Banded(steps)
     if strategy.bands:
-        assert strategy.search_until is not None
-        listed = Plan(model.name, list(goals), steps)
-        deadline = began + strategy.search_until
-        found = banded_search(
-            graph, facts, bounds, start, listed, options, strategy, deadline, stop, report, began
-        )
+        found = banded_search(search, search.task.plan(steps))
         how += (
             f", shortened by a large-neighbourhood search in {found.bands} bands of "
             f"{found.radius} ticks either side of it,"
         )
     # never proven optimal, not even at the lower bound: the lower levels are not proven
-    best = Plan(model.name, list(goals), found.steps)
     return SolveResult(
         Status.FEASIBLE,
-        best,
-        bounds.lower,
-        quick.makespan,
+        search.task.plan(found.steps),
+        search.bounds.lower,
+        search.quick_makespan,
         ground_seconds=found.ground_seconds,
         solve_seconds=found.solve_seconds,
         reason=f"{why}: {how} is returned; "
@@ -144,29 +130,19 @@ def _too_big(
     )
 
 
-def _improve(
-    model: Model,
-    graph: TaskGraph,
-    bounds: Bounds,
-    start: StartState,
-    quick: Plan,
-    seconds: float,
-    began: float,
-    stop: threading.Event | None,
-    report: Progress,
-) -> tuple[list[Step], int]:
-    """Run list-scheduling passes from the quick plan for `seconds`, reporting each better one."""
+def _improve(search: Search) -> tuple[list[Step], int]:
+    """Run list-scheduling passes from the search's plan for the strategy's share of the
+    time left, reporting each better one."""
+    clock, lower = search.clock, search.bounds.lower
+    seconds = search.strategy.list_share(clock.elapsed())
+    task = search.task
     return improve_list_plan(
-        model,
-        graph,
-        bounds,
-        start,
-        quick.steps,
-        max(0.0, seconds),
-        stop=lambda: stop is not None and stop.is_set(),
-        progress=lambda m: report(
-            f"makespan {m} at {time.perf_counter() - began:.2f} s "
-            f"(makespan / lower bound = {gap_ratio(m, bounds.lower):.2f})"
+        ListTask(task.model, task.graph, search.bounds, task.start),
+        search.plan.steps,
+        Budget(max(0.0, seconds), stop=clock.stopped),
+        progress=lambda m: clock.report(
+            f"makespan {m} at {clock.elapsed():.2f} s "
+            f"(makespan / lower bound = {gap_ratio(m, lower):.2f})"
         ),
     )
 
@@ -184,21 +160,22 @@ def ground_estimate(graph: TaskGraph, bounds: Bounds, horizon: int) -> int:
     )
 
 
-def _unimproved(
-    quick: Plan, lower: int, first_makespan: int, strategy: Strategy, stopped: bool
-) -> SolveResult:
+def _unimproved(search: Search, lower: int, stopped: bool, run: Run | None = None) -> SolveResult:
     """Return the best plan found before the schedule's search (the quick plan, or the
-    list scheduler's better one), with the reason the search did not improve on it."""
-    quick.makespan = max((s.end for s in quick.steps), default=0)
-    before = "the quick plan" if quick.makespan == first_makespan else "the list scheduler's"
+    list scheduler's better one), with the reason the search did not improve on it and
+    the seconds `run` spent trying."""
+    plan = search.plan
+    before = "the quick plan" if plan.makespan == search.quick_makespan else "the list scheduler's"
     why = "before the stop" if stopped else "within the time limit"
     return SolveResult(
         Status.FEASIBLE,
-        quick,
+        plan,
         lower,
-        first_makespan,
-        reason=f"the solver found no plan shorter than {before} ({quick.makespan} ticks) {why}",
-        strategy=strategy,
+        search.quick_makespan,
+        ground_seconds=0.0 if run is None else run.ground_seconds,
+        solve_seconds=0.0 if run is None else run.solve_seconds,
+        reason=f"the solver found no plan shorter than {before} ({plan.makespan} ticks) {why}",
+        strategy=search.strategy,
         stopped=stopped,
     )
 
@@ -241,23 +218,20 @@ def _solve(
 ) -> SolveResult:
     """Plan `goals` with no horizon past `options.deadline` searched (`optional` unread);
     raise DeadlineError when the search proves that no plan ends by it."""
-    report: Progress = progress or (lambda _message: None)
-    began = time.perf_counter()
-    start = options.start or default_start(model)
-    facts = build_facts(model, goals, start)
-    first_choice = options.first_choice
-    graph: TaskGraph = interruptible(lambda: build_task_graph(facts, first_choice), stop)
+    clock = Clock.now(progress, stop)
+    task = _task(model, goals, options, stop)
     # the destructive bound runs within min(0.5 s, 5 % of the limit): within a stop's latency
+    graph = task.graph
     bounds = raised(
-        graph, compute_bounds(graph, start, options.serial), options.serial, options.time_limit
+        graph, compute_bounds(graph, task.start, options.serial), options.serial, options.time_limit
     )
-    quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
-    report(
+    steps = quick_steps(model, graph, bounds, task.start, options.serial)
+    quick = task.plan(steps, optimal=not graph.jobs)
+    clock.report(
         f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
         f"(makespan / lower bound = {gap_ratio(quick.makespan, bounds.lower):.2f})"
     )
     if not graph.jobs:
-        quick.optimal = True
         return SolveResult(Status.OPTIMAL, quick, 0, 0)
     # a deadline below the quick plan's end is the highest horizon searched
     upper = quick.makespan
@@ -265,88 +239,114 @@ def _solve(
         upper = deadline_upper(bounds.lower, quick.makespan, options.deadline)
     size = ground_estimate(graph, bounds, upper)
     strategy = plan_strategy(size, upper - bounds.lower, options)
-    if strategy.formulation == LIST:
-        report(
-            f"strategy: {strategy.describe()}, about {size} start atoms (over the limit "
-            f"{options.ground_limit})"
-        )
-        return _too_big(
-            model,
-            goals,
-            facts,
-            graph,
-            bounds,
-            start,
-            quick,
-            options,
-            strategy,
-            began,
-            stop,
-            report,
-            f"the schedule encoding would ground about {size} start "
-            f"atoms, over the limit of {options.ground_limit} (memory)",
-        )
-    first_makespan = quick.makespan
-    if strategy.list_seconds > 0:
-        share = strategy.list_share(time.perf_counter() - began)
-        steps, _ = _improve(model, graph, bounds, start, quick, share, began, stop, report)
-        quick = Plan(model.name, list(goals), steps)
+    search = Search(task, clock, bounds, quick, quick.makespan, strategy)
+    if strategy.formulation != LIST:
+        return _search_schedule(search, size, upper)
+    clock.report(
+        f"strategy: {strategy.describe()}, about {size} start atoms (over the limit "
+        f"{options.ground_limit})"
+    )
+    why = (
+        f"the schedule encoding would ground about {size} start "
+        f"atoms, over the limit of {options.ground_limit} (memory)"
+    )
+    return _too_big(search, why)
+
+
+def _task(
+    model: Model, goals: Sequence[Goal], options: SolveOptions, stop: threading.Event | None
+) -> Task:
+    """Return the goals' task: their facts from the start state, ground into a job graph."""
+    start = options.start or default_start(model)
+    facts = build_facts(model, goals, start)
+    first_choice = options.first_choice
+    graph: TaskGraph = interruptible(lambda: build_task_graph(facts, first_choice), stop)
+    return Task(model, tuple(goals), options, start, tuple(facts), graph)
+
+
+def _search_schedule(search: Search, size: int, upper: int) -> SolveResult:
+    """Search the schedule encoding up to `upper` by the search's strategy, after the list
+    scheduling it asks, from the best plan known; return the best plan found."""
+    if search.strategy.list_seconds > 0:
+        steps, _ = _improve(search)
+        search = replace(search, plan=search.task.plan(steps))
     if stop_requested():
-        return _unimproved(quick, bounds.lower, first_makespan, strategy, stopped=True)
-    upper = min(upper, quick.makespan)
-    if quick.makespan > upper:  # no plan is known within the horizon: none to start from
-        strategy = strategy.without_a_plan()
-    report(f"strategy: {strategy.describe()}, about {size} start atoms")
-    until = strategy.search_until
-    deadline = None if until is None else began + until
+        return _unimproved(search, search.bounds.lower, stopped=True)
+    plan, options = search.plan, search.task.options
+    upper = min(upper, plan.makespan)
+    if plan.makespan > upper:  # no plan is known within the horizon: none to start from
+        search = replace(search, strategy=search.strategy.without_a_plan())
+    strategy = search.strategy
+    search.clock.report(f"strategy: {strategy.describe()}, about {size} start atoms")
     if options.narrow and strategy.top_down:
         # Grounded up to the quick plan's end, the search seeks only plans that end
         # by it: the windows narrowed under it hold them all (rplanes.bounds.destructive).
-        halt = None if stop is None else stop.is_set
-        bounds = narrowed(graph, bounds, quick.makespan, options.serial, halt)
-    known = facts + bound_facts(bounds)
-    if strategy.top_down:  # grounds every tick up to `upper` at once
-        known.append(ceiling(upper))
-    ctl = control(options, strategy, known)
-    run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
-    run.lower, run.upper = bounds.lower, quick.makespan
-    if strategy.lns_seconds > 0:
-        run.quick_starts = plan_starts(quick, graph)
-        run.lns_call = strategy.lns_seconds
-        run.lns_rounds = strategy.lns_rounds
+        halt = None if search.clock.stop is None else search.clock.stop.is_set
+        graph = search.task.graph
+        bounds = narrowed(graph, search.bounds, plan.makespan, options.serial, halt)
+        search = replace(search, bounds=bounds)
+    run = _session(search, upper)
     try:
         run.ground([("base", [])])
     except Stopped:
-        return _unimproved(quick, bounds.lower, first_makespan, strategy, stopped=True)
+        return _unimproved(search, search.bounds.lower, stopped=True)
+    lower = search.bounds.lower
     try:
-        makespan, exhausted, lower = FORMULATIONS[strategy.formulation](run, bounds.lower, upper)
+        makespan, exhausted, lower = FORMULATIONS[strategy.formulation](run, lower, upper)
     except Stopped:  # while grounding a horizon: keep the best answer so far
-        lower, exhausted = bounds.lower, False
-        makespan = quick.makespan if run.best_atoms is None else run.measure(run.best_atoms)
+        exhausted = False
+        makespan = plan.makespan if run.best_atoms is None else run.measure(run.best_atoms)
     if lower > upper:  # proven: no plan within upper, so upper is a deadline below the quick plan
         if options.deadline is None:
             raise NoPlanError(f"no schedule within the quick plan's {upper} ticks", proven=False)
-        raise refuted(options.deadline, quick.makespan)
+        raise refuted(options.deadline, plan.makespan)
     if run.best_atoms is None:
         # the quick plan, or on a big grounding the list scheduler's better one
-        unimproved = _unimproved(quick, lower, first_makespan, strategy, stopped=run.stopped())
-        unimproved.ground_seconds, unimproved.solve_seconds = run.ground_seconds, run.solve_seconds
-        return unimproved
-    steps = decode_starts(run.best_atoms, graph, start)
-    plan = Plan(model.name, list(goals), steps, optimal=exhausted)
+        return _unimproved(search, lower, stopped=run.stopped(), run=run)
+    return _found(search, run, makespan, exhausted, lower)
+
+
+def _session(search: Search, upper: int) -> Run:
+    """Return the clingo session of the search's strategy, its encodings and facts loaded
+    (not yet grounded), grounding every tick up to `upper` at once when top-down."""
+    task, bounds, strategy = search.task, search.bounds, search.strategy
+    known = [*task.facts, *bound_facts(bounds)]
+    if strategy.top_down:  # grounds every tick up to `upper` at once
+        known.append(ceiling(upper))
+    shortening = None
+    if strategy.lns_seconds > 0:
+        starts = plan_starts(search.plan, task.graph)
+        shortening = Shortening(starts, strategy.lns_seconds, strategy.lns_rounds)
+    return Run(
+        control(task.options, strategy, known),
+        search.clock,
+        search.clock.at(strategy.search_until),
+        functools.partial(makespan_of_starts, task.graph),
+        shortening=shortening,
+        upper=search.plan.makespan,
+        lower=bounds.lower,
+    )
+
+
+def _found(search: Search, run: Run, makespan: int, exhausted: bool, lower: int) -> SolveResult:
+    """Return the session's best answer as the result: optimal if `exhausted`."""
+    task = search.task
+    assert run.best_atoms is not None
+    steps = decode_starts(run.best_atoms, task.graph, task.start)
+    plan = task.plan(steps, optimal=exhausted)
     if plan.makespan != makespan:
         raise AssertionError(f"decoded makespan {plan.makespan} != {makespan}")
-    stats = ctl.statistics.get("problem", {}).get("lp", {})
+    stats = run.ctl.statistics.get("problem", {}).get("lp", {})
     return SolveResult(
         status=Status.OPTIMAL if exhausted else Status.FEASIBLE,
         plan=plan,
         lower_bound=lower,
-        quick_makespan=first_makespan,
+        quick_makespan=search.quick_makespan,
         ground_seconds=run.ground_seconds,
         solve_seconds=run.solve_seconds,
         atoms=int(stats.get("atoms", 0)),
         rules=int(stats.get("rules", 0)),
         costs=run.best_cost,
-        strategy=strategy,
+        strategy=search.strategy,
         stopped=run.stopped() and not exhausted,
     )
