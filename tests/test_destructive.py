@@ -20,7 +20,16 @@ from test_properties import Drawn, models
 from rplanes import Goal, Plan, SolveOptions, Status, check_plan, model_from_text, resolve_goals
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import destructive_bound, narrowed
-from rplanes.bounds.shaving import Problem, Refuted, Resource, Windows, build, initial, propagate
+from rplanes.bounds.shaving import (
+    Jobs,
+    Problem,
+    Refuted,
+    Resource,
+    Windows,
+    build,
+    initial,
+    propagate,
+)
 from rplanes.check.checker import format_violations
 from rplanes.decode.replay import plan_starts
 from rplanes.ground.facts import build_facts
@@ -48,7 +57,7 @@ def toy(
     preds: dict[int, list[tuple[int, int]]] = {j: [] for j in jobs}
     for a, b in prec:
         preds[b].append((a, 0))
-    return build(
+    table = Jobs(
         jobs,  # the tests number jobs in a precedence order
         dict(enumerate(durations)),
         dict(enumerate(places)),
@@ -56,11 +65,9 @@ def toy(
         dict(enumerate(after or [0] * len(jobs))),
         dict(enumerate(unsaved or [0] * len(jobs))),
         preds,
-        [Resource(f"r{n}", r, setup) for n, r in enumerate(resources)],
-        arms,
-        arms,
-        1,
     )
+    resources_of = [Resource(f"r{n}", r, setup) for n, r in enumerate(resources)]
+    return build(table, resources_of, arms, arms, 1)
 
 
 def windows(prob: Problem, makespan: int, energy: bool = True) -> Windows:
@@ -142,7 +149,7 @@ def test_a_carry_on_an_arm_timeline_leaves_no_room_between_its_take_and_put() ->
         places = dict(enumerate("aab"))
         preds: dict[int, list[tuple[int, int]]] = {0: [], 1: [(0, 0)], 2: []}
         ones = {j: 1 for j in range(3)}
-        return build([0, 1, 2], ones, places, heads, after, ones, preds, [line], 2, 2, 1)
+        return build(Jobs([0, 1, 2], ones, places, heads, after, ones, preds), [line], 2, 2, 1)
 
     windows(arm(()), 3, energy=False)
     with pytest.raises(Refuted):
@@ -155,7 +162,8 @@ def test_an_arm_timeline_counts_a_tool_change_and_the_way_to_the_rack() -> None:
     # the way back): 1 + 1 + 2 + 1 ticks
     line = Resource("arm a", (0, 1), 1, (), ((0, "driver"), (1, "bare")), 2, "rack")
     zero = {0: 0, 1: 0}
-    prob = build([0, 1], {0: 1, 1: 1}, {0: "a", 1: "a"}, zero, zero, zero, {}, [line], 2, 2, 1)
+    jobs = Jobs([0, 1], {0: 1, 1: 1}, {0: "a", 1: "a"}, zero, zero, zero, {})
+    prob = build(jobs, [line], 2, 2, 1)
     with pytest.raises(Refuted):
         windows(prob, 4, energy=False)
     windows(prob, 5, energy=False)

@@ -6,10 +6,11 @@ no job between them that any arm can do with T. The arm X that holds T when
 T's other jobs that may fall there: it waits) or puts it back, and then X
 releases T and acquires a tool of its own and some arm releases its tool and
 acquires T again before `b`: four tool-change primitives, and X's move to the
-rack. Either way the window holds arm time that the arms' work (part 6 of
-docs/bounds.md) does not count; windows one after another along the
-precedences do not overlap in time, so their shares add up. docs/bounds.md
-(part 7) gives the proof.
+rack. Either way the window holds arm time that the arms' work (the
+durations, the moves of rplanes.bounds.moves and the tool changes that
+`compute` sums) does not count; windows one after another along the
+precedences do not overlap in time, so their shares add up. docs/bounds.md,
+"Tool windows", gives the proof.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ class Masks:
 
 @dataclass(frozen=True)
 class Clear:
-    """Edge windows the chosen windows must stay out of (part 8 of docs/bounds.md):
+    """Edge windows the chosen windows must stay out of (rplanes.bounds.edges):
     the first `h` ticks and the last `q`, by the earliest end and the tail of
     each job. A window (a, b) lies after a ends and before b starts."""
 
@@ -178,7 +179,7 @@ def _extra(
     Keeping the tool, its arm X can do in the window only a's carried put, the
     move before b and the tool's jobs that may fall there (neither above a nor
     below b); the other arm does all the work in between, so the window lasts
-    at least that long (and the lag of part 3); X waits the rest, less a few
+    at least that long (and the lag between them, `lag`); X waits the rest, less a few
     moves' worth of idle that the move count may already hold (BOUNDARY).
     Putting it back costs two releases, two acquires and X's move to the rack.
     """

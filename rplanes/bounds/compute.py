@@ -3,13 +3,25 @@
 `earliest` and `tail` also narrow the ticks at which the schedule encoding may
 start each job. Every number here is a relaxation: it never exceeds what a
 valid plan can achieve, so the windows cut no plan.
+
+A job's earliest start (`_heads`) is the largest of its *precedences*, the
+*energy of all ancestors*, the *energy between an ancestor and the job* (the
+arm work that must lie between them, `_Between`, shared by the arms: `_lag`)
+and *a tool's timeline* over its ancestors (rplanes.bounds.tools); its tail
+(`_tails`) mirrors them. The lower bound is the largest of the *critical
+path*, *one arm's own jobs*, the tools' timelines and the orders of their jobs
+(`sequence`), the *energy in windows* (`_window_energy`) and *the arms' work*
+(`_arms_work`): every duration, the moves no plan saves (rplanes.bounds.moves),
+the first takes of the tools no arm holds, and with two arms the *tool
+windows* (rplanes.bounds.changes) or the *idle at the start and at the end*
+(rplanes.bounds.edges). docs/bounds.md proves each part, under these names.
 """
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from graphlib import CycleError, TopologicalSorter
 
 from clingo import Symbol
@@ -70,110 +82,213 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     return Bounds(named(earliest), named(tail), named(work), lower, [names[j] for j in order])
 
 
+@dataclass(frozen=True)
+class _Tables:
+    """What every part of the bound reads of the numbered jobs, computed once.
+
+    Only `memo` fills, a cache of `finished`.
+    """
+
+    graph: JobGraph
+    order: list[int]  # every job after its predecessors
+    start: StartState
+    serial: bool
+    k: int  # the arms that share the work: 1 in serial mode
+    arms: set[str]  # every arm some job may use
+    gap: dict[tuple[int, int], int]  # the carried move from a take to its put
+    above: dict[int, set[int]]  # the jobs that end before each job starts
+    below: dict[int, set[int]]  # the jobs that start after each job ends
+    work: dict[int, int]  # each job's duration and its unsaved move
+    unsaved: dict[int, int]  # each job's unsaved move
+    lines: list[ToolLine]  # each tool's timeline
+    masks: list[int]  # the jobs of each line, as bits of `between`
+    between: _Between
+    lag: Callable[[int, int], int]  # least ticks from the end of a to the start of b below it
+    rank: dict[int, int]  # each job's place in `order`
+    memo: dict[tuple[int, bool], int] = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, graph: JobGraph, order: list[int], start: StartState, serial: bool) -> _Tables:
+        """Return the tables of the numbered jobs in topological `order`."""
+        gap = {
+            (a, b): graph.move_ticks if graph.jobs[a].place != graph.jobs[b].place else 0
+            for a, b in graph.carry.items()
+        }
+        arms = {a for job in graph.jobs.values() for a in job.ranks}
+        k = 1 if serial else max(1, len(arms))
+        below = _descendants(graph, order)
+        unsaved = {j: _unsaved_move(j, graph, below, start) for j in graph.jobs}
+        work = {j: job.duration + unsaved[j] for j, job in graph.jobs.items()}
+        above = _ancestors(graph, order)
+        lines = [ToolLine(graph, t, jobs) for t, jobs in sorted(tool_jobs(graph).items())]
+        between = _Between(graph, order, above, below, len(arms), unsaved)
+        tool_of = {j: line.tool for line in lines for j in line.jobs}
+        lag = functools.partial(_lag, graph, between, below, k, tool_of)
+        masks = [between.mask(set(line.jobs)) for line in lines]
+        rank = {j: i for i, j in enumerate(order)}
+        return cls(
+            graph=graph,
+            order=order,
+            start=start,
+            serial=serial,
+            k=k,
+            arms=arms,
+            gap=gap,
+            above=above,
+            below=below,
+            work=work,
+            unsaved=unsaved,
+            lines=lines,
+            masks=masks,
+            between=between,
+            lag=lag,
+            rank=rank,
+        )
+
+    def finished(self, line: ToolLine, mask: int, heads: dict[int, int], reverse: bool) -> int:
+        """Return when `line`'s jobs of `mask` end at the earliest, from `heads`
+        (`reverse`: how long every plan runs after they start, from the tails)."""
+        # The same set of a tool's jobs lies above (below) many jobs: once each.
+        if (mask, reverse) not in self.memo:
+            chosen = {self.between.member[b] for b in bits(mask)}
+            self.memo[(mask, reverse)] = line.finish(chosen, heads, reverse)
+        return self.memo[(mask, reverse)]
+
+
 def _bounds(
     graph: JobGraph, order: list[int], start: StartState, serial: bool
 ) -> tuple[dict[int, int], dict[int, int], dict[int, int], int]:
     """Return earliest starts, tails, work and the lower bound of the numbered jobs."""
-    preds = graph.preds()
-    gap = {
-        (a, b): graph.move_ticks if graph.jobs[a].place != graph.jobs[b].place else 0
-        for a, b in graph.carry.items()
-    }
-    arms = {a for job in graph.jobs.values() for a in job.ranks}
-    k = 1 if serial else max(1, len(arms))
-    below = _descendants(graph, order)
-    work = {
-        j: job.duration + _unsaved_move(j, graph, below, start) for j, job in graph.jobs.items()
-    }
-    above = _ancestors(graph, order)
-    lines = [ToolLine(graph, t, jobs) for t, jobs in sorted(tool_jobs(graph).items())]
-    unsaved_of = {j: work[j] - job.duration for j, job in graph.jobs.items()}
-    between = _Between(graph, order, above, below, len(arms), unsaved_of)
-    masks = [between.mask(set(line.jobs)) for line in lines]
-    memo: dict[tuple[int, bool], int] = {}
-    members = {bit: j for j, bit in between.bit.items()}
-    tool_of = {j: line.tool for line in lines for j in line.jobs}
-    lag = functools.partial(_lag, graph, between, below, k, tool_of)
+    tables = _Tables.of(graph, order, start, serial)
+    earliest = _heads(tables)
+    tail, after_end = _tails(tables)
+    lower = _paths_and_timelines(tables, earliest, tail, after_end)
+    return earliest, tail, tables.work, max(lower, _arms_work(tables, earliest, tail, lower))
 
-    def finished(line: ToolLine, mask: int, heads: dict[int, int], reverse: bool) -> int:
-        # The same set of a tool's jobs lies above (below) many jobs: once each.
-        if (mask, reverse) not in memo:
-            chosen = {members[b] for b in bits(mask)}
-            memo[(mask, reverse)] = line.finish(chosen, heads, reverse)
-        return memo[(mask, reverse)]
 
-    rank = {j: i for i, j in enumerate(order)}
+def _heads(t: _Tables) -> dict[int, int]:
+    """Return each job's earliest start: the largest of the bounds below, in topological order."""
+    graph, preds = t.graph, t.graph.preds()
     earliest: dict[int, int] = {}
-    for j in order:
+    for j in t.order:
         job = graph.jobs[j]
-        e = _setup(job, graph, start)
+        # Precedences: after every predecessor (and the carried move from its take),
+        # and no earlier than an arm can get there with the tool.
+        e = _setup(job, graph, t.start)
         for p in preds.get(j, []):
-            e = max(e, earliest[p] + graph.jobs[p].duration + gap.get((p, j), 0))
-        # Energy: every job above j ends before j starts, and so does each one's
-        # unsaved move and j's own; the arms share that work.
-        before = sum(work[a] for a in above[j]) + work[j] - job.duration
-        e = max(e, -(-before // k))
-        # Energy after an ancestor: the jobs between it and j run after it ends.
-        for a in _nearest(above[j], earliest, graph, True, rank):
-            e = max(e, earliest[a] + graph.jobs[a].duration + lag(a, j))
+            e = max(e, earliest[p] + graph.jobs[p].duration + t.gap.get((p, j), 0))
+        # Energy of all ancestors: every job above j ends before j starts, and so
+        # does each one's unsaved move and j's own; the arms share that work.
+        before = sum(t.work[a] for a in t.above[j]) + t.unsaved[j]
+        e = max(e, -(-before // t.k))
+        # Energy between an ancestor and j: the jobs between them run after it ends.
+        for a in _nearest(t.above[j], earliest, graph, True, t.rank):
+            e = max(e, earliest[a] + graph.jobs[a].duration + t.lag(a, j))
         # A tool's timeline: its jobs above j all end before j starts.
-        for line, mask in zip(lines, masks, strict=True):
-            if between.above[j] & mask:
-                e = max(e, finished(line, between.above[j] & mask, earliest, False))
+        for line, mask in zip(t.lines, t.masks, strict=True):
+            if t.between.above[j] & mask:
+                e = max(e, t.finished(line, t.between.above[j] & mask, earliest, False))
         earliest[j] = e
-    succs = graph.succs()
+    return earliest
+
+
+def _tails(t: _Tables) -> tuple[dict[int, int], dict[int, int]]:
+    """Return each job's tail (its start to the plan's end) and the ticks every plan
+    runs after it ends, the mirror of `_heads`, in reverse topological order."""
+    graph, succs = t.graph, t.graph.succs()
     tail: dict[int, int] = {}
-    after_end: dict[int, int] = {}  # ticks every plan runs after a job ends
-    for j in reversed(order):
+    after_end: dict[int, int] = {}
+    for j in reversed(t.order):
+        # Precedences: every successor's tail, after the carried move to it.
         rest = 0
         for s in succs.get(j, []):
-            rest = max(rest, tail[s] + gap.get((j, s), 0))
-        # Energy: every job below j starts after j ends (their moves may not).
-        after = sum(graph.jobs[b].duration for b in below[j])
-        rest = max(rest, -(-after // k))
-        for b in _nearest(below[j], tail, graph, False, rank):
-            rest = max(rest, lag(j, b) + tail[b])
-        for line, mask in zip(lines, masks, strict=True):
-            if between.below[j] & mask:
-                rest = max(rest, finished(line, between.below[j] & mask, after_end, True))
+            rest = max(rest, tail[s] + t.gap.get((j, s), 0))
+        # Energy of all descendants: every job below j starts after j ends (their
+        # moves may not).
+        after = sum(graph.jobs[b].duration for b in t.below[j])
+        rest = max(rest, -(-after // t.k))
+        # Energy between j and a descendant.
+        for b in _nearest(t.below[j], tail, graph, False, t.rank):
+            rest = max(rest, t.lag(j, b) + tail[b])
+        # A tool's timeline: its jobs below j all start after j ends.
+        for line, mask in zip(t.lines, t.masks, strict=True):
+            if t.between.below[j] & mask:
+                rest = max(rest, t.finished(line, t.between.below[j] & mask, after_end, True))
         tail[j] = graph.jobs[j].duration + rest
         after_end[j] = rest
-    critical = max((earliest[j] + tail[j] for j in graph.jobs), default=0)
+    return tail, after_end
+
+
+def _paths_and_timelines(
+    t: _Tables, earliest: dict[int, int], tail: dict[int, int], after_end: dict[int, int]
+) -> int:
+    """Return the largest makespan bound of the critical path, one arm's own jobs, the
+    tools' timelines and the energy in windows."""
+    jobs = t.graph.jobs
+    critical = max((earliest[j] + tail[j] for j in jobs), default=0)
     own = max(
-        (sum(job.duration for job in graph.jobs.values() if set(job.ranks) == {a}) for a in arms),
+        (sum(job.duration for job in jobs.values() if set(job.ranks) == {a}) for a in t.arms),
         default=0,
     )
-    tools = max((line.line(earliest, tail) for line in lines), default=0)
+    tools = max((line.line(earliest, tail) for line in t.lines), default=0)
+    for line in t.lines:
+        tools = max(tools, sequence(line, earliest, after_end, t.above, t.lag))
+    windows = _window_energy(t.graph, earliest, tail, t.work, t.k, len(t.arms))
+    return max(critical, own, tools, windows)
 
-    for line in lines:
-        tools = max(tools, sequence(line, earliest, after_end, above, lag))
-    windows = _window_energy(graph, earliest, tail, work, k, len(arms))
-    lower = max(critical, own, tools, windows)
+
+def _arms_work(t: _Tables, earliest: dict[int, int], tail: dict[int, int], lower: int) -> int:
+    """Return the makespan bound of the arms' work shared by the arms.
+
+    The work is every job's duration, the moves no plan saves
+    (rplanes.bounds.moves) and the first take of each tool no arm holds; with
+    two arms also the tool changes or waits in the tools' windows
+    (`_tool_windows`), where some arm does none of that work.
+    """
+    graph = t.graph
     count = MoveCount(
-        graph, below, start, order, serial, unsaved_of, between.work, len(arms), between.inside
+        graph,
+        t.below,
+        t.start,
+        t.order,
+        t.serial,
+        unsaved=t.unsaved,
+        window=t.between.work,
+        arms=len(t.arms),
+        inside=t.between.inside,
     )
     total = sum(job.duration for job in graph.jobs.values())
-    forced = _forced_tool_ticks(graph, start)
+    forced = _forced_tool_ticks(graph, t.start)
     total += graph.move_ticks * count.moves() + forced
-    if k == 2:
-        changes = _window_changes(graph, start, order, lines, between, lag)
-        horizon = max(lower, -(-(total + changes) // k))
-        starts, ends = _edge_idle(
-            graph, start, lines, earliest, tail, above, below, horizon, forced
-        )
-        # part 7's ticks may lie in the edge windows: the larger of the two, or
-        # part 7's windows clear of the edge windows beside their idle
-        extra = max(changes, edges_total(starts, ends, horizon))
-        ended = {j: earliest[j] + graph.jobs[j].duration for j in graph.jobs}
-        for h in [0, *_best(starts)]:
-            for q in [0, *_best(ends)]:
-                most = changes + starts.get(h, 0) + ends.get(q, 0)  # clear windows count less
-                if (h or q) and h + q <= horizon and most > extra:
-                    clear = Clear(ended, tail, h, q)
-                    kept = _window_changes(graph, start, order, lines, between, lag, clear)
-                    extra = max(extra, kept + starts.get(h, 0) + ends.get(q, 0))
-        total += extra
-    return earliest, tail, work, max(lower, -(-total // k))
+    if t.k == 2:
+        total += _tool_windows(t, earliest, tail, lower, total, forced)
+    return -(-total // t.k)
+
+
+def _tool_windows(
+    t: _Tables, earliest: dict[int, int], tail: dict[int, int], lower: int, total: int, forced: int
+) -> int:
+    """Return the arm ticks of two arms that the arms' work does not count: the tool
+    changes or waits in one tool's windows, or the idle at the start and at the end of
+    the plan, or windows clear of those edges with the edges' idle beside them."""
+    graph = t.graph
+    changes = _window_changes(graph, t.start, t.order, t.lines, t.between, t.lag)
+    horizon = max(lower, -(-(total + changes) // t.k))
+    starts, ends = _edge_idle(
+        graph, t.start, t.lines, earliest, tail, t.above, t.below, horizon, forced
+    )
+    # The tool windows' ticks may lie in the edge windows: count the larger of the
+    # two, or the tool windows clear of some edge windows plus those edges' idle.
+    extra = max(changes, edges_total(starts, ends, horizon))
+    ended = {j: earliest[j] + graph.jobs[j].duration for j in graph.jobs}
+    for h in [0, *_best(starts)]:
+        for q in [0, *_best(ends)]:
+            most = changes + starts.get(h, 0) + ends.get(q, 0)  # clear windows count less
+            if (h or q) and h + q <= horizon and most > extra:
+                clear = Clear(ended, tail, h, q)
+                kept = _window_changes(graph, t.start, t.order, t.lines, t.between, t.lag, clear)
+                extra = max(extra, kept + starts.get(h, 0) + ends.get(q, 0))
+    return extra
 
 
 def _edge_idle(
@@ -188,7 +303,7 @@ def _edge_idle(
     forced: int,
 ) -> tuple[dict[int, int], dict[int, int]]:
     """Return, per width, the idle arm time of start windows and of end windows
-    that the arms' work does not count (rplanes.bounds.edges; part 8 of docs/bounds.md).
+    that the arms' work does not count (rplanes.bounds.edges).
 
     The first takes of the tools (`forced` ticks) may lie in a start window;
     in an end window of width `w` only when some forced tool has no job that
@@ -216,7 +331,7 @@ def _edge_idle(
     return starts, ends
 
 
-EDGE_WIDTHS = 3  # the most start (end) windows tried beside part 7's clear windows
+EDGE_WIDTHS = 3  # the most start (end) windows tried beside the tool windows clear of them
 
 
 def _best(idle: dict[int, int]) -> list[int]:
@@ -382,66 +497,57 @@ class _Between:
         unsaved: dict[int, int],
     ) -> None:
         jobs = graph.jobs
-        take_of = {p: t for t, p in graph.carry.items()}
-        self.bit: dict[int, int] = {}
-        for j in order:
-            if j in self.bit or j in take_of:
-                continue
-            self.bit[j] = 1 << len(self.bit)
-            if j in graph.carry:
-                self.bit[graph.carry[j]] = 1 << len(self.bit)
-        for j in order:  # a put whose take is no job (not expected)
-            self.bit.setdefault(j, 1 << len(self.bit))
+        self.take_of = {p: t for t, p in graph.carry.items()}
+        self.bit = _job_bits(graph, order, self.take_of)
+        self.member = {b: j for j, b in self.bit.items()}
         self.above = {j: self.mask(above[j]) for j in order}
         self.below = {j: self.mask(below[j]) for j in order}
-        self.carry: dict[int, int] = {}  # take -> its move and its put
-        for t, p in graph.carry.items():
-            self.carry[t] = jobs[p].duration + (
-                graph.move_ticks if jobs[t].place != jobs[p].place else 0
-            )
-        self.take_of = take_of
+        # the carried move of each take: none when its put is at the same place
+        moved = {
+            t: graph.move_ticks if jobs[t].place != jobs[p].place else 0
+            for t, p in graph.carry.items()
+        }
+        self.carry = {t: jobs[p].duration + moved[t] for t, p in graph.carry.items()}  # move, put
         self.put_after = dict(graph.carry)
         self.puts = self.mask(set(graph.carry.values()))
         self.takes = self.mask(
             {t for t, p in graph.carry.items() if self.bit[p] == self.bit[t] << 1}
         )
-        puts = set(graph.carry.values())
-        weights: dict[int, int] = {}
-        put_weights: dict[int, int] = {}
-        for j, job in jobs.items():
-            if j in puts:
-                t = take_of[j]
-                w = job.duration + jobs[t].duration + self.carry[t] - job.duration
-                put_weights[w] = put_weights.get(w, 0) | self.bit[j]
-            else:
-                w = job.duration + self.carry.get(j, 0)
-                weights[w] = weights.get(w, 0) | self.bit[j]
-        self.weights = [(w, m) for w, m in sorted(weights.items()) if w]
-        self.put_weights = sorted(put_weights.items())
-        self.pending = max(0, arms - 1) * max(self.carry.values(), default=0)
+        # Each job's work inside: a take brings its move and put; a put whose take is
+        # not inside (weighed apart) brings that take and the move too.
+        alone = {j: job.duration + self.carry.get(j, 0) for j, job in jobs.items()}
+        puts_alone = {
+            p: jobs[t].duration + moved[t] + jobs[p].duration for t, p in graph.carry.items()
+        }
+        self.weights = [(w, m) for w, m in self._grouped(alone, skip=puts_alone) if w]
+        self.put_weights = self._grouped(puts_alone)
+        others = max(0, arms - 1)  # the arms besides the one that did `a` (or does `b`)
+        self.pending = others * max(self.carry.values(), default=0)
         # A put inside whose take is not: the take ends after `a` does, but for
         # at most one carry per arm already under way when `a` ends (not on
-        # the arm that did `a`: it was acting, not carrying).
-        self.entering = max(0, arms - 1) * max(
-            (jobs[t].duration + self.carry[t] - jobs[p].duration for t, p in graph.carry.items()),
-            default=0,
-        )
+        # the arm that did `a`: it was acting, not carrying): a take and its move.
+        self.entering = others * max((jobs[t].duration + moved[t] for t in graph.carry), default=0)
         self.durations = {j: job.duration for j, job in jobs.items()}
-        by_duration: dict[int, int] = {}
-        for j, job in jobs.items():
-            by_duration[job.duration] = by_duration.get(job.duration, 0) | self.bit[j]
-        self.by_duration = sorted(by_duration.items())
+        self.by_duration = self._grouped(self.durations)
         self.move = graph.move_ticks
-        moves: dict[int, int] = {}
         self.unsaved = unsaved
-        for j, u in unsaved.items():
-            moves[u] = moves.get(u, 0) | self.bit[j]
-        self.moves = [(u, m) for u, m in sorted(moves.items()) if u]
-        self.escape = max(0, arms - 1) * graph.move_ticks
+        self.moves = [(u, m) for u, m in self._grouped(unsaved) if u]
+        self.escape = others * graph.move_ticks
         self.users: dict[str, int] = {}
         for j, job in jobs.items():
             for tool in set(job.tools.values()):
                 self.users[tool] = self.users.get(tool, 0) | self.bit[j]
+
+    def _grouped(
+        self, values: dict[int, int], skip: dict[int, int] | None = None
+    ) -> list[tuple[int, int]]:
+        """Return the jobs of each value (but those in `skip`) as bit masks, by value;
+        `work` then counts a set's total by one popcount per value."""
+        masks: dict[int, int] = {}
+        for j, v in values.items():
+            if skip is None or j not in skip:
+                masks[v] = masks.get(v, 0) | self.bit[j]
+        return sorted(masks.items())
 
     def mask(self, jobs: set[int]) -> int:
         """Return `jobs` as a bit mask."""
@@ -493,6 +599,20 @@ class _Between:
     def graph_put(self, take: int) -> int:
         """Return the put carried after `take`."""
         return self.put_after[take]
+
+
+def _job_bits(graph: JobGraph, order: list[int], take_of: dict[int, int]) -> dict[int, int]:
+    """Return a bit per job, in `order`; a carried put's bit is the one above its take's."""
+    bit: dict[int, int] = {}
+    for j in order:
+        if j in bit or j in take_of:
+            continue
+        bit[j] = 1 << len(bit)
+        if j in graph.carry:
+            bit[graph.carry[j]] = 1 << len(bit)
+    for j in order:  # a put whose take is no job (not expected)
+        bit.setdefault(j, 1 << len(bit))
+    return bit
 
 
 def _reach(order: Iterable[int], edges: dict[int, list[int]]) -> dict[int, set[int]]:

@@ -8,7 +8,7 @@ follow each other without a move. In parallel mode the count also stands for
 arm time spent idle: a pair that makes its arm wait at least a move (for a
 chain of jobs between them, or for the other arm's work while the arm is tied
 by the carries around the pair) saves no arm time, so it is left out of the
-matching. docs/bounds.md (part 6) gives the proofs.
+matching. docs/bounds.md, "The arms' work", gives the proofs.
 """
 
 from __future__ import annotations
@@ -49,13 +49,6 @@ def place_arrivals(
     return out
 
 
-def forced_arrivals(
-    graph: JobGraph, below: dict[int, set[int]], start: StartState | None = None
-) -> int:
-    """Return how many moves every plan makes at least: arrivals at the places of jobs."""
-    return sum(place_arrivals(graph, below, start).values())
-
-
 def _by_place(graph: JobGraph, jobs: set[int]) -> dict[str, list[int]]:
     out: dict[str, list[int]] = {}
     for j in sorted(jobs):
@@ -67,12 +60,12 @@ class MoveCount:
     """The moves (or idle gaps as long) before jobs that every plan has, place by place.
 
     `window(a, b)` is the arm work that lies between the end of `a` and the
-    start of `b` below it (docs/bounds.md, part 3), `unsaved` the move ticks
+    start of `b` below it (`compute._Between.work`), `unsaved` the move ticks
     before each job that no plan saves; without them the count is the plain
     matching of the pairs that may save a move.
     """
 
-    TIED = 4  # moves of idle that rule out a pair tying its arm (docs/bounds.md, part 6)
+    TIED = 4  # moves of idle (`_tied_idle`) that rule out a pair tying its arm
 
     def __init__(
         self,
@@ -149,7 +142,7 @@ class MoveCount:
         That arm does no other job from the start of s to the end of f (it only
         carries, moves or waits, R7), so when f must follow s the other arms
         alone do the work that lies between the end of s and the start of f
-        (part 3), but for the tied arm's share of it: at most i, j and a move
+        (`window`), but for the tied arm's share of it: at most i, j and a move
         before each of i, j and f. The tied arm itself does at most i, j and two
         moves in that gap.
         """
@@ -174,18 +167,6 @@ def _matching(edges: list[tuple[int, int]]) -> int:
     pairs.add_edges_from(((0, i), (1, j)) for i, j in edges)
     matching = nx.bipartite.hopcroft_karp_matching(pairs, top_nodes=tops)
     return sum(1 for node in tops if node in matching)
-
-
-def forced_moves(
-    graph: JobGraph,
-    below: dict[int, set[int]],
-    start: StartState,
-    order: list[int],
-    serial: bool = False,
-) -> int:
-    """Return how many moves every plan makes at least, by a matching of saved moves
-    per place (and at least the place's arrivals)."""
-    return MoveCount(graph, below, start, order, serial).moves()
 
 
 def _chain_between(

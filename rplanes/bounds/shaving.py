@@ -15,14 +15,14 @@ before `est` or ends it after `lct`. It starts as the heads and tails of
 A window that empties (or an overloaded set, or an interval with more work
 than the arms have) *refutes* `T`: no plan ends by it. Each rule holds for
 every plan that ends by `T`, so narrowed windows keep every such plan, and a
-refutation is a proof. docs/bounds.md, part 9, gives the proofs.
+refutation is a proof. docs/bounds.md, "Windows under a proposed makespan",
+gives the proofs.
 """
 
 from __future__ import annotations
 
 import bisect
 import itertools
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -91,6 +91,19 @@ class Problem:
     unsaved_array: numpy.ndarray
 
 
+@dataclass(frozen=True)
+class Jobs:
+    """The jobs as `build` reads them, by job number."""
+
+    order: list[int]  # every job, every precedence forward
+    duration: dict[int, int]
+    place: dict[int, str]
+    head: dict[int, int]  # earliest start (rplanes.bounds.compute)
+    after: dict[int, int]  # ticks every plan runs after the job ends
+    unsaved: dict[int, int]  # the move before the job that no plan saves
+    preds: dict[int, list[tuple[int, int]]]  # job -> (predecessor, least gap after its end)
+
+
 def problem(
     graph: JobGraph,
     order: list[int],
@@ -130,14 +143,10 @@ def problem(
     if serial:
         # one job after another, but two arms: the next arm may be at its place already
         resources.append(Resource("serial", tuple(sorted(jobs)), move if len(arms) < 2 else 0))
+    after = {j: tail[j] - duration[j] for j in jobs}
+    places = {j: job.place for j, job in jobs.items()}
     return build(
-        order,
-        duration,
-        {j: job.place for j, job in jobs.items()},
-        earliest,
-        {j: tail[j] - duration[j] for j in jobs},
-        unsaved,
-        preds,
+        Jobs(order, duration, places, earliest, after, unsaved, preds),
         resources,
         1 if serial else max(1, len(arms)),
         max(1, len(arms)),
@@ -145,20 +154,10 @@ def problem(
     )
 
 
-def build(
-    order: list[int],
-    duration: dict[int, int],
-    place: dict[int, str],
-    head: dict[int, int],
-    after: dict[int, int],
-    unsaved: dict[int, int],
-    preds: dict[int, list[tuple[int, int]]],
-    resources: list[Resource],
-    arms: int,
-    movers: int,
-    move: int,
-) -> Problem:
-    """Return a Problem from its parts (`order` lists every job, precedences forward)."""
+def build(jobs_of: Jobs, resources: list[Resource], arms: int, movers: int, move: int) -> Problem:
+    """Return a Problem of the jobs on `resources`; `arms` primitives at once (1 in
+    serial mode), `movers` arms that may move early and wait, `move` ticks a move."""
+    order, duration, place, preds = jobs_of.order, jobs_of.duration, jobs_of.place, jobs_of.preds
     jobs = sorted(order)
     succs: dict[int, list[tuple[int, int]]] = {j: [] for j in jobs}
     for b in jobs:
@@ -184,9 +183,9 @@ def build(
         order=tuple(order),
         duration=dict(duration),
         place=dict(place),
-        head=dict(head),
-        after=dict(after),
-        unsaved=dict(unsaved),
+        head=dict(jobs_of.head),
+        after=dict(jobs_of.after),
+        unsaved=dict(jobs_of.unsaved),
         preds={j: list(preds.get(j, [])) for j in jobs},
         succs=succs,
         resources=tuple(resources),
@@ -196,7 +195,7 @@ def build(
         above={j: positions(above[j]) for j in jobs},
         below={j: positions(below[j]) for j in jobs},
         duration_array=numpy.array([duration[j] for j in jobs], dtype=numpy.int64),
-        unsaved_array=numpy.array([unsaved[j] for j in jobs], dtype=numpy.int64),
+        unsaved_array=numpy.array([jobs_of.unsaved[j] for j in jobs], dtype=numpy.int64),
     )
 
 
@@ -456,13 +455,3 @@ def _spread(values: list[int], most: int) -> list[int]:
         return values
     step = len(values) / most
     return sorted({values[int(i * step)] for i in range(most)} | {values[-1]})
-
-
-def refutes(prob: Problem, makespan: int, deadline: float | None = None) -> bool:
-    """Say whether propagation alone proves that no plan ends by `makespan`."""
-    stop = None if deadline is None else (lambda: time.perf_counter() > deadline)
-    try:
-        propagate(prob, initial(prob, makespan), stop=stop)
-    except Refuted:
-        return True
-    return False

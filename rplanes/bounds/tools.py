@@ -248,8 +248,6 @@ def sequence(
     labels (end, makespan so far, the end of each job done that still has a
     job of the tool below it to come) that no other label beats on all.
     """
-    graph = line.graph
-    jobs = graph.jobs
     units: list[tuple[int, ...]] = []
     for j in line.jobs:
         if j in line.take_of and line.take_of[j] in line.members:
@@ -257,79 +255,105 @@ def sequence(
         units.append((j, line.put_of[j]) if j in line.put_of else (j,))
     if len(units) > UNITS:
         return 0
-    order = [j for unit in units for j in unit]
-    position = {j: n for n, j in enumerate(order)}
-    index = {j: i for i, unit in enumerate(units) for j in unit}
-    need = [0] * len(units)  # units that must come first, as a bit mask
-    later = [0] * len(order)  # per job: the units with a job below it
-    for i, unit in enumerate(units):
-        for j in unit:
-            for a in above[j]:
-                if a in index and index[a] != i:
-                    need[i] |= 1 << index[a]
-                    later[position[a]] |= 1 << i
-    ancestors = {j: [a for a in above[j] if a in position] for j in order}
-    lags = {(a, j): lag(a, j) for j in order for a in ancestors[j]}
-    move = graph.move_ticks
-    Label = tuple[int, int, tuple[int, ...]]
+    return _Orders(line, units, heads, after_end, above, lag).least()
 
-    def extend(label: Label, last: int | None, unit: tuple[int, ...]) -> Label:
-        # `last`: the unit before, None for the first
+
+# A partial order of units: (end of its last job, makespan so far, the end of each
+# job done that still has a unit below it to come, 0 for the others).
+_Label = tuple[int, int, tuple[int, ...]]
+
+
+class _Orders:
+    """The search of `sequence` over the orders of one tool's units (a carried pair
+    is one unit)."""
+
+    def __init__(
+        self,
+        line: ToolLine,
+        units: list[tuple[int, ...]],
+        heads: dict[int, int],
+        after_end: dict[int, int],
+        above: dict[int, set[int]],
+        lag: Callable[[int, int], int],
+    ) -> None:
+        self.jobs, self.move = line.graph.jobs, line.graph.move_ticks
+        self.units, self.heads, self.after_end = units, heads, after_end
+        order = [j for unit in units for j in unit]
+        self.size = len(order)
+        self.position = {j: n for n, j in enumerate(order)}
+        index = {j: i for i, unit in enumerate(units) for j in unit}
+        self.need = [0] * len(units)  # units that must come first, as a bit mask
+        self.later = [0] * len(order)  # per job: the units with a job below it
+        for i, unit in enumerate(units):
+            for j in unit:
+                for a in above[j]:
+                    if a in index and index[a] != i:
+                        self.need[i] |= 1 << index[a]
+                        self.later[self.position[a]] |= 1 << i
+        self.ancestors = {j: [a for a in above[j] if a in self.position] for j in order}
+        self.lags = {(a, j): lag(a, j) for j in order for a in self.ancestors[j]}
+
+    def extend(self, label: _Label, last: int | None, unit: tuple[int, ...]) -> _Label:
+        """Return `label` with `unit` done next, after the unit `last` (None: first)."""
+        jobs, position = self.jobs, self.position
         end, span, ends = label
         mine = list(ends)
-        previous = None if last is None else units[last][-1]
+        previous = None if last is None else self.units[last][-1]
         for n, j in enumerate(unit):
             before = unit[n - 1] if n else previous
-            gap = move if before is not None and jobs[before].place != jobs[j].place else 0
-            start = max(end + gap, heads[j])
-            for a in ancestors[j]:
+            gap = self.move if before is not None and jobs[before].place != jobs[j].place else 0
+            start = max(end + gap, self.heads[j])
+            for a in self.ancestors[j]:
                 if mine[position[a]] and a not in unit:
-                    start = max(start, mine[position[a]] + lags[(a, j)])
+                    start = max(start, mine[position[a]] + self.lags[(a, j)])
             end = start + jobs[j].duration
-            span = max(span, end + after_end[j])
+            span = max(span, end + self.after_end[j])
             mine[position[j]] = end
         return end, span, tuple(mine)
 
-    def trim(label: Label, done: int) -> Label:
+    def trim(self, label: _Label, done: int) -> _Label:
+        """Return `label` keeping only the ends that a unit not `done` still waits for."""
         end, span, ends = label
-        kept = tuple(e if later[n] & ~done else 0 for n, e in enumerate(ends))
+        kept = tuple(e if self.later[n] & ~done else 0 for n, e in enumerate(ends))
         return end, span, kept
 
-    full = (1 << len(units)) - 1
-    states: dict[tuple[int, int], list[Label]] = {}
-    by_size: dict[int, list[tuple[int, int]]] = {}
-    empty: Label = (0, 0, (0,) * len(order))
-    for i, unit in enumerate(units):
-        if not need[i]:
-            label = extend(empty, None, unit)
-            states[(1 << i, i)] = [trim(label, 1 << i)]
-            by_size.setdefault(1, []).append((1 << i, i))
-    built = len(states)
-    best: int | None = None
-    for size in range(1, len(units) + 1):
-        for key in by_size.get(size, []):
-            checkpoint()  # a caller's stop (rplanes.stopping): this search can take seconds
-            done, last = key
-            labels = states.pop(key)
-            if done == full:
-                value = min(span for _, span, _ in labels)
-                best = value if best is None else min(best, value)
-                continue
-            for i, unit in enumerate(units):
-                bit = 1 << i
-                if done & bit or need[i] & ~done:
+    def least(self) -> int:
+        """Return the least makespan over every order, or 0 past LABELS (no constraint)."""
+        units, need = self.units, self.need
+        full = (1 << len(units)) - 1
+        states: dict[tuple[int, int], list[_Label]] = {}
+        by_size: dict[int, list[tuple[int, int]]] = {}
+        empty: _Label = (0, 0, (0,) * self.size)
+        for i, unit in enumerate(units):
+            if not need[i]:
+                states[(1 << i, i)] = [self.trim(self.extend(empty, None, unit), 1 << i)]
+                by_size.setdefault(1, []).append((1 << i, i))
+        built = len(states)
+        best: int | None = None
+        for size in range(1, len(units) + 1):
+            for key in by_size.get(size, []):
+                checkpoint()  # a caller's stop (rplanes.stopping): this search can take seconds
+                done, last = key
+                labels = states.pop(key)
+                if done == full:
+                    value = min(span for _, span, _ in labels)
+                    best = value if best is None else min(best, value)
                     continue
-                new = [trim(extend(label, last, unit), done | bit) for label in labels]
-                target = (done | bit, i)
-                if target not in states:
-                    by_size.setdefault(size + 1, []).append(target)
-                states[target] = _pareto(states.get(target, []) + new)
-                built += len(new)
-                # the Pareto sets grow (and filtering them costs their square): give up
-                # (no constraint, still a bound) rather than spend seconds
-                if built > LABELS or len(states[target]) > STATE_LABELS:
-                    return 0
-    return best or 0
+                for i, unit in enumerate(units):
+                    bit = 1 << i
+                    if done & bit or need[i] & ~done:
+                        continue
+                    new = [self.trim(self.extend(lb, last, unit), done | bit) for lb in labels]
+                    target = (done | bit, i)
+                    if target not in states:
+                        by_size.setdefault(size + 1, []).append(target)
+                    states[target] = _pareto(states.get(target, []) + new)
+                    built += len(new)
+                    # the Pareto sets grow (and filtering them costs their square): give
+                    # up (no constraint, still a bound) rather than spend seconds
+                    if built > LABELS or len(states[target]) > STATE_LABELS:
+                        return 0
+        return best or 0
 
 
 def _pareto(

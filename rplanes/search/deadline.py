@@ -35,6 +35,8 @@ from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 Bounded = Callable[
     [Model, Sequence[Goal], SolveOptions, Progress | None, threading.Event | None], SolveResult
 ]
+# That solve on the model, with the caller's progress and stop: (goals, options) -> result.
+_Solve = Callable[[Sequence[Goal], SolveOptions], SolveResult]
 
 
 class Refuted(DeadlineError):
@@ -84,8 +86,12 @@ def solve_within(
     the time allows.
     """
     report: Progress = progress or (lambda _message: None)
+
+    def solve(asked: Sequence[Goal], with_options: SolveOptions) -> SolveResult:
+        return bounded(model, asked, with_options, progress, stop)
+
     if options.deadline is None:  # every goal fits: the optional goals are goals
-        result = bounded(model, [*goals, *options.optional], options, progress, stop)
+        result = solve([*goals, *options.optional], options)
         result.done = list(options.optional)
         return result
     clock = _Clock(options.time_limit, stop)
@@ -95,7 +101,7 @@ def solve_within(
             why = "the solve was stopped" if clock.stopped() else "the time limit ran out"
             return NoPlanError(f"{why} before it was tried", proven=False)
         try:
-            return _fit(bounded, model, asked, options, clock, progress, stop)
+            return _fit(solve, asked, options, clock)
         except NoPlanError as error:
             return error
 
@@ -107,7 +113,7 @@ def solve_within(
     try:
         choice = choose(goals, options.optional, fits, relieves, options.deadline, report)
     except Refuted as error:
-        raise _shortest(bounded, model, goals, options, error, clock, progress, stop) from error
+        raise _shortest(solve, goals, options, error, clock, report) from error
     result = choice.result
     result.done, result.dropped = list(choice.goals[len(goals) :]), choice.dropped
     result.plan.dropped = list(choice.dropped)
@@ -135,19 +141,11 @@ class _Clock:
         return (left is not None and left <= 0.0) or self.stopped()
 
 
-def _fit(
-    bounded: Bounded,
-    model: Model,
-    goals: Sequence[Goal],
-    options: SolveOptions,
-    clock: _Clock,
-    progress: Progress | None,
-    stop: threading.Event | None,
-) -> SolveResult:
+def _fit(solve: _Solve, goals: Sequence[Goal], options: SolveOptions, clock: _Clock) -> SolveResult:
     """Return the optimal plan of `goals` that ends by the deadline, or raise DeadlineError."""
     assert options.deadline is not None
     asked = replace(options, optional=(), time_limit=clock.left())
-    result = bounded(model, goals, asked, progress, stop)
+    result = solve(goals, asked)
     if result.plan.makespan <= options.deadline:
         return result
     # the time ran out, or the task was too big to search, before a plan ending by D
@@ -165,24 +163,21 @@ def _fit(
 
 
 def _shortest(
-    bounded: Bounded,
-    model: Model,
+    solve: _Solve,
     goals: Sequence[Goal],
     options: SolveOptions,
     error: Refuted,
     clock: _Clock,
-    progress: Progress | None,
-    stop: threading.Event | None,
+    report: Progress,
 ) -> DeadlineError:
     """Return `error` completed with what the shortest plan of `goals` takes, searched
     without the deadline in the time left."""
-    report: Progress = progress or (lambda _message: None)
     lower, best, proven = error.lower, error.best, False
     if not clock.out():
         report(f"no plan ends by tick {error.deadline} (proven); searching for the shortest plan")
         asked = replace(options, deadline=None, optional=(), time_limit=clock.left())
         try:
-            result = bounded(model, goals, asked, progress, stop)
+            result = solve(goals, asked)
         except NoPlanError as other:  # no plan at all: that is the reason, then
             return DeadlineError(
                 f"{error.reason}: {other.reason}", other.proven, error.deadline, lower, None
