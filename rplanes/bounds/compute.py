@@ -272,11 +272,9 @@ def _tool_windows(
     changes or waits in one tool's windows, or the idle at the start and at the end of
     the plan, or windows clear of those edges with the edges' idle beside them."""
     graph = t.graph
-    changes = _window_changes(graph, t.start, t.order, t.lines, t.between, t.lag)
+    changes = _window_changes(t)
     horizon = max(lower, -(-(total + changes) // t.k))
-    starts, ends = _edge_idle(
-        graph, t.start, t.lines, earliest, tail, t.above, t.below, horizon, forced
-    )
+    starts, ends = _edge_idle(t, earliest, tail, horizon, forced)
     # The tool windows' ticks may lie in the edge windows: count the larger of the
     # two, or the tool windows clear of some edge windows plus those edges' idle.
     extra = max(changes, edges_total(starts, ends, horizon))
@@ -286,21 +284,13 @@ def _tool_windows(
             most = changes + starts.get(h, 0) + ends.get(q, 0)  # clear windows count less
             if (h or q) and h + q <= horizon and most > extra:
                 clear = Clear(ended, tail, h, q)
-                kept = _window_changes(graph, t.start, t.order, t.lines, t.between, t.lag, clear)
+                kept = _window_changes(t, clear)
                 extra = max(extra, kept + starts.get(h, 0) + ends.get(q, 0))
     return extra
 
 
 def _edge_idle(
-    graph: JobGraph,
-    start: StartState,
-    lines: list[ToolLine],
-    earliest: dict[int, int],
-    tail: dict[int, int],
-    above: dict[int, set[int]],
-    below: dict[int, set[int]],
-    horizon: int,
-    forced: int,
+    tables: _Tables, earliest: dict[int, int], tail: dict[int, int], horizon: int, forced: int
 ) -> tuple[dict[int, int], dict[int, int]]:
     """Return, per width, the idle arm time of start windows and of end windows
     that the arms' work does not count (rplanes.bounds.edges).
@@ -310,8 +300,9 @@ def _edge_idle(
     must start before the last `w` ticks (every job of a tool starts after
     its first take). Each window takes its best tool.
     """
+    graph, lines, above, below = tables.graph, tables.lines, tables.above, tables.below
     latest = {line.tool: max(tail[j] for j in line.jobs) for line in lines if line.jobs}
-    tools = _forced_tools(graph, start)
+    tools = _forced_tools(graph, tables.start)
 
     def mine(tool: str, _width: int) -> int:
         # the acquire of the window's own tool: that arm holds it (R2), not the other
@@ -339,19 +330,12 @@ def _best(idle: dict[int, int]) -> list[int]:
     return sorted(sorted(idle, key=lambda w: (-idle[w], w))[:EDGE_WIDTHS])
 
 
-def _window_changes(
-    graph: JobGraph,
-    start: StartState,
-    order: list[int],
-    lines: list[ToolLine],
-    between: _Between,
-    lag: Callable[[int, int], int],
-    clear: Clear | None = None,
-) -> int:
+def _window_changes(tables: _Tables, clear: Clear | None = None) -> int:
     """Return the tool changes or waits of the heaviest chain of one tool's windows
     (rplanes.bounds.changes), less the first takes of the other tools that
     `_forced_tool_ticks` counts: the arm giving the tool back may take one of
     those up in a window. With `clear`, only windows clear of its edges."""
+    graph, order, between = tables.graph, tables.order, tables.between
     masks = Masks(
         between.bit,
         between.above,
@@ -361,12 +345,12 @@ def _window_changes(
         between.carry,
         between.alone,
     )
-    forced = _forced_tools(graph, start)
+    forced = _forced_tools(graph, tables.start)
     change = graph.release_ticks + graph.acquire_ticks
     best = 0
-    for line in lines:
+    for line in tables.lines:
         chain = max(
-            change_ticks(graph, line.tool, line.jobs, order, masks, lag, clear),
+            change_ticks(graph, line.tool, line.jobs, order, masks, tables.lag, clear),
             cut_ticks(graph, line.tool, line.jobs, order, masks, clear),
         )
         best = max(best, chain - change * sum(1 for t in forced if t != line.tool))
