@@ -41,7 +41,7 @@ from rplanes.stopping import Stopped
 
 @dataclass
 class Banded:
-    """The plan the band search ends with and what it cost."""
+    """The plan the band search ends with and what it cost; each band adds to it."""
 
     steps: list[Step]
     bands: int = 0

@@ -28,6 +28,12 @@ bands around it: rplanes.search.banded).
 
 A deadline (``SolveOptions.deadline``) bounds the horizon searched, and optional
 goals are planned around it: rplanes.search.deadline.
+
+What a solve works on is built once (rplanes.search.task): the `Task` (goals,
+start, facts, job graph, options), then the `Search` (the task, its clock,
+bounds, best plan known and strategy), which each stage after it reads;
+`_search_schedule` runs the strategy on one clingo session (`Run`), the
+only thing that changes as the search goes.
 """
 
 from __future__ import annotations
@@ -220,8 +226,8 @@ def _solve(
     raise DeadlineError when the search proves that no plan ends by it."""
     clock = Clock.now(progress, stop)
     task = _task(model, goals, options, stop)
-    # the destructive bound runs within min(0.5 s, 5 % of the limit): within a stop's latency
     graph = task.graph
+    # the destructive bound runs within min(0.5 s, 5 % of the limit): within a stop's latency
     bounds = raised(
         graph, compute_bounds(graph, task.start, options.serial), options.serial, options.time_limit
     )
