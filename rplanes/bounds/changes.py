@@ -139,10 +139,7 @@ def cut_ticks(
     first = every  # jobs below every job so far
     at_rack = False
     total = 0
-    latest = [0] * len(mine)  # the largest tail from n on
-    for n in range(len(mine) - 1, -1, -1):
-        tails = clear.tails[mine[n]] if clear is not None else 0
-        latest[n] = max(tails, latest[n + 1] if n + 1 < len(mine) else 0)
+    latest = _latest_tails(mine, clear)
     ended = 0  # the latest earliest end so far
     for n, a in enumerate(mine[:-1]):
         first &= masks.below[a]
@@ -161,6 +158,15 @@ def cut_ticks(
         change = _change(graph, clear is not None) + (0 if at_rack else move)
         total += min(kept, change)
     return total
+
+
+def _latest_tails(mine: list[int], clear: Clear | None) -> list[int]:
+    """Return, per position in `mine`, the largest tail of `clear` from it on (0 without)."""
+    latest = [0] * len(mine)
+    for n in range(len(mine) - 1, -1, -1):
+        tails = clear.tails[mine[n]] if clear is not None else 0
+        latest[n] = max(tails, latest[n + 1] if n + 1 < len(mine) else 0)
+    return latest
 
 
 def _extra(

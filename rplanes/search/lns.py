@@ -73,6 +73,12 @@ def fixed_around(
     return kept
 
 
+def _narrowest(makespan: int) -> int:
+    """Return the first width of the windows: an eighth of the plan, but on long plans
+    a few dozen ticks, whose subproblems are still decided within the seconds of a call."""
+    return max(4, min(makespan // 8, NARROWEST))
+
+
 def shorten(
     starts: list[Symbol],
     makespan: int,
@@ -97,9 +103,7 @@ def shorten(
     rounds (a caller that can afford the whole refutation takes one sweep).
     """
     asked, phase, refuted, swept = 0, 0, 0, 0
-    # an eighth of the plan, but on long plans windows of a few dozen ticks,
-    # whose subproblems are still decided within the seconds of a call
-    narrowest = max(4, min(makespan // 8, NARROWEST))
+    narrowest = _narrowest(makespan)
     seconds = call_seconds
     while makespan > lower:
         saved = timed_out = False
