@@ -38,7 +38,12 @@ from rplanes.model import StartState
 
 @dataclass(frozen=True)
 class Bounds:
-    """Earliest start and tail (ticks from start to the end of the plan) of every job."""
+    """Earliest start and tail (ticks from start to the end of the plan) of every job.
+
+    Each number holds for every valid plan from the start state: no plan
+    starts job `j` before `earliest[j]`, every plan runs at least `tail[j]`
+    ticks from `j`'s start to its own end, and none ends before `lower`.
+    """
 
     earliest: dict[Symbol, int]
     tail: dict[Symbol, int]
@@ -63,7 +68,18 @@ def _setup(job: Job, graph: JobGraph, start: StartState) -> int:
 
 
 def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) -> Bounds:
-    """Return earliest starts, tails and a lower bound on the makespan."""
+    """Return earliest starts, tails and a lower bound on the makespan.
+
+    What it reads of the task: each job's duration, place, allowed arms and
+    the tool each arm needs for it (`Job`), the precedences, the carried
+    pairs (a take and its put, one arm, nothing but moves between), the move,
+    release and acquire ticks, the tool rack, and where each arm starts with
+    which tool (`start`). A rule that lets a plan do better than these
+    assume (a job that needs no move before it, a tool held by two arms) must
+    be reflected here, or the bounds would cut valid plans. `serial`: one
+    primitive at a time in the whole robot. Raises NoPlanError (proven) when
+    the jobs wait for each other in a cycle.
+    """
     numbered, names = number_jobs(graph)
     preds = numbered.preds()
     try:
