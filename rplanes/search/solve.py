@@ -106,9 +106,9 @@ def quick_steps(
 def _too_big(search: Search, why: str) -> SolveResult:
     """Return the best plan found in the time left for a task too big to ground whole.
 
-    The time goes to list scheduling (two-arm plans only) until the strategy's
-    `list_until`, then, with `bands`, to large-neighbourhood search in bands
-    around the best plan (rplanes.search.banded).
+    The time goes to list scheduling (two-arm plans only) for the strategy's
+    `list_seconds`, then, with `bands`, to large-neighbourhood search in bands
+    around the best plan until its `search_until` (rplanes.search.banded).
     """
     strategy = search.strategy
     steps, passes = search.plan.steps, 0
