@@ -45,6 +45,7 @@ from dataclasses import replace
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import narrowed, raised
+from rplanes.check.gate import gate
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
@@ -89,8 +90,7 @@ def quick_steps(
     """Return the quick plan: the serial greedy one, or in parallel mode the shorter
     of it and the two-arm list-scheduled one."""
     steps = greedy_plan(model, graph, bounds, start)
-    empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
-    if start.carrying or start.under_way or start.lost or empty_handed:
+    if mid_work(start):
         # a mid-work start: the serial plan (which ends with a tool in every working
         # hand, and sets down first what is carried), once what is under way has ended
         return [
@@ -103,6 +103,13 @@ def quick_steps(
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
 
 
+def mid_work(start: StartState) -> bool:
+    """Say whether `start` is one the list scheduler does not model (a part carried, a
+    primitive under way, a lost arm, an empty hand): its plans are not used from it."""
+    empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
+    return bool(start.carrying or start.under_way or start.lost or empty_handed)
+
+
 def _too_big(search: Search, why: str) -> SolveResult:
     """Return the best plan found in the time left for a task too big to ground whole.
 
@@ -110,11 +117,13 @@ def _too_big(search: Search, why: str) -> SolveResult:
     `list_seconds`, then, with `bands`, to large-neighbourhood search in bands
     around the best plan until its `search_until` (rplanes.search.banded).
     """
-    strategy = search.strategy
+    strategy, start = search.strategy, search.task.start
     steps, passes = search.plan.steps, 0
-    if strategy.list_seconds > 0:
+    if strategy.list_seconds > 0 and not mid_work(start):
         steps, passes = _improve(search)
     how = f"the best of {passes + 1} list-scheduled plans"
+    if mid_work(start):  # the list scheduler does not model a mid-work start
+        how = "the serial quick plan"
     found = Banded(steps)
     if strategy.bands:
         found = banded_search(search, search.task.plan(steps))
@@ -209,10 +218,15 @@ def solve_goals(
     with watching(stop):
         try:
             if options.deadline is None and not options.optional:
-                return _solve(model, goals, options, progress, stop).certify()
-            return solve_within(_solve, model, goals, options, progress, stop).certify()
+                result = _solve(model, goals, options, progress, stop).certify()
+            else:
+                result = solve_within(_solve, model, goals, options, progress, stop).certify()
         except Stopped:
             raise NoPlanError("stopped before the first plan was found", proven=False) from None
+    # no plan leaves unchecked (rplanes.check.gate)
+    opts = {"serial": options.serial, "first_choice": options.first_choice}
+    gate(model, result.plan, start=options.start, **opts)
+    return result
 
 
 def _solve(
@@ -273,7 +287,7 @@ def _task(
 def _search_schedule(search: Search, size: int, upper: int) -> SolveResult:
     """Search the schedule encoding up to `upper` by the search's strategy, after the list
     scheduling it asks, from the best plan known; return the best plan found."""
-    if search.strategy.list_seconds > 0:
+    if search.strategy.list_seconds > 0 and not mid_work(search.task.start):
         steps, _ = _improve(search)
         search = replace(search, plan=search.task.plan(steps))
     if stop_requested():
