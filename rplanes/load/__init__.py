@@ -3,6 +3,5 @@
 `loader` reads and resolves a model file: `form` checks its form against its
 JSON Schema (`schema`; `messages` words each problem), `reader` takes it into a
 draft, `checks` and `validate` check what it means. `state` reads state files
-the same way; `goals` reads goal strings; `generate` invents satellites of any
-size for benchmarks.
+the same way; `goals` reads goal strings.
 """
