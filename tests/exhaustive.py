@@ -11,7 +11,6 @@ about which goals a fault blocks (rplanes.replan.triage), which it checks.
 from __future__ import annotations
 
 import functools
-import time
 from collections.abc import Sequence
 
 from rplanes.bounds.compute import compute_bounds
@@ -23,6 +22,7 @@ from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import SolveOptions
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
 from rplanes.search.strategy import BISECT, plan_strategy
+from rplanes.search.task import Clock
 
 
 def no_plan_within(
@@ -44,7 +44,7 @@ def no_plan_within(
     strategy = plan_strategy(0, 0, options)
     ctl = control(options, strategy, [*facts, *bound_facts(bounds), ceiling(horizon)])
     measure = functools.partial(makespan_of_starts, graph)
-    run = Run(ctl, None, time.perf_counter(), lambda _m: None, measure, None)
+    run = Run(ctl, Clock.now(None, None), None, measure)
     run.lower, run.upper = bounds.lower, horizon
     run.ground([("base", [])])
     _, _, lower = FORMULATIONS[BISECT](run, bounds.lower, horizon)
