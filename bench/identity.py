@@ -34,9 +34,9 @@ from clingo import Symbol
 from rplanes import Goal, ModelError, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.destructive import destructive_bound, narrowed
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import Model, default_start
 from rplanes.plan import Step
 from rplanes.quick.list_search import Budget, Task, improve_list_plan
