@@ -14,6 +14,7 @@ from graphlib import CycleError, TopologicalSorter
 
 from clingo import Symbol
 
+from rplanes.bounds.cache import chain_change_ticks
 from rplanes.bounds.changes import Clear, Masks, change_ticks, cut_ticks
 from rplanes.bounds.edges import edge_idle, edges_total
 from rplanes.bounds.graph import JobGraph, bits, number_jobs
@@ -154,7 +155,9 @@ def _bounds(
     )
     total = sum(job.duration for job in graph.jobs.values())
     forced = _forced_tool_ticks(graph, start)
-    total += graph.move_ticks * count.moves() + forced
+    total += graph.move_ticks * count.moves()
+    busy = total  # the jobs and the moves before them; the rest is tool changes and waits
+    total += forced
     if k == 2:
         changes = _window_changes(graph, start, order, lines, between, lag)
         horizon = max(lower, -(-(total + changes) // k))
@@ -173,6 +176,9 @@ def _bounds(
                     kept = _window_changes(graph, start, order, lines, between, lag, clear)
                     extra = max(extra, kept + starts.get(h, 0) + ends.get(q, 0))
         total += extra
+    # Tool changes along a chain (part 10): tool ticks, as the forced ones and
+    # maybe some of part 7's and 8's, so the larger of the two counts.
+    total = max(total, busy + chain_change_ticks(graph, start, order))
     return earliest, tail, work, max(lower, -(-total // k))
 
 
