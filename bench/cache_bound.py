@@ -18,9 +18,9 @@ from __future__ import annotations
 
 import argparse
 import time
+from collections.abc import Iterator
 from contextlib import contextmanager
 from graphlib import TopologicalSorter
-from collections.abc import Iterator
 
 from bounds import instances  # bench/bounds.py, beside this script
 from run import machine

@@ -84,8 +84,6 @@ class ChainCache:
                 )
                 for s in serving
             }
-            if not cost:  # no state serves the request: the tools are not ours to reason on
-                return 0
         return min(cost.values(), default=0)
 
 
