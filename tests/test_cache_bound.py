@@ -14,8 +14,17 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import rplanes.bounds.compute
-from rplanes import Goal, Model, Plan, SolveOptions, Status, check_plan, model_from_text, plan
-from rplanes import resolve_goals
+from rplanes import (
+    Goal,
+    Model,
+    Plan,
+    SolveOptions,
+    Status,
+    check_plan,
+    model_from_text,
+    plan,
+    resolve_goals,
+)
 from rplanes.bounds.cache import ChainCache, Request, chain_change_ticks
 from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.graph import JobGraph, number_jobs
