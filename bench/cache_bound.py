@@ -1,11 +1,13 @@
 """Measure what the tool changes along a chain (`rplanes.bounds.cache`) add to the bound.
 
 Usage: python bench/cache_bound.py [--sizes 10,25,50] [--seeds 1,2,3]
-       [--models laser-station] [--repeat 3]
+       [--models laser-station] [--styles many-tools] [--serial] [--repeat 3]
 
 Instances: those of bench/bounds.py (every goal of the bundled models, with
 their serial and two-goal tasks, then the swap of the deep target of
-`rplanes generate --units N --seed S`). Columns: jobs; *without*, the bound
+`rplanes generate --units N --seed S`), then the same for each of
+`--styles` (`--style STYLE`); with `--serial` each generated one also in
+serial mode. Columns: jobs; *without*, the bound
 of `rplanes.bounds.compute.compute_bounds` with the chain's tool changes left
 out; *with*, the bound as it is; the chain's tool ticks (*chain*) against the
 forced ones (`_forced_tool_ticks`); the *optimum* from docs/benchmarks.md
@@ -20,9 +22,10 @@ import argparse
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from graphlib import TopologicalSorter
 
-from bounds import instances  # bench/bounds.py, beside this script
+from bounds import Instance, instances  # bench/bounds.py, beside this script
 from run import machine
 
 import rplanes.bounds.compute
@@ -33,6 +36,7 @@ from rplanes.bounds.graph import number_jobs
 from rplanes.bounds.tools import tool_precedences
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
+from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 
 HEADER = ("task", "jobs", "without", "with", "chain", "forced", "optimum", "chain CPU s")
@@ -49,11 +53,30 @@ def without_chain() -> Iterator[None]:
         rplanes.bounds.compute.chain_change_ticks = kept
 
 
+def generated(
+    models: list[str], sizes: list[int], seeds: list[int], args: argparse.Namespace
+) -> list[Instance]:
+    """Return bench/bounds.py's instances, then each style's, then the serial ones."""
+    out = instances(models, sizes, seeds)
+    for style in [s for s in args.styles.split(",") if s]:
+        for units in sizes:
+            for seed in seeds:
+                made = generate_model(units, seed, style=style)
+                out.append(Instance(f"gen {style} {units}/{seed}", made.model, made.goals()[:1]))
+    if args.serial:
+        out += [
+            replace(i, name=f"{i.name} (serial)", serial=True) for i in out if i.optimum is None
+        ]
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--models", default="laser-station")
     parser.add_argument("--sizes", default="10,25,50")
     parser.add_argument("--seeds", default="1,2,3")
+    parser.add_argument("--styles", default="many-tools")
+    parser.add_argument("--serial", action="store_true")
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
 
@@ -65,7 +88,7 @@ def main() -> int:
     print("| " + " | ".join(HEADER) + " |")
     print("| --- |" + " ---: |" * (len(HEADER) - 1))
     valid = True
-    for instance in instances(models, numbers(args.sizes), numbers(args.seeds)):
+    for instance in generated(models, numbers(args.sizes), numbers(args.seeds), args):
         start = default_start(instance.model)
         goals = resolve_goals(instance.model, instance.goals)
         graph = build_task_graph(build_facts(instance.model, goals, start))

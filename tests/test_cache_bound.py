@@ -12,6 +12,7 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from test_solve import MODELS, OPTIMA
 
 import rplanes.bounds.compute
 from rplanes import (
@@ -121,6 +122,17 @@ def test_the_chain_raises_the_bound_of_a_satellite_of_many_tools() -> None:
         patch.setattr(rplanes.bounds.compute, "chain_change_ticks", lambda *_: 0)
         without = compute_bounds(graph, start).lower
     assert compute_bounds(graph, start).lower > without
+
+
+@pytest.mark.parametrize(("name", "script", "unit"), sorted(OPTIMA), ids=str)
+def test_the_bound_is_never_above_a_bundled_optimum_two_arm_or_serial(
+    name: str, script: str, unit: str
+) -> None:
+    model = MODELS[name]
+    start = default_start(model)
+    graph = build_task_graph(build_facts(model, resolve_goals(model, [Goal(script, unit)]), start))
+    for serial, optimum in zip((False, True), OPTIMA[(name, script, unit)], strict=True):
+        assert optimum is None or compute_bounds(graph, start, serial).lower <= optimum
 
 
 ARM_LISTS = ((A,), (B,), (B, A), (A, B))
