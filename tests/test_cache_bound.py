@@ -222,3 +222,14 @@ def test_random_models_the_bound_with_the_chain_is_at_most_the_optimum(
     model = model_from_text(drawn[0], "<drawn>")
     bound, optimum = _bound_and_optimum(model, drawn[1], serial)
     assert bound <= optimum
+
+
+@pytest.mark.slow
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(models(), st.booleans())
+def test_random_models_more_examples_randomized(
+    drawn: tuple[str, tuple[Goal, ...]], serial: bool
+) -> None:
+    model = model_from_text(drawn[0], "<drawn>")
+    bound, optimum = _bound_and_optimum(model, drawn[1], serial)
+    assert bound <= optimum

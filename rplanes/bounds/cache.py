@@ -8,8 +8,8 @@ there), and between two states each arm whose tool differs has done a release
 of what it held and an acquire of what it holds next. The fewest ticks of
 those over every sequence of states (`ChainCache.changes`, a shortest path
 over the states: Belady's paging optimum, with per-arm slots and costs) is at
-most the release and acquire ticks of any plan. docs/bounds.md (part 10)
-gives the proof and what it adds to.
+most the release and acquire ticks of any plan. docs/bounds.md, *Tool
+changes along a chain*, gives the proof and what it adds to.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ class ChainCache:
         """Return the fewest ticks of one arm going from holding `held` to `then`."""
         if held == then:
             return 0
-        return (self.release if held is not None else 0) + (self.acquire if then else 0)
+        return (self.release if held is not None else 0) + (self.acquire if then is not None else 0)
 
     def changes(self, requests: Iterable[Request]) -> int:
         """Return the fewest release and acquire ticks that serve `requests` in order.
