@@ -33,6 +33,7 @@ from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts, query
 from rplanes.search.solve import ground_estimate, solve_goals
 from rplanes.search.strategy import FIXED, Strategy
+from rplanes.search.task import Clock
 from rplanes.stopping import Stopped
 
 
@@ -102,7 +103,8 @@ def solve_robust(
     ctl = control(options, Strategy(FIXED), facts + bound_facts(bounds) + [ceiling(horizon)])
     for path in encoding_paths(ROBUST_FILES):
         ctl.load(path)
-    run = Run(ctl, deadline, began, report, functools.partial(makespan_of_starts, graph), stop)
+    clock = Clock(began, report, stop)
+    run = Run(ctl, clock, deadline, functools.partial(makespan_of_starts, graph))
     try:
         run.ground([("base", []), *(("step", [Number(t)]) for t in range(horizon + 1))])
         run.ground([("horizon", [Number(horizon)])])
