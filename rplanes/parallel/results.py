@@ -1,4 +1,8 @@
-"""A results file of JSON Lines: one object a line, each with an `id` and a `status`.
+"""A results file of JSON Lines: one object a line, each with an `id` and how it ended.
+
+How a line's work ended is its `outcome` (`rplanes batch`: docs/reference.md,
+Outcomes) or its `status` (`rplanes campaign`, and batch files written before
+`outcome`).
 
 Each line is written the moment its piece of work finishes, and flushed, so
 that a crash loses at most the work still running; a rerun reads the file
@@ -20,6 +24,11 @@ from rplanes.errors import RplanesError
 Record = dict[str, Any]
 
 
+def ended(record: Record) -> Any:
+    """Return how a line's work ended: its `outcome`, else its `status` (None: neither)."""
+    return record.get("outcome", record.get("status"))
+
+
 class RunError(RplanesError):
     """A run that cannot go on: an unreadable results file, a missing Dask, no scheduler."""
 
@@ -37,7 +46,7 @@ class Results:
 
     def done(self) -> dict[str, Record]:
         """Return the lines a rerun skips: those whose status is finished."""
-        return {i: r for i, r in self.records.items() if r.get("status") in self.finished}
+        return {i: r for i, r in self.records.items() if ended(r) in self.finished}
 
     def truncated(self) -> bool:
         return self.keep < self.size
@@ -48,7 +57,7 @@ def _parse(line: bytes) -> Record | None:
         data = json.loads(line.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError):
         return None
-    if not isinstance(data, dict) or not isinstance(data.get("id"), str) or "status" not in data:
+    if not isinstance(data, dict) or not isinstance(data.get("id"), str) or ended(data) is None:
         return None
     return data
 
@@ -79,7 +88,8 @@ def read_results(path: str, finished: Collection[str] = ()) -> Results:
         record = _parse(line)
         if record is None:
             raise RunError(
-                f"{path}:{number}: not a results line (a JSON object with an id and a status); "
+                f"{path}:{number}: not a results line (a JSON object with an id and an outcome "
+                "or a status); "
                 "fix or delete that line, or write the results to another file with --out"
             )
         results.records[record["id"]] = record
