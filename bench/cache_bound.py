@@ -1,6 +1,6 @@
 """Measure what the tool changes along a chain (`rplanes.bounds.cache`) add to the bound.
 
-Usage: python bench/cache_bound.py [--sizes 10,25,50] [--seeds 1,2,3]
+Usage: python -m bench.cache_bound [--sizes 10,25,50] [--seeds 1,2,3]
        [--models laser-station] [--styles many-tools] [--serial] [--repeat 3]
 
 Instances: those of bench/bounds.py (every goal of the bundled models, with
@@ -25,18 +25,17 @@ from contextlib import contextmanager
 from dataclasses import replace
 from graphlib import TopologicalSorter
 
-from bounds import Instance, instances  # bench/bounds.py, beside this script
-from run import machine
-
 import rplanes.bounds.compute
+from bench.bounds import Instance, instances
+from bench.run import machine
 from rplanes import resolve_goals
 from rplanes.bounds.cache import chain_change_ticks
 from rplanes.bounds.compute import _forced_tool_ticks, compute_bounds
 from rplanes.bounds.graph import number_jobs
 from rplanes.bounds.tools import tool_precedences
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import default_start
 
 HEADER = ("task", "jobs", "without", "with", "chain", "forced", "optimum", "chain CPU s")

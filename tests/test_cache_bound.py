@@ -30,9 +30,9 @@ from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.graph import JobGraph, number_jobs
 from rplanes.bounds.tools import tool_precedences
 from rplanes.check.checker import format_violations
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
-from rplanes.load.generate import generate_model
 from rplanes.model import StartState, default_start
 from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
