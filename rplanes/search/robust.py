@@ -103,8 +103,8 @@ def solve_robust(
     ctl = control(options, Strategy(FIXED), facts + bound_facts(bounds) + [ceiling(horizon)])
     for path in encoding_paths(ROBUST_FILES):
         ctl.load(path)
-    clock = Clock(began, report, stop)
-    run = Run(ctl, clock, deadline, functools.partial(makespan_of_starts, graph))
+    measure = functools.partial(makespan_of_starts, graph)
+    run = Run(ctl, Clock(began, report, stop), deadline, measure)
     try:
         run.ground([("base", []), *(("step", [Number(t)]) for t in range(horizon + 1))])
         run.ground([("horizon", [Number(horizon)])])
