@@ -14,7 +14,8 @@ path*, *one arm's own jobs*, the tools' timelines and the orders of their jobs
 (`_arms_work`): every duration, the moves no plan saves (rplanes.bounds.moves),
 the first takes of the tools no arm holds, and with two arms the *tool
 windows* (rplanes.bounds.changes) or the *idle at the start and at the end*
-(rplanes.bounds.edges). docs/bounds.md proves each part, under these names.
+(rplanes.bounds.edges), or in place of those tool ticks the *tool changes
+along a chain* (rplanes.bounds.cache). docs/bounds.md proves each part, under these names.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from graphlib import CycleError, TopologicalSorter
 
 from clingo import Symbol
 
+from rplanes.bounds.cache import chain_change_ticks
 from rplanes.bounds.changes import Clear, Masks, change_ticks, cut_ticks
 from rplanes.bounds.edges import edge_idle, edges_total
 from rplanes.bounds.graph import JobGraph, bits, number_jobs
@@ -259,7 +261,8 @@ def _arms_work(t: _Tables, earliest: dict[int, int], tail: dict[int, int], lower
     The work is every job's duration, the moves no plan saves
     (rplanes.bounds.moves) and the first take of each tool no arm holds; with
     two arms also the tool changes or waits in the tools' windows
-    (`_tool_windows`), where some arm does none of that work.
+    (`_tool_windows`), where some arm does none of that work; or, if more, the
+    tool changes along a chain (rplanes.bounds.cache) in place of those.
     """
     graph = t.graph
     count = MoveCount(
@@ -275,9 +278,14 @@ def _arms_work(t: _Tables, earliest: dict[int, int], tail: dict[int, int], lower
     )
     total = sum(job.duration for job in graph.jobs.values())
     forced = _forced_tool_ticks(graph, t.start)
-    total += graph.move_ticks * count.moves() + forced
+    total += graph.move_ticks * count.moves()
+    busy = total  # the jobs and the moves before them; the rest is tool ticks and waits
+    total += forced
     if t.k == 2:
         total += _tool_windows(t, earliest, tail, lower, total, forced)
+    # The tool changes along a chain (rplanes.bounds.cache) are tool ticks, as the
+    # forced ones are and the tool windows' may be: the larger of the two counts.
+    total = max(total, busy + chain_change_ticks(graph, t.start, t.order))
     return -(-total // t.k)
 
 
