@@ -177,7 +177,8 @@ def test_the_search_on_a_generated_task_beats_the_independent_passes() -> None:
 
 def test_an_unknown_method_is_refused() -> None:
     run = subprocess.run(
-        [sys.executable, str(ROOT / "bench" / "list_quality.py"), "--methods", "search,annealing"],
+        [sys.executable, "-m", "bench.list_quality", "--methods", "search,annealing"],
+        cwd=ROOT,  # bench is a package of the repository's root, run as docs/benchmarks.md says
         capture_output=True,
         text=True,
         check=False,
