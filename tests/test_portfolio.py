@@ -35,6 +35,7 @@ from rplanes.search.session import (
 )
 from rplanes.search.solve import quick_steps, solve_goals
 from rplanes.search.strategy import BISECT, Strategy
+from rplanes.search.task import Clock
 
 LASER = load_model(Path(__file__).resolve().parent.parent / "facts" / "laser-station.yaml")
 PORTFOLIO = SolveOptions(threads=2, time_limit=120.0)
@@ -160,7 +161,7 @@ def test_neighbourhoods_shorten_the_quick_plan_at_25_units_and_every_answer_chec
         SolveOptions(), Strategy(BISECT), [*facts, *bound_facts(bounds), ceiling(makespan)]
     )
     measure = functools.partial(makespan_of_starts, graph)
-    run = Run(ctl, None, time.perf_counter(), lambda _m: None, measure)
+    run = Run(ctl, Clock.now(None, None), None, measure)
     run.ground([("base", [])])
     run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
     run.horizon = makespan

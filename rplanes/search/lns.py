@@ -85,6 +85,12 @@ def fixed_around(
     return kept
 
 
+def _narrowest(makespan: int) -> int:
+    """Return the first width of the windows: an eighth of the plan, but on long plans
+    a few dozen ticks, whose subproblems are still decided within the seconds of a call."""
+    return max(4, min(makespan // 8, NARROWEST))
+
+
 def shorten(
     starts: list[Symbol],
     makespan: int,
@@ -110,9 +116,7 @@ def shorten(
     """
     asked, phase, refuted, swept = 0, 0, 0, 0
     improved = no = 0  # windows that saved a tick, and that were refuted
-    # an eighth of the plan, but on long plans windows of a few dozen ticks,
-    # whose subproblems are still decided within the seconds of a call
-    narrowest = max(4, min(makespan // 8, NARROWEST))
+    narrowest = _narrowest(makespan)
     seconds = call_seconds
     while makespan > lower:
         saved = timed_out = False

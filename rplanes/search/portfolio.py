@@ -44,7 +44,8 @@ from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import Goal, Model, StartState
 from rplanes.plan import Plan, Step, gap_ratio
-from rplanes.quick.list_search import improve_list_plan
+from rplanes.quick.list_search import Budget, improve_list_plan
+from rplanes.quick.list_search import Task as ListTask
 from rplanes.search.banded import band, job_starts, radius_for
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.neighbourhoods import Neighbourhoods
@@ -66,6 +67,7 @@ from rplanes.search.strategy import (
     LNS_SECONDS,
     Strategy,
 )
+from rplanes.search.task import Clock
 from rplanes.stopping import Stopped, interruptible, watching
 
 # The most of the time limit the bound worker's destructive bound takes.
@@ -80,6 +82,10 @@ POLL_SECONDS = 0.05
 def cores() -> int:
     """Return the cores this process may run on (`rplanes solve`'s default threads)."""
     return max(1, len(os.sched_getaffinity(0)))
+
+
+def _silent(_message: str) -> None:
+    """A worker's own session says nothing: `Shared` says what the workers find."""
 
 
 def applies(options: SolveOptions) -> bool:
@@ -221,13 +227,9 @@ def _plan_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     if listed > 0 and task.listing:
         left = listed - (time.perf_counter() - task.began)
         steps, passes = improve_list_plan(
-            task.model,
-            task.graph,
-            task.bounds,
-            task.start,
+            ListTask(task.model, task.graph, task.bounds, task.start),
             shared.steps,
-            max(0.0, left),
-            stop=halted,
+            Budget(max(0.0, left), stop=halted),
             progress=shared.announce,  # said as it comes; offered below, with its steps
         )
         shared.statistics["list.passes"] = passes
@@ -254,7 +256,7 @@ def _neighbourhood_phase(
     ctl = _control(replace(task.options, threads=1), settings, known, stop)
     if ctl is None:
         return
-    run = Run(ctl, deadline, task.began, lambda _message: None, measure, stop)
+    run = Run(ctl, Clock(task.began, _silent, stop), deadline, measure)
     try:
         run.ground([("base", [])])
         run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
@@ -332,7 +334,7 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     if ctl is None:
         return
     measure = functools.partial(makespan_of_starts, graph)
-    run = _BoundRun(ctl, task.deadline(), task.began, lambda _message: None, measure, stop)
+    run = _BoundRun(ctl, Clock(task.began, _silent, stop), task.deadline(), measure)
     run.shared = shared
     run.lower = shared.lower
     try:
@@ -369,7 +371,7 @@ def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
         ctl = _control(replace(options, threads=1), settings, known, stop)
         if ctl is None:
             return
-        run = Run(ctl, deadline, task.began, lambda _message: None, measure, stop)
+        run = Run(ctl, Clock(task.began, _silent, stop), deadline, measure)
         try:
             run.ground([("base", [])])
             run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
