@@ -1,6 +1,6 @@
 """Benchmark `auto` (the portfolio on every core) against each strategy alone, side by side.
 
-Usage: python bench/portfolio.py [--limits 10,60] [--variants auto,auto1,incremental,...]
+Usage: python -m bench.portfolio [--limits 10,60] [--variants auto,auto1,incremental,...]
        [--laser] [--sizes 10,25,50,100,200] [--seeds 1] [--styles standard,deep,...]
        [--task "FILE:SCRIPT TARGET[;SCRIPT TARGET...]" ...] [--memory-gib 2]
        [--markdown FILE]
@@ -37,8 +37,7 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from run import SCRIPTS, machine, tasks  # bench/run.py, beside this script
-
+from bench.run import SCRIPTS, machine, tasks
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.generate.satellite import generate_model
 from rplanes.model import Model
@@ -151,7 +150,7 @@ def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Ro
     def limit_memory() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
 
-    command = [sys.executable, __file__, "--worker", name, variant, str(limit)]
+    command = [sys.executable, "-m", "bench.portfolio", "--worker", name, variant, str(limit)]
     try:
         done = subprocess.run(
             command,
@@ -221,7 +220,7 @@ def main() -> int:
         options(variant, False, 1.0)  # an unknown variant stops here, before any run
     heads = [f"{h} {limit:g} s" for limit in limits for h in ("best", "bound")]
     lines = [
-        f"`python bench/portfolio.py {' '.join(sys.argv[1:])}`",
+        f"`python -m bench.portfolio {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}; `auto` runs {cores()} threads. A `*`: proven optimal by then.",
         "",
