@@ -92,7 +92,9 @@ def _shorten(run: Run, lower: int, upper: int) -> int:
     wanted = run.shortening
     if wanted is None or wanted.seconds <= 0 or not wanted.starts:
         return upper
-    return neighbourhoods(run, wanted, upper, lower).makespan
+    found = neighbourhoods(run, wanted, upper, lower)
+    run.statistics.update(found.counts())
+    return found.makespan
 
 
 def _bisect(run: Run, lower: int, upper: int) -> tuple[int, bool, int]:

@@ -68,6 +68,8 @@ class SolveResult:
     strategy: Strategy | None = None  # what the search ran; None: nothing to search (no jobs)
     done: list[Goal] = field(default_factory=list)  # the optional goals the plan does
     dropped: list[Dropped] = field(default_factory=list)  # the optional goals it does not
+    # counts of what the search did, e.g. "window.tried" (rplanes.search.neighbourhoods)
+    statistics: dict[str, int] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         """A plan not proven optimal because the caller's stop came first is `stopped`."""

@@ -56,6 +56,7 @@ from rplanes.quick.greedy import greedy_plan
 from rplanes.quick.list_schedule import list_plan
 from rplanes.quick.list_search import Budget, improve_list_plan
 from rplanes.quick.list_search import Task as ListTask
+from rplanes.search import portfolio
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.deadline import deadline_upper, refuted, solve_within
 from rplanes.search.formulations import FORMULATIONS
@@ -189,6 +190,7 @@ def _unimproved(search: Search, lower: int, stopped: bool, run: Run | None = Non
         search.quick_makespan,
         ground_seconds=0.0 if run is None else run.ground_seconds,
         solve_seconds=0.0 if run is None else run.solve_seconds,
+        statistics={} if run is None else run.statistics,
         reason=f"the solver found no plan shorter than {before} ({plan.makespan} ticks) {why}",
         strategy=search.strategy,
         stopped=stopped,
@@ -260,6 +262,25 @@ def _solve(
     size = ground_estimate(graph, bounds, upper)
     strategy = plan_strategy(size, upper - bounds.lower, options)
     search = Search(task, clock, bounds, quick, quick.makespan, strategy)
+    if portfolio.applies(options):  # both sides at once, one thread each
+        return portfolio.solve_portfolio(
+            portfolio.Task(
+                model,
+                list(goals),
+                list(task.facts),
+                graph,
+                bounds,
+                task.start,
+                quick,
+                options,
+                strategy,
+                size,
+                clock.began,
+                listing=not mid_work(task.start),
+            ),
+            clock.report,
+            stop,
+        )
     if strategy.formulation != LIST:
         return _search_schedule(search, size, upper)
     clock.report(
@@ -369,4 +390,5 @@ def _found(search: Search, run: Run, makespan: int, exhausted: bool, lower: int)
         costs=run.best_cost,
         strategy=search.strategy,
         stopped=run.stopped() and not exhausted,
+        statistics=run.statistics,
     )
