@@ -5,6 +5,7 @@
 % Reads:
 %   goal(G,S), target(G,X), replacement(G,R), script_step(S,I,C,Role)
 %   dismantle_step(X,I,C), reassemble_step(X,I,C), blocker(X), init_status(X,S), unit(X), spare(X),
+%   stays_off(X) (a unit that is not put back: it has no reassemble list),
 %   init_after(X,C) (a mid-work start: the last action done on X)
 % Defines:
 %   effect(C,S1,S2)    abstract action C turns status S1 into S2
@@ -44,7 +45,7 @@ taken_out(X) :- target(_,X), script_it(X,R,C), not script_it(X,R+1,_), effect(C,
 
 it(X,1,R,C) :- script_it(X,R,C).
 it(X,2,I,C) :- blocker(X), not taken_out(X), dismantle_step(X,I,C).
-it(X,3,I,C) :- blocker(X), not taken_out(X), reassemble_step(X,I,C).
+it(X,3,I,C) :- blocker(X), not taken_out(X), not stays_off(X), reassemble_step(X,I,C).
 
 all(X,N,L,C) :- it(X,L,R,C), B = #count{ L2,R2 : it(X,L2,R2,_), L2 < L }, N = R + B.
 involved(X) :- all(X,_,_,_).
@@ -77,8 +78,8 @@ carry(act(X,N),act(X,N+1)) :- seq(X,N,L,C1), seq(X,N+1,L,C2), take(C1), put(C2).
 % Test
 % every action in the status it needs (R6)
 :- seq(X,N,_,C), state(X,N-1,S), not effect(C,S,_).
-% a dismantled unit ends attached again (R10)
-:- blocker(X), not taken_out(X), not final(X,attached).
+% a dismantled unit ends attached again, unless it stays off (R10)
+:- blocker(X), not taken_out(X), not stays_off(X), not final(X,attached).
 % a part is taken off and fixed on at most once per plan
 :- involved(X), #count{ N : seq(X,N,_,C), unfix(C) } > 1.
 :- involved(X), #count{ N : seq(X,N,_,C), fix(C) } > 1.

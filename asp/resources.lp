@@ -3,7 +3,7 @@
 % Reads:
 %   step(S), step_part(S,X), step_kind(S,K), step_verb(S,V), where(S,P), may_act(X,A,R),
 %   part_tool(X,K), part_bare(X), arm(A,I), bare_tool(A,K), tool(K), tool_rack(P),
-%   kind_duration(K,D), verb_duration(V,D)
+%   kind_duration(K,D), verb_duration(V,D), own_ticks(S) (durations.lp: the part's own wins)
 % Defines:
 %   job(J)             J is a step or a tool change: rel(K) (put K back), acq(K) (take K)
 %   dur(J,D)           job J lasts D ticks
@@ -25,8 +25,8 @@ ticks(K,1) :- K = (move;release;acquire;act;unplug;plug), not kind_duration(K,_)
 move_ticks(D) :- ticks(move,D).
 
 has_verb_ticks(S) :- step_verb(S,V), verb_duration(V,_).
-dur(S,D) :- step_verb(S,V), verb_duration(V,D).
-dur(S,D) :- step(S), not has_verb_ticks(S), step_kind(S,K), ticks(K,D).
+dur(S,D) :- step_verb(S,V), verb_duration(V,D), not own_ticks(S).
+dur(S,D) :- step(S), not has_verb_ticks(S), not own_ticks(S), step_kind(S,K), ticks(K,D).
 
 can_take(A,K) :- arm(A,_), tool(K).
 can_take(A,K) :- bare_tool(A,K).

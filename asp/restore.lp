@@ -6,7 +6,7 @@
 % plugged in again there.
 %
 % Reads:
-%   unit(X), init_status(X,S), connects(X,K), init_plugged(X,K), involved(X)
+%   unit(X), init_status(X,S), connects(X,K), init_plugged(X,K), involved(X), stays_off(X)
 % Defines:
 %   out_of_place(X)    unit X is not attached at the start
 %   blocker(X)         (also) a unit out of place: it is dismantled and put back (lists.lp)
@@ -14,7 +14,8 @@
 %   step(plug(X,K))    (also) the plug of a replug (sites.lp gives its part, verb and place)
 
 % Define
-out_of_place(X) :- unit(X), init_status(X,S), S != attached.
+% a unit that stays off is left as it is (put-back: false)
+out_of_place(X) :- unit(X), init_status(X,S), S != attached, not stays_off(X).
 blocker(X) :- out_of_place(X).
 
 replug(X,K) :- unit(X), connects(X,K), init_status(X,attached), not init_plugged(X,K),

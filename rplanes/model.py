@@ -20,12 +20,15 @@ ABSTRACT_ACTIONS = (
     "replace",
     "adjust-in",
     "adjust-out",
+    "inspect",
 )
 TAKES = frozenset({"detach", "remove", "unstow"})  # pick the part up (R7)
 PUTS = frozenset({"stow", "attach", "replace"})  # set the part down (R7)
 UNFIX = frozenset({"detach", "remove"})  # attached -> loose (R5, R8)
 FIX = frozenset({"attach", "replace"})  # loose -> attached (R5, R8)
 ADJUSTS = frozenset({"adjust-in", "adjust-out"})
+# Acts at the part's place that leave it attached as it was: the adjusts and inspect.
+IN_PLACE = ADJUSTS | {"inspect"}
 # The status each abstract action leaves its part in (docs/reference.md, Abstract actions
 # and status).
 LEAVES_STATUS = {
@@ -37,11 +40,14 @@ LEAVES_STATUS = {
     "replace": "attached",
     "adjust-in": "attached",
     "adjust-out": "attached",
+    "inspect": "attached",
 }
 ROLES = ("target", "replacement")
 BARE = "bare"  # a tool field naming the acting arm's own bare tool
 HOME = "home"  # the place where the arms start
 PRIMITIVE_KINDS = ("move", "release", "acquire", "act", "unplug", "plug")
+# The kinds a part's own `durations` may name (the others are not a part's primitives).
+PART_DURATION_KINDS = ("act", "unplug", "plug")
 
 DEFAULT_DISMANTLE = ("detach", "stow")
 DEFAULT_REASSEMBLE = ("unstow", "attach")
@@ -69,6 +75,8 @@ class Part:
     unplug: str | None = None
     plug: str | None = None
     connects: tuple[str, ...] = ()
+    put_back: bool = True  # False: once dismantled, never reassembled (it stays off)
+    durations: Mapping[str, int] = field(default_factory=dict)  # this part's verb or kind -> ticks
 
 
 @dataclass(frozen=True)
@@ -136,10 +144,13 @@ class Model:
         """Return every direct comes-before pair (before, after), in file order."""
         return [(u.name, v) for u in self.units.values() for v in u.comes_before]
 
-    def duration(self, kind: str, verb: str | None = None) -> int:
-        """Return the ticks of a primitive: by verb if given and listed, else by kind, else 1."""
-        if verb is not None and verb in self.durations:
-            return self.durations[verb]
+    def duration(self, kind: str, verb: str | None = None, part: str | None = None) -> int:
+        """Return the ticks of a primitive: the part's own verb, then its kind, then the
+        model's verb, then the model's kind, else 1."""
+        own = self.part(part).durations if part is not None else {}
+        for table, key in ((own, verb), (own, kind), (self.durations, verb)):
+            if key is not None and key in table:
+                return table[key]
         return self.durations.get(kind, 1)
 
 

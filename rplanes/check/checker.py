@@ -156,7 +156,7 @@ def _fields(model: Model, step: Step) -> list[Violation]:
         found.append(at("R2", step, f"names an unknown tool {step.tool!r}"))
     if step.kind == "move" and step.place not in _places(model):
         found.append(at("R3", step, f"moves to an unknown place {step.place!r}"))
-    ticks = model.duration(step.kind, verb)
+    ticks = model.duration(step.kind, verb, step.unit if step.kind in PART_KINDS else None)
     if step.end - step.start != ticks:
         span = step.end - step.start
         found.append(

@@ -10,7 +10,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 from rplanes.model import (
-    ADJUSTS,
+    IN_PLACE,
     ROLES,
     SEED_SCRIPTS,
     UNFIX,
@@ -32,7 +32,7 @@ NEEDS: Mapping[str, str] = {
     "unstow": STOWED,
     "attach": LOOSE,
     "replace": LOOSE,
-    **{a: ATTACHED for a in ADJUSTS},
+    **{a: ATTACHED for a in IN_PLACE},
 }
 LEAVES: Mapping[str, str] = {
     "detach": LOOSE,
@@ -41,7 +41,7 @@ LEAVES: Mapping[str, str] = {
     "unstow": LOOSE,
     "attach": ATTACHED,
     "replace": ATTACHED,
-    **{a: ATTACHED for a in ADJUSTS},
+    **{a: ATTACHED for a in IN_PLACE},
 }
 
 
@@ -189,11 +189,18 @@ def _action_lists(
 ) -> tuple[dict[str, tuple[Job, ...]], list[str]]:
     lists = _script_lists(model, goals)
     problems: list[str] = []
-    # a unit out of place at a mid-work start goes back, unless a goal takes it out (R10)
-    out_of_place = {n for n in model.units if start.status.get(n, ATTACHED) != ATTACHED}
+    # a unit out of place at a mid-work start goes back, unless a goal takes it out or it
+    # stays off (R10)
+    out_of_place = {
+        n
+        for n, unit in model.units.items()
+        if start.status.get(n, ATTACHED) != ATTACHED and unit.put_back
+    }
     for name in sorted((dismantled | out_of_place) - _taken_out(model, goals, start)):
         unit = model.units[name]
-        for segment, actions in (("dismantle", unit.dismantle), ("reassemble", unit.reassemble)):
+        # a unit that stays off has no reassemble list (put-back: false)
+        reassemble = unit.reassemble if unit.put_back else ()
+        for segment, actions in (("dismantle", unit.dismantle), ("reassemble", reassemble)):
             for action in actions:
                 if action not in unit.actions:
                     problems.append(f"{name} has no {action!r} in its action table")

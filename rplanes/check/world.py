@@ -3,8 +3,9 @@
 Conditions are checked when a step starts and effects happen when it ends;
 at one tick every end comes before every start (docs/reference.md, Primitives).
 This covers R2 (tools held and in the rack), R3 (where each arm is), the
-status half of R6 and the attached half of R8; unplugs and plugs change no
-status, so which connections are plugged is left to the job count (R10).
+status half of R6 and the attached half of R8, and that an inspect finds its
+part plugged everywhere (R8); unplugs and plugs change no status, so which
+connections end plugged is left to the job count (R10).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ class World:
     rack: set[str]  # tools in the tool rack
     status: dict[str, str]
     stored_at: dict[str, str]
+    plugged: set[tuple[str, str]] = field(default_factory=set)  # (part, connection place)
     found: list[Violation] = field(default_factory=list)
 
 
@@ -46,6 +48,7 @@ def start_world(ctx: Context) -> World:
         rack=every_tool - {t for t in held.values() if t is not None},
         status=status,
         stored_at={name: where for name, where in stored_at.items() if status.get(name) == STOWED},
+        plugged=set(start.plugged),
     )
 
 
@@ -114,6 +117,11 @@ def _begin_part_step(ctx: Context, world: World, step: Step) -> None:
         if NEEDS[action] != status:
             found = f"needs {part} {NEEDS[action]}, but it is {status}"
             world.found.append(at("R6", step, found))
+        if action == "inspect":
+            loose = [k for k in ctx.jobs.connections.get(part, ()) if (part, k) not in world.plugged]
+            if loose:
+                found = f"inspects {part} while it is unplugged at {', '.join(loose)}"
+                world.found.append(at("R8", step, found))
         return
     if step.place in ctx.jobs.connections.get(part, ()):
         _where(world, step, step.place)
@@ -153,6 +161,10 @@ def _finish(ctx: Context, world: World, step: Step) -> None:
         world.held[step.arm] = step.tool
     elif step.kind == "act":
         _finish_act(ctx, world, step.unit or "", step.action or "")
+    elif step.kind == "unplug":
+        world.plugged.discard((step.unit or "", step.place or ""))
+    elif step.kind == "plug":
+        world.plugged.add((step.unit or "", step.place or ""))
 
 
 def _finish_act(ctx: Context, world: World, part: str, action: str) -> None:

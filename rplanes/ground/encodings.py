@@ -11,8 +11,10 @@ TASK_FILES = (
     "restore.lp",
     "lists.lp",
     "sites.lp",
+    "inspect.lp",
     "access.lp",
     "resources.lp",
+    "durations.lp",
     "faults.lp",
 )
 # Time-stepped rules over `#program step(t).`: the schedule and its rules.

@@ -16,11 +16,13 @@ from clingo import Function, Number, String, Symbol
 
 from rplanes.model import (
     BARE,
+    PART_DURATION_KINDS,
     PRIMITIVE_KINDS,
     UNFIX,
     Goal,
     Model,
     Part,
+    Spare,
     StartState,
     default_start,
 )
@@ -64,6 +66,10 @@ SIGNATURES: dict[tuple[str, int], str] = {
     ("script_step", 4): "script_step(S,I,C,R): the I-th step of script S does C on role R",
     ("kind_duration", 2): "kind_duration(K,D): primitives of kind K last D ticks",
     ("verb_duration", 2): "verb_duration(V,D): primitives with verb V last D ticks",
+    # real jobs (docs/reference.md, Real jobs); none of these is written for a model without them
+    ("stays_off", 1): "stays_off(X): once dismantled, unit X is not put back (put-back: false)",
+    ("part_kind_duration", 3): "part_kind_duration(X,K,D): part X's primitives of kind K last D",
+    ("part_verb_duration", 3): "part_verb_duration(X,V,D): part X's primitives with verb V last D",
 }
 
 
@@ -116,6 +122,18 @@ def _part_facts(part: Part, model: Model, lost: frozenset[str]) -> Iterable[Fact
         yield _f("unplug_verb", name, _s(part.unplug))
     if part.plug is not None:
         yield _f("plug_verb", name, _s(part.plug))
+    yield from _real_job_facts(part)
+
+
+def _real_job_facts(part: Part) -> Iterable[Fact]:
+    """Yield the facts of a part's real-job fields: only those it writes."""
+    name = _s(part.name)
+    if not part.put_back and not isinstance(part, Spare):
+        yield _f("stays_off", name)
+    for key, ticks in part.durations.items():
+        if key in PART_DURATION_KINDS:
+            yield _f("part_kind_duration", name, Function(key), Number(ticks))
+        yield _f("part_verb_duration", name, _s(key), Number(ticks))
 
 
 def _model_facts(

@@ -29,6 +29,7 @@ from rplanes.load.validate import (
     script_problems,
     suggest,
 )
+from rplanes.load.realjobs import check_real_jobs
 from rplanes.model import BARE, PRIMITIVE_KINDS
 
 __all__ = ["check_draft"]
@@ -63,6 +64,7 @@ def check_draft(report: Report, draft: Draft, meaning: bool = True) -> None:
                 key: Key = ("scripts", name) if index is None else ("scripts", name, index)
                 report.add(key, message, "reorder or change the script's steps")
     _check_durations(report, draft)
+    check_real_jobs(report, draft)
 
 
 def _check_robot(report: Report, model: Draft) -> None:
@@ -200,7 +202,7 @@ def _check_merged(
         check_reach(
             report, (*part.key, "tool"), label, str(values.tool), values.arms or (), model.robot
         )
-    if part.key[0] == "units" and run(_LISTS):
+    if part.key[0] == "units" and (run(_LISTS) or "put_back" in mine):
         _check_lists(report, part, replace(values, actions=values.actions or {}))
     if part.connects and "unplug" not in bad and "plug" not in bad:
         lacking = [name for name in ("unplug", "plug") if getattr(values, name) is None]
@@ -229,7 +231,8 @@ def _check_lists(report: Report, part: WrittenPart, values: Fields) -> None:
         label,
         values.actions or {},
         values.dismantle or (),
-        values.reassemble or (),
+        () if values.put_back is False else values.reassemble or (),
+        put_back=values.put_back is not False,
     )
 
 

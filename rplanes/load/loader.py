@@ -127,5 +127,7 @@ def _part(kind: type[P], model: Draft, part: WrittenPart, **extra: Any) -> P:
         reassemble=_need(values.reassemble),
         unplug=values.unplug,
         plug=values.plug,
+        put_back=values.put_back is not False,
+        durations=dict(values.durations or {}),
         **extra,
     )

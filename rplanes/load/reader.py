@@ -46,7 +46,17 @@ __all__ = [
 
 TOP_KEYS = ("object", "robot", "families", "units", "spares", "scripts", "durations")
 ROBOT_KEYS = ("arms", "bare", "tools", "tool-rack")
-FAMILY_KEYS = ("tool", "arms", "actions", "dismantle", "reassemble", "unplug", "plug")
+FAMILY_KEYS = (
+    "tool",
+    "arms",
+    "actions",
+    "dismantle",
+    "reassemble",
+    "unplug",
+    "plug",
+    "put-back",
+    "durations",
+)
 UNIT_KEYS = ("family", "comes-before", "comes-after", "connects", *FAMILY_KEYS)
 SPARE_KEYS = ("family", "location", *FAMILY_KEYS)
 
@@ -91,6 +101,8 @@ class Fields:
     reassemble: tuple[str, ...] | None = None
     unplug: str | None = None
     plug: str | None = None
+    put_back: bool | None = None
+    durations: dict[str, int] | None = None
 
     def written(self) -> frozenset[str]:
         """Return the names of the fields that have a value."""
@@ -299,8 +311,21 @@ class _Reader:
                 self.own(out, name, tuple(arms) if arms else None)
             elif name == "actions":
                 self.own(out, name, self.actions(value, (*key, name)))
+            elif name == "put-back":
+                self.own(out, "put_back", self.flag(value, (*key, name)))
+            elif name == "durations":
+                self.own(out, name, self.durations(value, (*key, name)))
             else:
                 self.own(out, name, self.action_list(value, (*key, name)))
+
+    def flag(self, node: yaml.Node, key: Key) -> bool | None:
+        """Read `true` or `false`, or return None after reporting anything else."""
+        text = self.name(node, key)
+        if text in ("true", "false"):
+            return text == "true"
+        if text is not None:
+            self.report.add(key, f"expected true or false, found `{text}`", "write true or false")
+        return None
 
     def own(self, out: WrittenPart, name: str, value: object) -> None:
         """Set family field `name` of `out`, or mark it unreadable when `value` is None."""
@@ -383,18 +408,18 @@ class _Reader:
             ok = False
         return ScriptStep(action, role) if ok else None
 
-    def durations(self, node: yaml.Node) -> dict[str, int]:
-        """Read durations: primitive kind or verb -> a positive number of ticks."""
+    def durations(self, node: yaml.Node, key: Key = ("durations",)) -> dict[str, int]:
+        """Read durations (the model's, or a part's at `key`): kind or verb -> positive ticks."""
         out: dict[str, int] = {}
-        for name, value in (self.mapping(node, ("durations",)) or {}).items():
-            text = self.name(value, ("durations", name))
+        for name, value in (self.mapping(node, key) or {}).items():
+            text = self.name(value, (*key, name))
             if text is None:
                 continue
             if re.fullmatch(r"[0-9]+", text) and int(text) > 0:
                 out[name] = int(text)
             else:
                 self.report.add(
-                    ("durations", name),
+                    (*key, name),
                     f"a duration is a positive whole number of ticks, found `{text}`",
                     "write e.g. 1 or 3",
                 )
@@ -412,6 +437,8 @@ def merged(family: WrittenPart, part: WrittenPart) -> tuple[Fields, set[str]]:
     out = replace(family.own, **{name: getattr(part.own, name) for name in own})
     if family.own.actions is not None and part.own.actions is not None:
         out.actions = {**family.own.actions, **part.own.actions}
+    if family.own.durations is not None and part.own.durations is not None:
+        out.durations = {**family.own.durations, **part.own.durations}
     inherited = {name for name in family.bad if name == "actions" or name not in own}
     bad = part.bad | inherited
     return with_defaults(out), bad

@@ -37,6 +37,7 @@ NEEDS: Mapping[str, str] = {
     "replace": "loose",
     "adjust-in": "attached",
     "adjust-out": "attached",
+    "inspect": "attached",
 }
 LEAVES: Mapping[str, str] = LEAVES_STATUS  # the status each action leaves
 _ORDER = "order the list by status: detach/remove, stow, unstow, attach/replace"
@@ -127,11 +128,13 @@ def check_lists(
     actions: Mapping[str, ActionEntry],
     dismantle: Sequence[str],
     reassemble: Sequence[str],
+    put_back: bool = True,
 ) -> None:
     """Check that a unit's action table has every action its lists need and the lists fit together.
 
     The dismantle list runs from `attached` and must leave the unit not attached;
-    the reassemble list runs on from there and must end attached. `key_of(field,
+    the reassemble list runs on from there and must end attached (a unit that is
+    not put back has none). `key_of(field,
     index)` names where the list (or, with index None, the whole field) is written.
     """
     for name, steps in (("dismantle", dismantle), ("reassemble", reassemble)):
@@ -155,6 +158,8 @@ def check_lists(
             f"dismantle leaves {label} attached, so it would still be in the way",
             "include detach or remove in dismantle",
         )
+        return
+    if not put_back:
         return
     index, status = first_misstep(reassemble, status)
     if index is not None:
