@@ -118,7 +118,9 @@ def _begin_part_step(ctx: Context, world: World, step: Step) -> None:
             found = f"needs {part} {NEEDS[action]}, but it is {status}"
             world.found.append(at("R6", step, found))
         if action == "inspect":
-            loose = [k for k in ctx.jobs.connections.get(part, ()) if (part, k) not in world.plugged]
+            loose = [
+                k for k in ctx.jobs.connections.get(part, ()) if (part, k) not in world.plugged
+            ]
             if loose:
                 found = f"inspects {part} while it is unplugged at {', '.join(loose)}"
                 world.found.append(at("R8", step, found))

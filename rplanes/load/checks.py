@@ -18,6 +18,7 @@ from rplanes.load.reader import (
     part_label,
     with_defaults,
 )
+from rplanes.load.realjobs import check_real_jobs
 from rplanes.load.validate import (
     Key,
     Report,
@@ -29,7 +30,6 @@ from rplanes.load.validate import (
     script_problems,
     suggest,
 )
-from rplanes.load.realjobs import check_real_jobs
 from rplanes.model import BARE, PRIMITIVE_KINDS
 
 __all__ = ["check_draft"]
@@ -225,14 +225,16 @@ def _check_lists(report: Report, part: WrittenPart, values: Fields) -> None:
         return (*part.key, "actions") if "actions" in mine else part.key
 
     label = part_label(part)
+    # an unreadable put-back has been reported; its reassemble list is not judged on a guess
+    put_back = values.put_back is not False and "put_back" not in part.bad
     check_lists(
         report,
         key_of,
         label,
         values.actions or {},
         values.dismantle or (),
-        () if values.put_back is False else values.reassemble or (),
-        put_back=values.put_back is not False,
+        () if not put_back else values.reassemble or (),
+        put_back=put_back,
     )
 
 

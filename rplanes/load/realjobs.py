@@ -62,7 +62,7 @@ def _check_part_durations(report: Report, part: WrittenPart, verbs: set[str]) ->
                 f"give {name} in the model's top-level durations",
             )
             continue
-        known = [*PART_DURATION_KINDS, *sorted(verbs)]
+        known = [*PART_DURATION_KINDS, *sorted(verbs - set(PART_DURATION_KINDS))]
         report.add(
             key,
             f"{name} is neither a verb of {label} nor a kind of its primitives"

@@ -1,0 +1,448 @@
+"""Real jobs: parts that stay off, a part's own durations, inspect (docs/reference.md, Real jobs).
+
+Each key through the loader (its errors, exit 2), the facts, the encodings on
+tiny facts (exact atoms or unsatisfiability), the checker (hand-made plans that
+break the amended rules) and the solver on small models, every plan checked and
+its lower bound never above the proven optimum.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+from asp_util import expect_atoms, expect_unsat, task_atoms
+from task_facts import SCRIPTS, SITES, plain, unit
+
+from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, plan
+from rplanes.check.checker import format_violations
+from rplanes.ground.facts import build_facts, facts_text
+from rplanes.load.loader import load_model, model_from_text
+from rplanes.plan import Plan, Step
+
+ROOT = Path(__file__).resolve().parents[1]
+LISTS_PUT = (*SITES, "inspect.lp")
+
+# A small object: a handrail that goes into a bag and stays off, a panel held by
+# a bolt group that is backed out and left out, a box behind the panel that is
+# swapped and tested once it is in, plugged into a bus.
+SMALL = """
+object: small-repair
+robot:
+  arms: [a1, a2]
+  bare: {a1: g1, a2: g2}
+  tools: [driver]
+  tool-rack: caddy
+families:
+  rail:
+    tool: bare
+    arms: [a1, a2]
+    put-back: false
+    actions: {detach: [unbolt, free], stow: [bag, bag]}
+  bolts:
+    tool: driver
+    arms: [a1, a2]
+    put-back: false
+    actions: {detach: [back-out, out]}
+    dismantle: [detach]
+    durations: {back-out: 3}
+  panel:
+    tool: bare
+    arms: [a1, a2]
+    actions:
+      detach: [open, open]
+      attach: [close, closed]
+    dismantle: [detach]
+    reassemble: [attach]
+  box:
+    tool: bare
+    arms: [a1, a2]
+    unplug: unplug
+    plug: plug
+    actions:
+      remove: [pull, free]
+      stow: [bag, bag]
+      unstow: [unpack, free]
+      replace: [seat, seated]
+      inspect: [test, tested]
+    dismantle: [remove, stow]
+    reassemble: [unstow, replace]
+    durations: {test: 2}
+  bus:
+    tool: bare
+    arms: [a1, a2]
+    actions: {detach: [pull, free], attach: [seat, seated]}
+    dismantle: [detach]
+    reassemble: [attach]
+units:
+  rail: {family: rail, comes-before: [bolts]}
+  bolts: {family: bolts, comes-before: [panel]}
+  panel: {family: panel, comes-before: [box]}
+  box: {family: box, connects: [bus]}
+  bus: {family: bus}
+spares:
+  new-box: {family: box, location: kit}
+scripts:
+  swap-and-test: [remove target, stow target, unstow replacement, replace replacement,
+                  inspect replacement]
+"""
+
+GOAL = Goal("swap-and-test", "box", "new-box")
+
+
+@pytest.fixture(scope="module")
+def small() -> Model:
+    return model_from_text(SMALL, "small.yaml")
+
+
+@pytest.fixture(scope="module")
+def small_plan(small: Model) -> Plan:
+    result = plan(small, [GOAL], SolveOptions(time_limit=60))
+    assert result.plan is not None and result.status is Status.OPTIMAL
+    return result.plan
+
+
+# The loader
+
+
+def test_laser_station_facts_are_byte_identical() -> None:
+    laser = load_model(ROOT / "facts" / "laser-station.yaml")
+    goals = [Goal("stow", "radar-rt-cable"), Goal("swap", "door1", "new-door")]
+    expected = (ROOT / "tests" / "data" / "laser-station-facts.lp").read_text()
+    assert facts_text(build_facts(laser, goals)) == expected
+
+
+def test_the_keys_are_read_and_merged(small: Model) -> None:
+    assert not small.units["rail"].put_back and not small.units["bolts"].put_back
+    assert small.units["box"].put_back and small.spares["new-box"].put_back
+    assert small.units["bolts"].durations == {"back-out": 3}
+    assert small.duration("act", "back-out", "bolts") == 3
+    assert small.duration("act", "test", "new-box") == 2
+    assert small.duration("act", "test") == 1
+    # the rail has no reassemble entries in its table: it is never put back
+    assert "attach" not in small.units["rail"].actions
+
+
+def test_a_unit_overrides_its_family_durations_key_by_key() -> None:
+    text = SMALL.replace(
+        "  bolts: {family: bolts, comes-before: [panel]}",
+        "  bolts: {family: bolts, comes-before: [panel], durations: {act: 5}}",
+    )
+    model = model_from_text(text)
+    assert model.units["bolts"].durations == {"back-out": 3, "act": 5}
+    assert model.duration("act", "back-out", "bolts") == 3  # the verb wins over the kind
+
+
+def _problems(text: str) -> list[str]:
+    with pytest.raises(ModelError) as info:
+        model_from_text(text, "t.yaml")
+    return [str(p) for p in info.value.problems]
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "says"),
+    [
+        (
+            "  new-box: {family: box, location: kit}",
+            "  new-box: {family: box, location: kit, put-back: false}",
+            "t.yaml:56:41: spares.new-box.put-back: spare new-box is never dismantled",
+        ),
+        (
+            "    put-back: false\n    actions: {detach: [unbolt",
+            "    put-back: never\n    actions: {detach: [unbolt",
+            "t.yaml:12:5: families.rail.put-back: expected true or false, found `never`",
+        ),
+        (
+            "    durations: {back-out: 3}",
+            "    durations: {back-in: 3}",
+            "families.bolts.durations.back-in: back-in is neither a verb of family bolts",
+        ),
+        (
+            "    durations: {back-out: 3}",
+            "    durations: {move: 3}",
+            "families.bolts.durations.move: move is a primitive of the robot, not of family",
+        ),
+        (
+            "    durations: {back-out: 3}",
+            "    durations: {back-out: 0}",
+            "families.bolts.durations.back-out: a duration is a positive whole number",
+        ),
+        (
+            "    dismantle: [remove, stow]\n    reassemble: [unstow, replace]\n    durations",
+            "    dismantle: [inspect, remove, stow]\n    reassemble: [unstow, replace]\n"
+            "    durations",
+            "families.box.dismantle[0]: dismantle needs inspect, which the action table",
+        ),
+    ],
+)
+def test_bad_real_job_keys_are_reported_where_written(old: str, new: str, says: str) -> None:
+    text = SMALL.replace(old, new)
+    if "inspect, remove" in new:
+        text = text.replace("      inspect: [test, tested]\n", "").replace("{test: 2}", "{pull: 2}")
+    assert text != SMALL
+    found = _problems(text)
+    assert any(says in p for p in found), found
+    assert len(found) == 1, found  # and nothing else follows from it
+
+
+def test_put_back_true_needs_a_reassemble_list_that_fits() -> None:
+    text = SMALL.replace(
+        "    put-back: false\n    actions: {detach: [unbolt", "    actions: {detach: [unbolt"
+    )
+    found = _problems(text)
+    assert any(
+        "reassemble needs attach, which the action table of family rail lacks" in p for p in found
+    )
+
+
+def test_bad_key_exits_2_with_a_fix(tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(SMALL.replace("durations: {back-out: 3}", "durations: {back-in: 3}"))
+    run = subprocess.run(
+        [sys.executable, "-m", "rplanes", "show", str(path)],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 2, run.stderr
+    assert "durations.back-in" in run.stderr and "use one of: act, unplug, plug" in run.stderr
+    assert "Traceback" not in run.stderr
+
+
+def test_the_schema_accepts_the_new_keys() -> None:
+    import jsonschema
+    import yaml
+
+    from rplanes.load.schema import model_schema
+
+    validator = jsonschema.Draft202012Validator(model_schema())
+    for path in (ROOT / "facts" / "hubble-sm4-stis.yaml", None):
+        doc = yaml.safe_load(SMALL if path is None else path.read_text())
+        assert list(validator.iter_errors(doc)) == []
+    doc = yaml.safe_load(SMALL)
+    doc["families"]["rail"]["durations"] = {"unbolt": 0}
+    assert list(validator.iter_errors(doc)) != []
+
+
+# The facts
+
+
+def test_facts_name_only_what_the_model_writes(small: Model) -> None:
+    text = facts_text(build_facts(small, [GOAL]))
+    assert 'stays_off("rail").' in text and 'stays_off("bolts").' in text
+    assert 'stays_off("box")' not in text
+    assert 'part_verb_duration("bolts","back-out",3).' in text
+    assert 'part_verb_duration("new-box","test",2).' in text
+    assert "part_kind_duration" not in text
+
+
+# The encodings, on tiny facts
+
+# a unit `a` in front of `c`; `a` stays off
+STAYS_OFF = (
+    unit("a")
+    + unit("c")
+    + plain("a", "c")
+    + 'stays_off(a). comes_before(a,c). goal(1,"adjust-in"). target(1,c).\n'
+)
+
+
+def test_a_unit_that_stays_off_has_no_reassemble_list() -> None:
+    expect_atoms(
+        SCRIPTS + STAYS_OFF,
+        "seq",
+        files=LISTS_PUT,
+        equal=["seq(a,1,2,detach)", "seq(a,2,2,stow)", "seq(c,1,1,adjust_in)"],
+    )
+    expect_atoms(
+        SCRIPTS + STAYS_OFF,
+        "final",
+        files=LISTS_PUT,
+        equal=["final(a,stowed)", "final(c,attached)"],
+    )
+
+
+def test_without_stays_off_it_goes_back() -> None:
+    facts = SCRIPTS + STAYS_OFF.replace("stays_off(a). ", "")
+    found = task_atoms(facts, "seq", files=LISTS_PUT)
+    assert found is not None and "seq(a,4,3,attach)" in found
+
+
+def test_restore_leaves_a_unit_that_stays_off_as_it_is() -> None:
+    facts = unit("a", status="loose") + plain("a") + "stays_off(a).\n"
+    files = ("dismantle.lp", "restore.lp", "lists.lp")
+    expect_atoms(facts, "out_of_place", "seq", files=files, equal=[])
+    facts = unit("a", status="loose") + plain("a")
+    expect_atoms(
+        facts,
+        "out_of_place",
+        "seq",
+        files=files,
+        equal=["out_of_place(a)", "seq(a,2,2,stow)", "seq(a,3,3,unstow)", "seq(a,4,3,attach)"],
+    )
+
+
+def test_a_part_s_own_durations_win_verb_first() -> None:
+    facts = (
+        SCRIPTS
+        + unit("c")
+        + plain("c")
+        + 'goal(1,"adjust-in"). target(1,c). may_act(c,r,1). arm(r,1). part_bare(c).'
+        + ' bare_tool(r,g). tool_rack(k). verb_duration("tighten",7).\n'
+    )
+    dur = ("resources.lp", "durations.lp")
+    files = (*SITES, *dur)
+    expect_atoms(
+        facts, "dur", files=files, equal=["dur(act(c,1),7)", "dur(acq(g),1)", "dur(rel(g),1)"]
+    )
+    expect_atoms(
+        facts + "part_kind_duration(c,act,4).\n",
+        "dur",
+        files=files,
+        equal=["dur(act(c,1),4)", "dur(acq(g),1)", "dur(rel(g),1)"],
+    )
+    expect_atoms(
+        facts + 'part_kind_duration(c,act,4). part_verb_duration(c,"tighten",2).\n',
+        "dur",
+        files=files,
+        equal=["dur(act(c,1),2)", "dur(acq(g),1)", "dur(rel(g),1)"],
+    )
+
+
+INSPECT = (
+    'script_step("test",1,inspect,target). goal(1,"test"). target(1,c).\n'
+    + unit("c")
+    + plain("c")
+    + 'table(c,inspect,"test",tested). connects(c,k). init_plugged(c,k). unit(k).'
+    + ' init_status(k,attached). unplug_verb(c,"u"). plug_verb(c,"p").\n'
+)
+
+
+def test_an_inspect_of_an_untouched_part_needs_no_plug_or_unplug() -> None:
+    expect_atoms(INSPECT, "step", "prec", files=LISTS_PUT, equal=["step(act(c,1))"])
+
+
+def test_an_inspect_after_a_fix_follows_the_plugs_one_before_a_take_precedes_the_unplugs() -> None:
+    facts = (
+        'script_step("t",1,inspect,target). script_step("t",2,detach,target).'
+        ' script_step("t",3,attach,target). script_step("t",4,inspect,target).'
+        ' goal(1,"t"). target(1,c).\n'
+        + unit("c")
+        + plain("c")
+        + 'table(c,inspect,"test",tested). connects(c,k). init_plugged(c,k).'
+        ' unplug_verb(c,"u"). plug_verb(c,"p").\n'
+    )
+    expect_atoms(
+        facts,
+        "prec",
+        files=LISTS_PUT,
+        equal=[
+            "prec(act(c,1),act(c,2))",
+            "prec(act(c,2),act(c,3))",
+            "prec(act(c,3),act(c,4))",
+            "prec(act(c,1),unplug(c,k))",  # inspect.lp: the first inspect before the unplug
+            "prec(unplug(c,k),act(c,2))",
+            "prec(act(c,3),plug(c,k))",
+            "prec(plug(c,k),act(c,4))",  # inspect.lp: the second inspect after the plug
+        ],
+    )
+
+
+def test_an_inspect_before_a_take_of_a_part_unplugged_at_the_start_is_impossible() -> None:
+    facts = (
+        'script_step("t",1,inspect,target). script_step("t",2,remove,target).'
+        ' script_step("t",3,stow,target). goal(1,"t"). target(1,c).\n'
+        + unit("c")
+        + plain("c")
+        + 'table(c,inspect,"test",tested). connects(c,k).'
+        ' unplug_verb(c,"u"). plug_verb(c,"p").\n'
+    )
+    expect_unsat(facts, files=LISTS_PUT)
+
+
+# The checker, on hand-made changes of a valid plan
+
+
+def _broken(small: Model, p: Plan) -> str:
+    return format_violations(check_plan(small, p, start=None))
+
+
+def test_the_small_plan_is_valid_and_leaves_the_rail_and_bolts_off(
+    small: Model, small_plan: Plan
+) -> None:
+    assert check_plan(small, small_plan) == []
+    acts = [(s.unit, s.action) for s in small_plan.steps if s.kind == "act"]
+    assert ("rail", "stow") in acts and ("bolts", "detach") in acts
+    assert not any(u in ("rail", "bolts") and a in ("attach", "unstow") for u, a in acts)
+    assert ("panel", "attach") in acts  # put-back true: the panel goes back
+    test = next(s for s in small_plan.steps if s.action == "inspect")
+    plug = next(s for s in small_plan.steps if s.kind == "plug")
+    assert test.unit == "new-box" and plug.end <= test.start and test.end - test.start == 2
+    bolts = next(s for s in small_plan.steps if s.unit == "bolts")
+    assert bolts.end - bolts.start == 3
+
+
+def test_putting_back_a_unit_that_stays_off_is_no_job(small: Model, small_plan: Plan) -> None:
+    last = small_plan.makespan
+    extra = [
+        Step(
+            last,
+            last + 1,
+            "a1",
+            "act",
+            "bag",
+            "(UNPACK RAIL)",
+            unit="rail",
+            action="unstow",
+            verb="unbolt",
+        ),
+    ]
+    model = replace(
+        small,
+        units={
+            **small.units,
+            "rail": replace(
+                small.units["rail"],
+                actions={
+                    **small.units["rail"].actions,
+                    "unstow": small.units["rail"].actions["stow"],
+                },
+            ),
+        },
+    )
+    broken = replace(small_plan, steps=[*small_plan.steps, *extra], makespan=last + 1)
+    found = format_violations(check_plan(model, broken))
+    assert "R10" in found and "is no job of the goals" in found
+
+
+def test_a_part_s_own_duration_is_the_length_of_its_steps(small: Model, small_plan: Plan) -> None:
+    steps = list(small_plan.steps)
+    i = next(i for i, s in enumerate(steps) if s.unit == "bolts")
+    steps[i] = replace(steps[i], end=steps[i].start + 1)
+    found = _broken(small, replace(small_plan, steps=steps))
+    assert "lasts 1 tick, not the model's 3" in found
+
+
+def test_an_inspect_before_its_plug_is_an_r8_violation(small: Model, small_plan: Plan) -> None:
+    steps = list(small_plan.steps)
+    test = next(i for i, s in enumerate(steps) if s.action == "inspect")
+    plug = next(i for i, s in enumerate(steps) if s.kind == "plug")
+    # swap their times: the test now runs before the new box is plugged in
+    a, b = steps[plug], steps[test]
+    steps[plug] = replace(a, start=b.end - (a.end - a.start), end=b.end)
+    steps[test] = replace(b, start=a.start, end=a.start + (b.end - b.start))
+    found = _broken(small, replace(small_plan, steps=sorted(steps, key=lambda s: (s.start, s.arm))))
+    assert "inspects new-box while it is unplugged at bus" in found
+
+
+# Solves: plans checked, the bound never above the proven optimum
+
+
+@pytest.mark.parametrize("serial", [False, True])
+def test_small_solves_optimally_with_a_valid_bound(small: Model, serial: bool) -> None:
+    result = plan(small, [GOAL], SolveOptions(serial=serial, time_limit=60))
+    assert result.plan is not None and result.status is Status.OPTIMAL
+    assert check_plan(small, result.plan, serial=serial) == []
+    assert result.quick_makespan >= result.plan.makespan >= result.lower_bound
