@@ -84,6 +84,7 @@ class Unit(Part):
     """A component unit of the serviceable object."""
 
     comes_before: tuple[str, ...] = ()  # units this one must be out of the way for
+    holds_down: tuple[str, ...] = ()  # spares it restrains: out of the way before their unstow
 
 
 @dataclass(frozen=True)
@@ -133,6 +134,7 @@ class Model:
     spares: Mapping[str, Spare] = field(default_factory=dict)
     scripts: Mapping[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
     durations: Mapping[str, int] = field(default_factory=dict)  # kind or verb -> ticks
+    storage: Mapping[str, int] = field(default_factory=dict)  # place -> parts it holds at once
 
     def part(self, name: str) -> Part:
         """Return the unit or spare called `name`."""
@@ -143,6 +145,18 @@ class Model:
     def edges(self) -> list[tuple[str, str]]:
         """Return every direct comes-before pair (before, after), in file order."""
         return [(u.name, v) for u in self.units.values() for v in u.comes_before]
+
+    def holders(self, spare: str) -> frozenset[str]:
+        """Return the units that hold `spare` down, and every unit that comes before one (R14)."""
+        direct = {u.name for u in self.units.values() if spare in u.holds_down}
+        found, todo = set(direct), list(direct)
+        while todo:
+            name = todo.pop()
+            for first, then in self.edges():
+                if then == name and first not in found:
+                    found.add(first)
+                    todo.append(first)
+        return frozenset(found)
 
     def duration(self, kind: str, verb: str | None = None, part: str | None = None) -> int:
         """Return the ticks of a primitive: the part's own verb, then its kind, then the

@@ -16,6 +16,7 @@ from collections.abc import Iterator, Sequence
 from rplanes.check.core import PART_KINDS, Context, Violation, at
 from rplanes.check.jobs import derive_jobs
 from rplanes.check.midwork import midwork
+from rplanes.check.realjobs import restraints, storage
 from rplanes.check.replanned import check_replanned
 from rplanes.check.rules import (
     access,
@@ -96,6 +97,8 @@ def _over_time(
     yield from connections(ctx)
     yield from arms(ctx, first_choice)
     yield from midwork(ctx)
+    yield from restraints(ctx)
+    yield from storage(ctx)
     if whole:  # a replanned timeline's lists change at the tick (check_replanned)
         yield from order(ctx)
         yield from carrying(ctx)

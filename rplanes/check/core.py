@@ -11,7 +11,7 @@ from rplanes.plan import Step
 
 # The order violations of one tick are listed in.
 RULES: tuple[str, ...] = ("plan", "R1", "R2", "R3", "R4", "R5", "R6", "R7", "R8", "R9", "R10")
-RULES += ("serial", "first-choice", "fault")
+RULES += ("R13", "R14", "serial", "first-choice", "fault")
 PART_KINDS = frozenset({"act", "unplug", "plug"})  # the primitives that work on a part
 
 

@@ -269,6 +269,8 @@ def derive_jobs(model: Model, goals: Sequence[Goal], start: StartState) -> Jobs:
             good.append(goal)
     before = predecessors(model)
     dismantled = {name for goal in good for name in ancestors(goal.target, before)}
+    # the restraints of a goal's spare, and what comes before them (R14)
+    dismantled |= {n for g in good if g.replacement for n in model.holders(g.replacement)}
     lists, table_problems = _action_lists(model, good, start, dismantled)
     target_of = {g.replacement: g.target for g in good if g.replacement is not None}
     connections = {name: unit.connects for name, unit in model.units.items()}

@@ -56,7 +56,7 @@ def one_in_robot(ctx: Context) -> Iterator[Violation]:
             yield at("serial", second, f"overlaps {describe(first)} of {first.arm}")
 
 
-def _free_spans(ctx: Context, part: str) -> list[tuple[int, int | None]]:
+def free_spans(ctx: Context, part: str) -> list[tuple[int, int | None]]:
     """Return the spans in which `part` is not attached; None is an open end (R5)."""
     attached = ctx.start.status.get(part, ATTACHED if part in ctx.model.units else "") == ATTACHED
     spans: list[tuple[int, int | None]] = []
@@ -74,8 +74,8 @@ def _free_spans(ctx: Context, part: str) -> list[tuple[int, int | None]]:
 
 def access(ctx: Context) -> Iterator[Violation]:
     """Find touches of a part while one of its guards is attached (R5)."""
-    spans = {name: _free_spans(ctx, name) for name in ctx.model.units}
-    spans.update({name: _free_spans(ctx, name) for name in ctx.model.spares})
+    spans = {name: free_spans(ctx, name) for name in ctx.model.units}
+    spans.update({name: free_spans(ctx, name) for name in ctx.model.spares})
     for step in ctx.steps:
         if step.kind not in PART_KINDS or step.action in NOT_TOUCHING:
             continue

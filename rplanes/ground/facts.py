@@ -70,6 +70,8 @@ SIGNATURES: dict[tuple[str, int], str] = {
     ("stays_off", 1): "stays_off(X): once dismantled, unit X is not put back (put-back: false)",
     ("part_kind_duration", 3): "part_kind_duration(X,K,D): part X's primitives of kind K last D",
     ("part_verb_duration", 3): "part_verb_duration(X,V,D): part X's primitives with verb V last D",
+    ("holds_down", 2): "holds_down(Y,X): unit Y holds spare X down: out of the way for its unstow",
+    ("capacity", 2): "capacity(P,N): storage place P holds at most N parts at once",
 }
 
 
@@ -152,6 +154,8 @@ def _model_facts(
             yield _f("comes_before", _s(unit.name), _s(after))
         for k in unit.connects:
             yield _f("connects", _s(unit.name), _s(k))
+        for held in unit.holds_down:
+            yield _f("holds_down", _s(unit.name), _s(held))
         yield from _part_facts(unit, model, lost)
     for spare in model.spares.values():
         yield _f("spare", _s(spare.name))
@@ -168,6 +172,8 @@ def _model_facts(
                 action_symbol(step.action),
                 Function(step.role),
             )
+    for place, capacity in model.storage.items():
+        yield _f("capacity", _s(place), Number(capacity))
     for key, ticks in model.durations.items():
         if key in PRIMITIVE_KINDS:
             yield _f("kind_duration", Function(key), Number(ticks))

@@ -18,7 +18,7 @@ from rplanes.load.reader import (
     part_label,
     with_defaults,
 )
-from rplanes.load.realjobs import check_real_jobs
+from rplanes.load.realjobs import check_real_jobs, spare_reference
 from rplanes.load.validate import (
     Key,
     Report,
@@ -125,6 +125,8 @@ def _check_refs(report: Report, model: Draft, part: WrittenPart) -> None:
                 )
     for name in ("comes-before", "comes-after", "connects"):
         for index, unit in enumerate(getattr(part, name.replace("-", "_"))):
+            if unit not in model.units and spare_reference(report, model, part, name, index, unit):
+                continue  # a spare held down, rightly or reported there
             if unit not in model.units:
                 report.add(
                     (*part.key, name, index),

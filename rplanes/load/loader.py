@@ -19,6 +19,7 @@ from rplanes.errors import ModelError, Problem
 from rplanes.inputs import InputError, read_text
 from rplanes.load.checks import check_draft
 from rplanes.load.reader import Draft, WrittenPart, comes_before, merged, read_draft
+from rplanes.load.realjobs import held_down
 from rplanes.load.validate import Report, dismantle_set, resolve_goals
 from rplanes.model import SEED_SCRIPTS, Model, Spare, Unit
 
@@ -92,9 +93,15 @@ def _need(value: T | None) -> T:
 def _build(model: Draft, path: str) -> Model:
     """Assemble the Model of a draft that has no problem left."""
     after, _ = comes_before(model)
+    holds = held_down(model)
     units = {
         name: _part(
-            Unit, model, unit, connects=tuple(unit.connects), comes_before=tuple(after[name])
+            Unit,
+            model,
+            unit,
+            connects=tuple(unit.connects),
+            comes_before=tuple(after[name]),
+            holds_down=tuple(holds[name]),
         )
         for name, unit in model.units.items()
     }
@@ -110,6 +117,7 @@ def _build(model: Draft, path: str) -> Model:
         spares=spares,
         scripts={**SEED_SCRIPTS, **model.scripts},
         durations=dict(model.durations),
+        storage=dict(model.storage),
     )
 
 

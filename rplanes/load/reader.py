@@ -44,7 +44,7 @@ __all__ = [
     "with_defaults",
 ]
 
-TOP_KEYS = ("object", "robot", "families", "units", "spares", "scripts", "durations")
+TOP_KEYS = ("object", "robot", "families", "units", "spares", "scripts", "durations", "storage")
 ROBOT_KEYS = ("arms", "bare", "tools", "tool-rack")
 FAMILY_KEYS = (
     "tool",
@@ -58,7 +58,7 @@ FAMILY_KEYS = (
     "durations",
 )
 UNIT_KEYS = ("family", "comes-before", "comes-after", "connects", *FAMILY_KEYS)
-SPARE_KEYS = ("family", "location", *FAMILY_KEYS)
+SPARE_KEYS = ("family", "location", "comes-after", *FAMILY_KEYS)
 
 
 def read_draft(report: Report, text: str) -> Draft | None:
@@ -140,6 +140,7 @@ class Draft:
     spares: dict[str, WrittenPart] = field(default_factory=dict)
     scripts: dict[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
     durations: dict[str, int] = field(default_factory=dict)
+    storage: dict[str, int] = field(default_factory=dict)  # place -> parts it holds at once
 
 
 def _describe(node: yaml.Node) -> str:
@@ -240,6 +241,8 @@ class _Reader:
             out.scripts = self.scripts(top["scripts"])
         if "durations" in top:
             out.durations = self.durations(top["durations"])
+        if "storage" in top:
+            out.storage = self.capacities(top["storage"])
         return out
 
     def robot(self, node: yaml.Node | None, out: Draft) -> None:
@@ -422,6 +425,23 @@ class _Reader:
                     (*key, name),
                     f"a duration is a positive whole number of ticks, found `{text}`",
                     "write e.g. 1 or 3",
+                )
+        return out
+
+    def capacities(self, node: yaml.Node) -> dict[str, int]:
+        """Read storage: place -> how many parts it holds at once, 1 or more."""
+        out: dict[str, int] = {}
+        for name, value in (self.mapping(node, ("storage",)) or {}).items():
+            text = self.name(value, ("storage", name))
+            if text is None:
+                continue
+            if re.fullmatch(r"[0-9]+", text) and int(text) > 0:
+                out[name] = int(text)
+            else:
+                self.report.add(
+                    ("storage", name),
+                    f"a capacity is a whole number of parts, 1 or more, found `{text}`",
+                    "write e.g. 1 or 2",
                 )
         return out
 

@@ -17,6 +17,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import PUTS, Model, StartState
 from rplanes.plan import Step
+from rplanes.quick.storage import storage_safe
 
 
 @dataclass
@@ -59,6 +60,7 @@ class _World:
 
 def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:
     """Return a valid serial plan for the jobs of `graph`."""
+    graph = storage_safe(model, graph, start)  # R13 as precedences
     world = _World(model, graph, dict(start.arm_place), dict(start.arm_tool))
     preds = graph.preds()
     puts = set(graph.carry.values())

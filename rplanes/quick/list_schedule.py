@@ -34,6 +34,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import Model, StartState
 from rplanes.plan import Step
+from rplanes.quick.storage import storage_safe
 from rplanes.stopping import checkpoint
 
 
@@ -507,6 +508,7 @@ def list_plan(
     """
     best: list[Step] | None = None
     began = time.perf_counter()
+    graph = storage_safe(model, graph, start)  # R13 as precedences
     numbered = Numbered.of(graph, bounds)
     fixed = [RULES[name] for name in rules]
     for i, rule in enumerate(fixed + [noisy_rule(first_seed + n) for n in range(tries)]):

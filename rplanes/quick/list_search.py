@@ -30,6 +30,7 @@ from rplanes.quick.list_schedule import (
     makespan_of,
     noisy_rule,
 )
+from rplanes.quick.storage import storage_safe
 from rplanes.stopping import watching
 
 __all__ = ["Improver", "More", "Task", "improve_list_plan", "improve_search", "summed_score"]
@@ -166,6 +167,7 @@ def improve_list_plan(
     given, counts instead.
     """
     began = clock()
+    graph = storage_safe(model, graph, start)  # R13 as precedences
 
     def more(done: int, makespan: int) -> bool:
         if makespan <= bounds.lower or stop():

@@ -1,0 +1,296 @@
+"""Real jobs: storage capacity (R13) and spares held down (R14), docs/reference.md, Real jobs.
+
+A battery module change: the new module waits in a one-place slot held by
+launch bolts; the old one goes into the slot the new one has just left. The
+loader's errors, the facts, restraints.lp and storage.lp alone, and the
+checker on hand-made plans that keep or break each rule.
+"""
+
+from __future__ import annotations
+
+import pytest
+from asp_util import Schedule, check_starts, expect_atoms, expect_unsat, solve_all
+from task_facts import ACCESS, SCRIPTS, plain, spare, unit
+
+from rplanes import Goal, Model, ModelError, check_plan
+from rplanes.check.checker import format_violations
+from rplanes.decode.replay import plan_starts
+from rplanes.ground.facts import build_facts, facts_text
+from rplanes.load.loader import model_from_text
+from rplanes.plan import Plan, Step
+
+BAY = """
+object: bay
+robot:
+  arms: [a1, a2]
+  bare: {a1: g1, a2: g2}
+  tools: [driver]
+  tool-rack: caddy
+families:
+  bolts:
+    tool: driver
+    arms: [a1, a2]
+    actions: {detach: [unbolt, out], attach: [bolt, in]}
+    dismantle: [detach]
+    reassemble: [attach]
+  battery:
+    tool: bare
+    arms: [a1, a2]
+    actions:
+      remove: [pull, free]
+      stow: [slide-in, slot]
+      unstow: [slide-out, free]
+      replace: [seat, seated]
+    dismantle: [remove, stow]
+    reassemble: [unstow, replace]
+units:
+  old-battery: {family: battery}
+  launch-bolts: {family: bolts, comes-before: [new-battery]}
+spares:
+  new-battery: {family: battery, location: slot}
+storage: {slot: 1}
+"""
+
+GOAL = Goal("swap", "old-battery", "new-battery")
+
+
+@pytest.fixture(scope="module")
+def bay() -> Model:
+    return model_from_text(BAY, "bay.yaml")
+
+
+# The loader
+
+
+def test_restraints_and_capacities_are_read(bay: Model) -> None:
+    assert bay.units["launch-bolts"].holds_down == ("new-battery",)
+    assert bay.units["launch-bolts"].comes_before == ()
+    assert bay.storage == {"slot": 1}
+    assert bay.holders("new-battery") == {"launch-bolts"}
+
+
+def test_a_spare_s_comes_after_says_the_same_as_a_unit_s_comes_before() -> None:
+    text = BAY.replace(
+        "  launch-bolts: {family: bolts, comes-before: [new-battery]}",
+        "  launch-bolts: {family: bolts}\n  cover: {family: bolts, comes-before: [launch-bolts]}",
+    ).replace(
+        "  new-battery: {family: battery, location: slot}",
+        "  new-battery: {family: battery, location: slot, comes-after: [launch-bolts]}",
+    )
+    model = model_from_text(text)
+    assert model.units["launch-bolts"].holds_down == ("new-battery",)
+    # what comes before a restraint guards the unstow too (R14 as R5)
+    assert model.holders("new-battery") == {"launch-bolts", "cover"}
+
+
+def _problems(text: str) -> list[str]:
+    with pytest.raises(ModelError) as info:
+        model_from_text(text, "t.yaml")
+    return [str(p) for p in info.value.problems]
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "says"),
+    [
+        ("storage: {slot: 1}", "storage: {slot: 0}", "t.yaml:30:11: storage.slot: a capacity is"),
+        ("storage: {slot: 1}", "storage: {slot: -1}", "storage.slot: a capacity is a whole number"),
+        (
+            "storage: {slot: 1}",
+            "storage: {slott: 1}",
+            "t.yaml:30:11: storage.slott: no part is stowed at slott and no spare is kept there"
+            " (did you mean slot?)",
+        ),
+        (
+            "  new-battery: {family: battery, location: slot}",
+            "  new-battery: {family: battery, location: slot}\n"
+            "  spare-battery: {family: battery, location: slot}",
+            "storage.slot: slot holds 1, but 2 spares are kept there at the start",
+        ),
+        (
+            "  new-battery: {family: battery, location: slot}",
+            "  new-battery: {family: battery, location: slot, comes-after: [new-battery]}",
+            "spares.new-battery.comes-after[0]: spare new-battery cannot hold itself down",
+        ),
+        (
+            "  new-battery: {family: battery, location: slot}",
+            "  new-battery: {family: battery, location: slot, comes-before: [old-battery]}",
+            "spares.new-battery.comes-before: unknown key comes-before",
+        ),
+        (
+            "  launch-bolts: {family: bolts, comes-before: [new-battery]}",
+            "  launch-bolts: {family: bolts, comes-before: [new-battery],"
+            " comes-after: [new-battery]}",
+            "units.launch-bolts.comes-after[0]: unit launch-bolts both holds spare new-battery"
+            " down and is held by it",
+        ),
+        (
+            "  old-battery: {family: battery}",
+            "  old-battery: {family: battery, comes-after: [new-battery]}",
+            "units.old-battery.comes-after[0]: spare new-battery cannot come before unit"
+            " old-battery: a spare holds nothing down",
+        ),
+    ],
+)
+def test_bad_storage_and_restraints_are_reported_where_written(
+    old: str, new: str, says: str
+) -> None:
+    text = BAY.replace(old, new)
+    assert text != BAY
+    found = _problems(text)
+    assert any(says in p for p in found), found
+    assert len(found) == 1, found
+
+
+def test_the_facts_say_the_restraint_and_the_capacity(bay: Model) -> None:
+    text = facts_text(build_facts(bay, [GOAL]))
+    assert 'holds_down("launch-bolts","new-battery").' in text
+    assert 'capacity("slot",1).' in text
+    assert 'comes_before("launch-bolts"' not in text
+
+
+# restraints.lp alone
+
+RESTRAINTS = (*ACCESS, "restraints.lp")
+HELD = (
+    SCRIPTS
+    + unit("a", dismantle=("remove", "stow"), reassemble=("unstow", "replace"))
+    + unit("b")
+    + spare("s")
+    + plain("a", "b", "s")
+    + 'holds_down(b,s). goal(1,"swap"). target(1,a). replacement(1,s).\n'
+)
+
+
+def test_a_restraint_is_dismantled_for_the_spare_it_holds_and_guards_its_unstow() -> None:
+    expect_atoms(
+        HELD, "needed", "restrains", files=RESTRAINTS, equal=["needed(1,b)", "restrains(b,s)"]
+    )
+    found = solve_all(RESTRAINTS, HELD)[0].of("prec")
+    # b's detach before the unstow, its attach after it; nothing orders b and s's replace
+    assert {"prec(act(b,1),act(s,1))", "prec(act(s,1),act(b,4))"} <= set(found)
+    assert not [p for p in found if "act(s,2)" in p and "act(b," in p]
+
+
+def test_a_restraint_that_stays_off_is_not_put_back_after_the_unstow() -> None:
+    facts = HELD + "stays_off(b).\n"
+    found = solve_all(RESTRAINTS, facts)[0]
+    assert [a for a in found.of("seq") if a.startswith("seq(b,")] == [
+        "seq(b,1,2,detach)",
+        "seq(b,2,2,stow)",
+    ]
+    assert [p for p in found.of("prec") if "act(s," in p] == [
+        "prec(act(a,1),act(s,2))",
+        "prec(act(b,1),act(s,1))",
+        "prec(act(s,1),act(s,2))",
+    ]
+
+
+def test_a_restraint_that_cannot_come_off_leaves_the_spare_in_place() -> None:
+    facts = HELD.replace("unit(b). init_status(b,attached).", "unit(b). init_status(b,attached).")
+    facts = facts.replace("dismantle_step(b,1,detach).\ndismantle_step(b,2,stow).\n", "")
+    expect_unsat(facts, files=RESTRAINTS)
+
+
+# The checker, on hand-made plans of the bay
+
+
+def _step(start: int, arm: str, kind: str, place: str, **fields: str) -> Step:
+    return Step(start, start + 1, arm, kind, place, f"({kind})", **fields)
+
+
+def _tools(start: int, arm: str, old: str, new: str) -> list[Step]:
+    return [
+        _step(start, arm, "release", "caddy", tool=old),
+        _step(start + 1, arm, "acquire", "caddy", tool=new),
+    ]
+
+
+def _act(start: int, arm: str, place: str, unit: str, action: str, verb: str) -> Step:
+    return _step(start, arm, "act", place, unit=unit, action=action, verb=verb)
+
+
+def _plan(steps: list[Step]) -> Plan:
+    ordered = sorted(steps, key=lambda s: (s.start, s.arm))
+    return Plan("bay", [GOAL], ordered, max(s.end for s in ordered))
+
+
+def _good() -> list[Step]:
+    """a2 unbolts, a1 takes the new module out and holds it, a2 bolts the restraint back,
+    changes tools, pulls the old module and slides it into the emptied slot, a1 seats the new."""
+    return [
+        _step(0, "a2", "move", "caddy"),
+        *_tools(1, "a2", "g2", "driver"),
+        _step(3, "a2", "move", "launch-bolts"),
+        _act(4, "a2", "launch-bolts", "launch-bolts", "detach", "unbolt"),
+        _step(0, "a1", "move", "slot"),
+        _act(5, "a1", "slot", "new-battery", "unstow", "slide-out"),
+        _step(6, "a1", "move", "old-battery"),
+        _act(6, "a2", "launch-bolts", "launch-bolts", "attach", "bolt"),
+        _step(7, "a2", "move", "caddy"),
+        *_tools(8, "a2", "driver", "g2"),
+        _step(10, "a2", "move", "old-battery"),
+        _act(11, "a2", "old-battery", "old-battery", "remove", "pull"),
+        _step(12, "a2", "move", "slot"),
+        _act(13, "a2", "slot", "old-battery", "stow", "slide-in"),
+        _act(12, "a1", "old-battery", "new-battery", "replace", "seat"),
+    ]
+
+
+def test_the_hand_made_bay_plan_is_valid(bay: Model) -> None:
+    assert format_violations(check_plan(bay, _plan(_good()))) == ""
+
+
+def test_an_unstow_while_the_restraint_is_attached_is_an_r14_violation(bay: Model) -> None:
+    steps = [s for s in _good() if not (s.unit == "new-battery" and s.action == "unstow")]
+    steps.append(_act(4, "a1", "slot", "new-battery", "unstow", "slide-out"))
+    found = format_violations(check_plan(bay, _plan(steps)))
+    assert "R14 tick 4 a1: (act) unstows new-battery while launch-bolts holds it down" in found
+    assert found.count("\n") == 0, found
+
+
+def _late() -> list[Step]:
+    """a2 pulls the old module and slides it in while the new one is still in the slot."""
+    return [
+        _step(0, "a2", "move", "caddy"),
+        *_tools(1, "a2", "g2", "driver"),
+        _step(3, "a2", "move", "launch-bolts"),
+        _act(4, "a2", "launch-bolts", "launch-bolts", "detach", "unbolt"),
+        _step(5, "a2", "move", "caddy"),
+        *_tools(6, "a2", "driver", "g2"),
+        _step(8, "a2", "move", "old-battery"),
+        _act(9, "a2", "old-battery", "old-battery", "remove", "pull"),
+        _step(10, "a2", "move", "slot"),
+        _act(11, "a2", "slot", "old-battery", "stow", "slide-in"),
+        _step(12, "a2", "move", "caddy"),
+        *_tools(13, "a2", "g2", "driver"),
+        _step(15, "a2", "move", "launch-bolts"),
+        _act(16, "a2", "launch-bolts", "launch-bolts", "attach", "bolt"),
+        _step(0, "a1", "move", "slot"),
+        _act(12, "a1", "slot", "new-battery", "unstow", "slide-out"),
+        _step(13, "a1", "move", "old-battery"),
+        _act(14, "a1", "old-battery", "new-battery", "replace", "seat"),
+    ]
+
+
+def test_a_stow_into_the_full_slot_is_an_r13_violation(bay: Model) -> None:
+    found = format_violations(check_plan(bay, _plan(_late())))
+    assert found == (
+        "R13 tick 11 a2: (act) puts old-battery into slot, which holds 1, while new-battery"
+        " are there"
+    )
+    roomy = model_from_text(BAY.replace("storage: {slot: 1}", "storage: {slot: 2}"))
+    assert check_plan(roomy, _plan(_late())) == []
+
+
+# storage.lp and restraints.lp in the whole schedule, on the same plans
+
+
+@pytest.mark.parametrize(("steps", "valid"), [(_good, True), (_late, False)], ids=["good", "late"])
+def test_the_encodings_agree_with_the_checker(bay: Model, steps: object, valid: bool) -> None:
+    schedule = Schedule.of(bay, [GOAL])
+    made = _plan(steps())  # type: ignore[operator]
+    starts = plan_starts(made, schedule.graph)
+    answer = check_starts(schedule, starts, made.makespan)
+    assert (answer is not None) == valid
+    if not valid:  # storage.lp alone rejects it
+        assert check_starts(schedule, starts, made.makespan, drop=["storage.lp"]) is not None
