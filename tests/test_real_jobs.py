@@ -446,3 +446,50 @@ def test_small_solves_optimally_with_a_valid_bound(small: Model, serial: bool) -
     assert result.plan is not None and result.status is Status.OPTIMAL
     assert check_plan(small, result.plan, serial=serial) == []
     assert result.quick_makespan >= result.plan.makespan >= result.lower_bound
+
+
+# The bundled model of the STIS repair
+
+
+def test_the_stis_repair_plan_shows_the_order_of_2009() -> None:
+    model = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
+    goals = [Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover")]
+    result = plan(model, goals, SolveOptions(time_limit=8))
+    assert result.plan is not None
+    assert check_plan(model, result.plan) == [], format_violations(check_plan(model, result.plan))
+    assert result.plan.lower_bound is not None
+    assert result.plan.lower_bound <= result.plan.makespan <= result.quick_makespan
+    acts = [s for s in result.plan.steps if s.kind == "act"]
+
+    def end(unit: str, action: str) -> int:
+        return next(s.end for s in acts if s.unit == unit and s.action == action)
+
+    def begin(unit: str, action: str) -> int:
+        return next(s.start for s in acts if s.unit == unit and s.action == action)
+
+    fasteners = [f"fasteners-{i}" for i in range(1, 8)]
+    # the plate goes on once the handrail and the clamp are off (each then goes into the bag)
+    off = max(end("handrail", "detach"), end("clamp", "detach"))
+    assert begin("capture-plate", "detach") >= off
+    assert begin("handrail", "stow") >= end("handrail", "detach")
+    assert all(begin(f, "detach") >= end("capture-plate", "detach") for f in fasteners)
+    last_fastener = max(end(f, "detach") for f in fasteners)
+    assert all(begin(w, "detach") >= last_fastener for w in ("wires-1", "wires-2"))
+    assert begin("old-cover", "remove") >= max(end(w, "detach") for w in ("wires-1", "wires-2"))
+    assert begin("lvps-2", "remove") >= end("old-cover", "remove")
+    assert begin("new-lvps-2", "replace") >= end("lvps-2", "remove")
+    assert begin("new-lvps-2", "inspect") >= end("new-lvps-2", "replace")
+    assert begin("new-cover", "replace") >= end("new-lvps-2", "inspect")
+    # nothing that stayed off in 2009 goes back
+    stayed_off = [
+        "handrail",
+        "clamp",
+        "capture-plate",
+        *fasteners,
+        "wires-1",
+        "wires-2",
+        "old-cover",
+    ]
+    assert not [
+        s for s in acts if s.unit in stayed_off and s.action in ("unstow", "attach", "replace")
+    ]
