@@ -12,7 +12,7 @@ import pytest
 from asp_util import Schedule, check_starts, expect_atoms, expect_unsat, solve_all
 from task_facts import ACCESS, SCRIPTS, plain, spare, unit
 
-from rplanes import Goal, Model, ModelError, check_plan
+from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, plan
 from rplanes.check.checker import format_violations
 from rplanes.decode.replay import plan_starts
 from rplanes.ground.facts import build_facts, facts_text
@@ -294,3 +294,68 @@ def test_the_encodings_agree_with_the_checker(bay: Model, steps: object, valid: 
     assert (answer is not None) == valid
     if not valid:  # storage.lp alone rejects it
         assert check_starts(schedule, starts, made.makespan, drop=["storage.lp"]) is not None
+
+
+# Solves: every plan checked, the bound never above the proven optimum
+
+ROOMY, TIGHT = 10, 12  # the optima with room for two and for one
+
+BIN = """
+object: bin
+robot: {arms: [a1, a2], bare: {a1: g1, a2: g2}, tool-rack: caddy}
+families:
+  cover:
+    tool: bare
+    arms: [a1, a2]
+    actions:
+      detach: [unclip, free]
+      stow: [drop, bin]
+      unstow: [lift, free]
+      attach: [clip, on]
+  box:
+    tool: bare
+    arms: [a1, a2]
+    actions:
+      adjust-in: [tune, tuned]
+      detach: [unbolt, free]
+      stow: [shelve, shelf]
+      unstow: [unshelve, free]
+      attach: [bolt, in]
+units:
+  left-cover: {family: cover, comes-before: [box]}
+  right-cover: {family: cover, comes-before: [box]}
+  box: {family: box}
+storage: {bin: 1}
+"""
+
+
+@pytest.mark.parametrize("serial", [False, True])
+def test_the_bay_swap_holds_the_new_module_while_the_old_goes_in(bay: Model, serial: bool) -> None:
+    result = plan(bay, [GOAL], SolveOptions(serial=serial, time_limit=60))
+    assert result.plan is not None and result.status is Status.OPTIMAL
+    assert check_plan(bay, result.plan, serial=serial) == []
+    assert result.quick_makespan >= result.plan.makespan >= result.lower_bound
+    assert result.plan.makespan == (17 if serial else 14)
+    acts = {(s.unit, s.action): s for s in result.plan.steps if s.kind == "act"}
+    assert acts[("old-battery", "stow")].start >= acts[("new-battery", "unstow")].end
+    assert acts[("new-battery", "unstow")].start >= acts[("launch-bolts", "detach")].end
+    assert acts[("launch-bolts", "attach")].start >= acts[("new-battery", "unstow")].end
+
+
+def test_two_covers_share_a_one_place_bin_one_after_the_other() -> None:
+    tight = model_from_text(BIN)
+    roomy = model_from_text(BIN.replace("storage: {bin: 1}", "storage: {bin: 2}"))
+    goal = [Goal("adjust-in", "box")]
+    results = {}
+    for name, model in (("tight", tight), ("roomy", roomy)):
+        result = plan(model, goal, SolveOptions(time_limit=60))
+        assert result.plan is not None and result.status is Status.OPTIMAL
+        assert check_plan(model, result.plan) == [], format_violations(
+            check_plan(model, result.plan)
+        )
+        assert result.lower_bound <= result.plan.makespan
+        results[name] = result.plan.makespan
+    # one cover is held out of the bin until the other has left it
+    assert (results["roomy"], results["tight"]) == (ROOMY, TIGHT)
+    roomy_plan = plan(roomy, goal, SolveOptions(time_limit=60)).plan
+    assert "R13" in format_violations(check_plan(tight, roomy_plan))

@@ -15,6 +15,7 @@ from rplanes.cli.common import (
     read_plan,
     say,
 )
+from rplanes.errors import NoPlanError
 from rplanes.load.loader import load_model
 from rplanes.load.state import load_state
 from rplanes.quick.whole import quick_plan
@@ -64,7 +65,14 @@ def _check(args: argparse.Namespace) -> int:
     if plan.lower_bound is None or plan.lower_bound == 0:
         return EXIT_OK
     modes = {"serial": args.serial, "first_choice": args.first_choice}
-    witness = quick_plan(model, plan.goals, **modes)
+    try:
+        witness = quick_plan(model, plan.goals, **modes)
+    except NoPlanError as error:  # a full slot can leave no quick plan (storage, R13)
+        say(
+            f"lower bound {plan.lower_bound}: no quick plan to test it against ({error})",
+            sys.stdout,
+        )
+        return EXIT_OK
     disproof = disprove_bound(model, plan, witness, how="the quick plan for its goals", **modes)
     if disproof is not None:
         say(f"false bound: {disproof}", sys.stdout)

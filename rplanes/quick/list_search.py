@@ -30,7 +30,7 @@ from rplanes.quick.list_schedule import (
     makespan_of,
     noisy_rule,
 )
-from rplanes.quick.storage import storage_safe
+from rplanes.quick.storage import StorageOrderError, storage_safe
 from rplanes.stopping import watching
 
 __all__ = ["Improver", "More", "Task", "improve_list_plan", "improve_search", "summed_score"]
@@ -167,7 +167,10 @@ def improve_list_plan(
     given, counts instead.
     """
     began = clock()
-    graph = storage_safe(model, graph, start)  # R13 as precedences
+    try:
+        graph = storage_safe(model, graph, start)  # R13 as precedences
+    except StorageOrderError:
+        return best, 0  # no order keeps the capacities for sure: the plan given stays
 
     def more(done: int, makespan: int) -> bool:
         if makespan <= bounds.lower or stop():

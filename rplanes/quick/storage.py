@@ -19,14 +19,29 @@ from itertools import pairwise
 
 from clingo import Symbol
 
+from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import Model, StartState
 
-__all__ = ["storage_safe"]
+__all__ = ["StorageOrderError", "storage_safe"]
+
+
+class StorageOrderError(NoPlanError):
+    """The task's own precedences contradict every order that keeps a capacity for sure."""
+
+    def __init__(self) -> None:
+        super().__init__(
+            "the quick plan cannot keep the storage capacities: the task's own order "
+            "contradicts taking the parts in and out of a place one by one",
+            proven=False,
+        )
 
 
 def storage_safe(model: Model, graph: TaskGraph, start: StartState) -> TaskGraph:
-    """Return `graph` with the precedences that keep the model's storage capacities."""
+    """Return `graph` with the precedences that keep the model's storage capacities.
+
+    Raises StorageOrderError when they would make a cycle with the task's own.
+    """
     if not model.storage:
         return graph
     extra: list[tuple[Symbol, Symbol]] = []
@@ -35,8 +50,9 @@ def storage_safe(model: Model, graph: TaskGraph, start: StartState) -> TaskGraph
     if not extra:
         return graph
     safe = replace(graph, prec=sorted({*graph.prec, *extra}))
-    # an order that the task's own precedences contradict is no help: leave the task as it is
-    return safe if _acyclic(safe) else graph
+    if not _acyclic(safe):
+        raise StorageOrderError()
+    return safe
 
 
 def _acyclic(graph: TaskGraph) -> bool:

@@ -42,6 +42,7 @@ from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import narrowed, raised
+from rplanes.check.realjobs import overfilled
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
@@ -53,6 +54,7 @@ from rplanes.quick.list_schedule import list_plan
 from rplanes.quick.list_search import improve_list_plan
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.deadline import deadline_upper, refuted, solve_within
+from rplanes.search.first_plan import first_plan
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import Run, bound_facts, ceiling, control, makespan_of_starts
@@ -96,6 +98,28 @@ def quick_steps(
         return steps
     parallel = list_plan(model, graph, bounds, start)
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
+
+
+def _keeping_storage(
+    model: Model,
+    facts: list[Symbol],
+    graph: TaskGraph,
+    bounds: Bounds,
+    start: StartState,
+    options: SolveOptions,
+) -> list[Step]:
+    """Return the quick plan, or where it cannot keep a storage capacity (R13) the first
+    plan the rules find (rplanes.search.first_plan)."""
+    try:
+        steps = quick_steps(model, graph, bounds, start, options.serial)
+        if not model.storage or not any(True for _ in overfilled(model, start, steps)):
+            return steps
+    except NoPlanError:
+        if not model.storage:
+            raise
+    return first_plan(
+        model, facts, graph, bounds, start, serial=options.serial, first_choice=options.first_choice
+    )
 
 
 def _too_big(
@@ -258,7 +282,9 @@ def _solve(
     bounds = raised(
         graph, compute_bounds(graph, start, options.serial), options.serial, options.time_limit
     )
-    quick = Plan(model.name, list(goals), quick_steps(model, graph, bounds, start, options.serial))
+    quick = Plan(
+        model.name, list(goals), _keeping_storage(model, facts, graph, bounds, start, options)
+    )
     report(
         f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
         f"(makespan / lower bound = {gap_ratio(quick.makespan, bounds.lower):.2f})"
