@@ -21,7 +21,10 @@ from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, p
 from rplanes.check.checker import format_violations
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import load_model, model_from_text
+from rplanes.pddl import pddl_task
+from rplanes.pddl.export import domain_text
 from rplanes.plan import Plan, Step
+from rplanes.render.graph import structure_svg
 
 ROOT = Path(__file__).resolve().parents[1]
 LISTS_PUT = (*SITES, "inspect.lp")
@@ -493,3 +496,19 @@ def test_the_stis_repair_plan_shows_the_order_of_2009() -> None:
     assert not [
         s for s in acts if s.unit in stayed_off and s.action in ("unstow", "attach", "replace")
     ]
+
+
+def test_the_structure_graph_marks_the_units_that_stay_off(small: Model) -> None:
+    svg = structure_svg(small, ["box"])
+    assert svg.count("stays-off") == 2  # the rail and the bolts, nothing else
+    assert 'class="unit dismantle stays-off"' in svg
+    assert "stays off once dismantled (put-back: false)" in svg
+    assert "stays-off" not in structure_svg(load_model(ROOT / "facts" / "laser-station.yaml"))
+
+
+def test_the_pddl_export_carries_a_part_s_own_durations(small: Model) -> None:
+    task = pddl_task(small, [GOAL], time_scale=1)
+    assert ":duration (= ?duration 3)" in domain_text(task)  # the bolts' back-out
+    bolts = [j for j in task.graph.jobs.values() if j.part == "bolts"]
+    assert [j.duration for j in bolts] == [3]
+    assert not [j for j in task.graph.jobs.values() if j.part == "rail" and j.action == "unstow"]

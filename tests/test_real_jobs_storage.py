@@ -17,6 +17,7 @@ from rplanes.check.checker import format_violations
 from rplanes.decode.replay import plan_starts
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import model_from_text
+from rplanes.pddl import pddl_task
 from rplanes.plan import Plan, Step
 
 BAY = """
@@ -359,3 +360,9 @@ def test_two_covers_share_a_one_place_bin_one_after_the_other() -> None:
     assert (results["roomy"], results["tight"]) == (ROOMY, TIGHT)
     roomy_plan = plan(roomy, goal, SolveOptions(time_limit=60)).plan
     assert "R13" in format_violations(check_plan(tight, roomy_plan))
+
+
+def test_the_pddl_export_refuses_a_storage_capacity_by_name(bay: Model) -> None:
+    with pytest.raises(ModelError) as info:
+        pddl_task(bay, [GOAL])
+    assert "storage: the PDDL export cannot say storage capacities (R13)" in str(info.value)

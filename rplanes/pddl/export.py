@@ -23,6 +23,9 @@ The PDDL world is the primitives' world of docs/reference.md, with the jobs of
   arm), and an empty arm neither moves nor works. During a move the arm is
   at no place (R3).
 - in serial mode every primitive, moves included, takes the one `robot-free`.
+- real jobs: parts that stay off, a part's own durations, inspections and
+  spares held down (R14) are in the job graph (jobs, durations, precedences);
+  a model with `storage` (R13, occupation over time) is refused.
 
 The goal: every job done (R10: the end state of docs/reference.md follows from the
 jobs) and every arm holding a tool; the metric: the least `total-time`, the
@@ -40,6 +43,7 @@ from pathlib import Path
 
 from clingo import Symbol
 
+from rplanes.errors import ModelError, Problem
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import Job, TaskGraph, build_task_graph
 from rplanes.load.loader import resolve_goals
@@ -81,6 +85,16 @@ class PddlTask:
         return {self.action_name(i): s for i, s in enumerate(self.jobs)}
 
 
+def _no_storage(model: Model) -> Problem:
+    return Problem(
+        model.path,
+        "storage",
+        "the PDDL export cannot say storage capacities (R13): occupation over time is no "
+        "precedence of the task",
+        "plan this model with rplanes solve, or export it without its storage key",
+    )
+
+
 def pddl_task(
     model: Model,
     goals: Sequence[Goal],
@@ -95,6 +109,8 @@ def pddl_task(
     """
     if time_scale < 1:
         raise ValueError("time_scale must be a positive integer")
+    if model.storage:
+        raise ModelError([_no_storage(model)])
     resolved = resolve_goals(model, goals)
     graph = build_task_graph(build_facts(model, resolved), first_choice)
     start = default_start(model)

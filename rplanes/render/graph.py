@@ -6,10 +6,12 @@ layer is the length of the longest comes-before path that ends at it, so
 the order reads from top to bottom; within a layer, units are ordered to
 put each near its neighbours (a few barycentre sweeps). With targets, the
 targets are red, their dismantle sets (`rplanes.load.loader.dismantle_set`)
-amber, and every unit no goal on them touches is greyed.
+amber, and every unit no goal on them touches is greyed. A unit that stays off
+once dismantled (`put-back: false`) has a dashed border.
 
 SVG ids (for tests and the web UI): `unit-NAME` (class `unit target`,
-`unit dismantle`, `unit untouched`, or `unit` with no target; `data-unit`,
+`unit dismantle`, `unit untouched`, or `unit` with no target, then ` stays-off`
+for a unit that is not put back; `data-unit`,
 `data-layer`), `label-unit-NAME`, `edge-I` (class `edge`, `data-from`,
 `data-to`; I: the pair's index in `Model.edges()`) and `legend`. Names are
 made safe for ids (any character but letters, digits, `_.-` becomes `_`).
@@ -47,6 +49,7 @@ ROLE_STYLES: Mapping[str, tuple[str, str, str, str]] = {
     "plain": ("#d6e4f5", "#3b76c4", "#1c2833", "unit"),
 }
 EDGE_COLOUR, EDGE_GREY = "#4d5656", "#d0d3d4"
+STAYS_OFF = "stays off once dismantled (put-back: false)"
 NAME_SIZE = 8.5  # points
 LAYER_GAP = 0.85  # inches from one layer's centre to the next
 COLUMN_GAP = 0.35  # inches between two boxes of one layer
@@ -213,12 +216,14 @@ def draw_graph(model: Model, targets: Sequence[str] = ()) -> tuple[Figure, Tags]
             facecolor=fill,
             edgecolor=edge,
             lw=1.0,
+            linestyle="-" if model.units[unit].put_back else "--",
             zorder=2,
             gid=gid,
         )
         axes.add_patch(box)
+        kind = "unit" if role[unit] == "plain" else f"unit {role[unit]}"
         tags[gid] = {
-            "class": "unit" if role[unit] == "plain" else f"unit {role[unit]}",
+            "class": kind if model.units[unit].put_back else f"{kind} stays-off",
             "data-unit": unit,
             "data-layer": str(layer[unit]),
         }
@@ -256,6 +261,10 @@ def _title_and_legend(
         Patch(facecolor=ROLE_STYLES[r][0], edgecolor=ROLE_STYLES[r][1], label=ROLE_STYLES[r][3])
         for r in shown
     ]
+    if any(not unit.put_back for unit in model.units.values()):
+        handles.append(
+            Patch(facecolor="white", edgecolor=EDGE_COLOUR, linestyle="--", label=STAYS_OFF)
+        )
     legend = figure.legend(
         handles=handles,
         loc="lower left",
