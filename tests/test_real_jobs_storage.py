@@ -15,6 +15,7 @@ from task_facts import ACCESS, SCRIPTS, plain, spare, unit
 from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, plan
 from rplanes.check.checker import format_violations
 from rplanes.decode.replay import plan_starts
+from rplanes.explain.conflicts import conflicts
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import model_from_text
 from rplanes.pddl import pddl_task
@@ -366,3 +367,35 @@ def test_the_pddl_export_refuses_a_storage_capacity_by_name(bay: Model) -> None:
     with pytest.raises(ModelError) as info:
         pddl_task(bay, [GOAL])
     assert "storage: the PDDL export cannot say storage capacities (R13)" in str(info.value)
+
+
+# Explanations, in model words
+
+
+def test_explain_names_the_full_slot() -> None:
+    one_arm = BIN.replace(
+        "robot: {arms: [a1, a2], bare: {a1: g1, a2: g2}, tool-rack: caddy}",
+        "robot: {arms: [a1], bare: {a1: g1}, tool-rack: caddy}",
+    )
+    one_arm = one_arm.replace("arms: [a1, a2]", "arms: [a1]")
+    model = model_from_text(one_arm)
+    found = [c.text for c in conflicts(model, [Goal("adjust-in", "box")], time_limit=60)]
+    assert found == [
+        "goal 1: adjust-in box",
+        "left-cover comes before box (units.left-cover.comes-before)",
+        "right-cover comes before box (units.right-cover.comes-before)",
+        "bin holds at most 1 part at once (storage.bin)",
+    ]
+
+
+def test_explain_names_the_restraint_one_arm_cannot_get_past() -> None:
+    one_arm = BAY.replace(
+        "  arms: [a1, a2]\n  bare: {a1: g1, a2: g2}", "  arms: [a1]\n  bare: {a1: g1}"
+    )
+    one_arm = one_arm.replace("arms: [a1, a2]", "arms: [a1]")
+    model = model_from_text(one_arm)
+    found = [c.text for c in conflicts(model, [GOAL], time_limit=60)]
+    assert "slot holds at most 1 part at once (storage.slot)" in found
+    assert "goal 1: swap old-battery new-battery" in found
+    relaxed = model_from_text(one_arm.replace("storage: {slot: 1}\n", ""))
+    assert conflicts(relaxed, [GOAL], time_limit=60) == []

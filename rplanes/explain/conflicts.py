@@ -168,7 +168,12 @@ def horizon(model: Model, goals: Sequence[Goal]) -> int:
     a plug per connection.
     """
     change = model.duration("release") + model.duration("acquire")
-    per_job = 3 * model.duration("move") + 2 * change + max([1, *model.durations.values()])
+    own = [
+        t
+        for part in [*model.units.values(), *model.spares.values()]
+        for t in part.durations.values()
+    ]
+    per_job = 3 * model.duration("move") + 2 * change + max([1, *model.durations.values(), *own])
     jobs = 0
     units = {u for goal in goals for u in dismantle_set(model, goal.target)}
     for name in units:

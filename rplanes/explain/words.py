@@ -16,7 +16,11 @@ dropped, its relaxed facts (`unless`) may take over. The statements, by kind:
   goal's script may need, or a part that plugs in has no unplug or plug verb;
   dropped, an entry with an unknown verb (and place) takes over.
 - list: a unit's dismantle or reassemble list, where it is not the default;
-  dropped, the default list may take over.
+  dropped, the default list may take over. A unit that stays off once
+  dismantled (`put-back: false`); dropped, it is put back.
+- storage: a storage place holds at most so many parts at once (R13); dropped,
+  it holds any number. A unit holds a spare down (R14); dropped, the spare is
+  free to be taken.
 
 Every name goes in as a clingo String symbol; nothing here writes program text.
 """
@@ -49,7 +53,7 @@ class Conflict:
     """One statement of a model that takes part in a conflict, as a sentence in its names."""
 
     text: str  # e.g. "every action on knob1 needs tool null-tool-2 (families.knob.tool)"
-    kind: str  # goal, unit, tool, arm, table or list (model: none of these)
+    kind: str  # goal, unit, tool, arm, table, list or storage (model: none of these)
     key: str = ""  # where it is written, e.g. "families.knob.tool"; "" for a goal
 
 
@@ -103,6 +107,21 @@ def statements(
                 origins.edge(unit.name, then),
                 [_f("comes_before", String(unit.name), String(then))],
             )
+    for unit in model.units.values():
+        for held in unit.holds_down:
+            said.add(
+                "storage",
+                f"{unit.name} holds spare {held} down: it must be out of the way to unstow it",
+                origins.edge(unit.name, held),
+                [_f("holds_down", String(unit.name), String(held))],
+            )
+    for place, capacity in model.storage.items():
+        said.add(
+            "storage",
+            f"{place} holds at most {capacity} part{'s' * (capacity != 1)} at once",
+            f"storage.{place}" if place.replace("-", "").isalnum() else "storage",
+            [_f("capacity", String(place), Number(capacity))],
+        )
     tools_named = {part.tool for part in [*model.units.values(), *model.spares.values()]}
     for arm in model.robot.arms:
         bare = model.robot.bare_of(arm)
@@ -167,6 +186,13 @@ def _part(
             [_f("first_only", name)],
         )
     needed: set[str] = set()
+    if part.name in model.units and not part.put_back:
+        said.add(
+            "list",
+            f"{part.name} stays off once dismantled (put-back: false)",
+            origins.field(part.name, "put_back").replace("put_back", "put-back"),
+            [_f("stays_off", name)],
+        )
     if part.name in model.units:
         for key, written, default in (
             ("dismantle", part.dismantle, DEFAULT_DISMANTLE),
