@@ -21,10 +21,12 @@ from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, p
 from rplanes.check.checker import format_violations
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import load_model, model_from_text
+from rplanes.model import Faults
 from rplanes.pddl import pddl_task
 from rplanes.pddl.export import domain_text
 from rplanes.plan import Plan, Step
 from rplanes.render.graph import structure_svg
+from rplanes.replan.core import replan
 
 ROOT = Path(__file__).resolve().parents[1]
 LISTS_PUT = (*SITES, "inspect.lp")
@@ -512,3 +514,15 @@ def test_the_pddl_export_carries_a_part_s_own_durations(small: Model) -> None:
     bolts = [j for j in task.graph.jobs.values() if j.part == "bolts"]
     assert [j.duration for j in bolts] == [3]
     assert not [j for j in task.graph.jobs.values() if j.part == "rail" and j.action == "unstow"]
+
+
+def test_a_stuck_cover_drops_the_goals_and_leaves_what_stays_off_as_it_is() -> None:
+    model = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
+    goals = [Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover")]
+    whole = plan(model, goals, SolveOptions(time_limit=8)).plan
+    cut = next(s.end for s in whole.steps if s.unit == "wires-2")  # the last wires are cut
+    result = replan(model, whole, cut, Faults(stuck=("old-cover",)), SolveOptions(time_limit=20))
+    assert result.plan is not None and len(result.plan.dropped) == 2
+    assert check_plan(model, result.plan) == [], format_violations(check_plan(model, result.plan))
+    # nothing is put back: the handrail, clamp, plate, fasteners and wires stay off
+    assert not [s for s in result.plan.steps if s.start >= cut and s.kind != "move"]

@@ -20,6 +20,8 @@ from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import model_from_text
 from rplanes.pddl import pddl_task
 from rplanes.plan import Plan, Step
+from rplanes.replan.core import replan
+from rplanes.replan.state import state_at
 
 BAY = """
 object: bay
@@ -399,3 +401,28 @@ def test_explain_names_the_restraint_one_arm_cannot_get_past() -> None:
     assert "goal 1: swap old-battery new-battery" in found
     relaxed = model_from_text(one_arm.replace("storage: {slot: 1}\n", ""))
     assert conflicts(relaxed, [GOAL], time_limit=60) == []
+
+
+# Replanning and states: parts in a slot, a restraint off
+
+
+def test_a_state_in_mid_swap_has_the_restraint_off_and_solves_on(bay: Model) -> None:
+    whole = plan(bay, [GOAL], SolveOptions(time_limit=60)).plan
+    unstow = next(s for s in whole.steps if s.action == "unstow")
+    state = state_at(bay, whole, unstow.end)
+    assert state.status["launch-bolts"] == "loose" and state.status["new-battery"] == "loose"
+    rest = plan(bay, [GOAL], SolveOptions(time_limit=60, start=state)).plan
+    assert check_plan(bay, rest, start=state) == [], format_violations(
+        check_plan(bay, rest, start=state)
+    )
+    stow = next(s for s in whole.steps if s.unit == "old-battery" and s.action == "stow")
+    later = state_at(bay, whole, stow.end)
+    assert later.status["old-battery"] == "stowed" and later.stored_at["old-battery"] == "slot"
+
+
+@pytest.mark.parametrize("at", [3, 6, 9, 12])
+def test_a_replan_of_the_bay_swap_is_checked(bay: Model, at: int) -> None:
+    whole = plan(bay, [GOAL], SolveOptions(time_limit=60)).plan
+    result = replan(bay, whole, at, options=SolveOptions(time_limit=60))
+    assert result.plan is not None
+    assert check_plan(bay, result.plan) == [], format_violations(check_plan(bay, result.plan))
