@@ -20,6 +20,7 @@ from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import model_from_text
 from rplanes.pddl import pddl_task
 from rplanes.plan import Plan, Step
+from rplanes.render.text import model_listing
 from rplanes.replan.core import replan
 from rplanes.replan.state import state_at
 
@@ -426,3 +427,9 @@ def test_a_replan_of_the_bay_swap_is_checked(bay: Model, at: int) -> None:
     result = replan(bay, whole, at, options=SolveOptions(time_limit=60))
     assert result.plan is not None
     assert check_plan(bay, result.plan) == [], format_violations(check_plan(bay, result.plan))
+
+
+def test_show_lists_the_restraint_and_the_capacity(bay: Model) -> None:
+    listing = model_listing(bay)
+    assert "- (holds down new-battery)" in listing
+    assert "storage: slot holds 1" in listing

@@ -165,7 +165,7 @@ def horizon(model: Model, goals: Sequence[Goal]) -> int:
     rack to give the tool back and taken another: the jobs are at most every
     action of the goals' scripts, the dismantle and reassemble lists of every
     unit before a target (a relaxed list is the default one), and an unplug and
-    a plug per connection.
+    a plug per connection, and the lists of the units that hold a goal's spare down.
     """
     change = model.duration("release") + model.duration("acquire")
     own = [
@@ -176,6 +176,8 @@ def horizon(model: Model, goals: Sequence[Goal]) -> int:
     per_job = 3 * model.duration("move") + 2 * change + max([1, *model.durations.values(), *own])
     jobs = 0
     units = {u for goal in goals for u in dismantle_set(model, goal.target)}
+    # and the restraints of each goal's spare, with what comes before them (R14)
+    units |= {u for goal in goals if goal.replacement for u in model.holders(goal.replacement)}
     for name in units:
         unit = model.units[name]
         jobs += max(len(unit.dismantle), len(DEFAULT_DISMANTLE))

@@ -129,13 +129,21 @@ def model_listing(model: Model) -> str:
     ]
     rows = [["unit", "family", "tool", "arms", "plugs into", "comes before"]]
     for unit in model.units.values():
-        rows.append([*_part_cells(unit), _names(unit.connects), _names(unit.comes_before)])
+        before = _names(unit.comes_before)
+        if unit.holds_down:  # the spares it holds down (R14)
+            before += f" (holds down {_names(unit.holds_down)})"
+        if not unit.put_back:
+            before += " (stays off)"
+        rows.append([*_part_cells(unit), _names(unit.connects), before])
     out += ["  " + line for line in columns(rows)]
     out += ["", f"spares ({len(model.spares)}):"]
     if model.spares:
         rows = [["spare", "family", "tool", "arms", "stored at"]]
         rows += [[*_part_cells(s), s.location] for s in model.spares.values()]
         out += ["  " + line for line in columns(rows)]
+    if model.storage:  # R13
+        held = ", ".join(f"{place} holds {n}" for place, n in model.storage.items())
+        out += ["", f"storage: {held}"]
     out += ["", f"scripts ({len(model.scripts)}):"]
     rows = [[f"{name}:", script_text(steps)] for name, steps in model.scripts.items()]
     out += ["  " + line for line in columns(rows, sep=" ")]
