@@ -193,6 +193,16 @@ def test_bad_real_job_keys_are_reported_where_written(old: str, new: str, says: 
     assert len(found) == 1, found  # and nothing else follows from it
 
 
+@pytest.mark.parametrize("word", ["travel", "hand-over"])
+def test_a_verb_spelled_like_a_kind_is_an_error(word: str) -> None:
+    found = _problems(SMALL.replace("[unbolt, free]", f"[{word}, free]"))
+    assert found == [
+        f"t.yaml:13:15: families.rail.actions.detach: {word} is a kind of primitive (its"
+        f" durations key), so it cannot be a verb (call the verb something else, e.g."
+        f" {word}-part)"
+    ]
+
+
 def test_put_back_true_needs_a_reassemble_list_that_fits() -> None:
     text = SMALL.replace(
         "    put-back: false\n    actions: {detach: [unbolt", "    actions: {detach: [unbolt"

@@ -4,7 +4,8 @@ These are the meaning checks of docs/reference.md, "Real jobs": `put-back` on a
 spare (a spare is never dismantled); a part's own `durations` naming a verb the
 part has not or a kind that is no primitive of a part; a `storage` place that no
 part is stowed at and no spare kept at, or that the spares alone overfill; a
-spare held down by itself, by a spare, or held by a unit it would hold.
+spare held down by itself, by a spare, or held by a unit it would hold; a verb
+spelled `travel` or `hand-over`, words that name kinds.
 `rplanes.load.checks` calls `check_real_jobs` after its own checks and
 `spare_reference` where it checks the names of comes-before and comes-after;
 each problem names its key path, so the `Report` gives its line and column.
@@ -20,6 +21,10 @@ from rplanes.load.validate import Key, Report, brief, suggest
 from rplanes.model import PART_DURATION_KINDS, PRIMITIVE_KINDS
 
 __all__ = ["check_real_jobs", "held_down", "spare_reference"]
+
+# Kinds that `durations` may name which no verb may spell: a move between sites and a
+# hand-over are primitives of the robot, not verbs of a part.
+KIND_WORDS = ("travel", "hand-over")
 
 
 def held_down(draft: Draft) -> dict[str, list[str]]:
@@ -82,6 +87,8 @@ def check_real_jobs(report: Report, draft: Draft) -> None:
                 f"{part_label(spare)} is never dismantled, so put-back means nothing on it",
                 f"take put-back out of {part_label(spare)}",
             )
+    for part in [*draft.families.values(), *draft.units.values(), *draft.spares.values()]:
+        _check_kind_words(report, part)
     members: dict[str, list[Fields]] = {name: [] for name in draft.families}
     for part in [*draft.units.values(), *draft.spares.values()]:
         family = draft.families.get(part.family or "")
@@ -116,6 +123,24 @@ def _check_storage(report: Report, draft: Draft, parts: list[Fields]) -> None:
                 key,
                 f"{place} holds {capacity}, but {kept[place]} spares are kept there at the start",
                 f"raise the capacity to {kept[place]} or keep some spares elsewhere",
+            )
+
+
+def _check_kind_words(report: Report, part: WrittenPart) -> None:
+    """Report a verb spelled like a kind that only the robot's moves and hand-overs have."""
+    written: list[tuple[Key, str]] = [
+        ((*part.key, "actions", action), entry.verb)
+        for action, entry in (part.own.actions or {}).items()
+    ]
+    written += [
+        ((*part.key, k), v) for k, v in (("unplug", part.own.unplug), ("plug", part.own.plug)) if v
+    ]
+    for key, verb in written:
+        if verb in KIND_WORDS:
+            report.add(
+                key,
+                f"{verb} is a kind of primitive (its durations key), so it cannot be a verb",
+                f"call the verb something else, e.g. {verb}-part",
             )
 
 
