@@ -25,6 +25,7 @@ from rplanes.model import Faults
 from rplanes.pddl import pddl_task
 from rplanes.pddl.export import domain_text
 from rplanes.plan import Plan, Step
+from rplanes.quick.whole import quick_plan
 from rplanes.render.graph import structure_svg
 from rplanes.replan.core import replan
 
@@ -536,3 +537,12 @@ def test_a_stuck_cover_drops_the_goals_and_leaves_what_stays_off_as_it_is() -> N
     assert check_plan(model, result.plan) == [], format_violations(check_plan(model, result.plan))
     # nothing is put back: the handrail, clamp, plate, fasteners and wires stay off
     assert not [s for s in result.plan.steps if s.start >= cut and s.kind != "move"]
+
+
+@pytest.mark.parametrize("serial", [False, True])
+def test_the_quick_plans_of_real_jobs_are_valid(small: Model, serial: bool) -> None:
+    stis = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
+    goals = [Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover")]
+    for model, these in ((small, [GOAL]), (stis, goals)):
+        quick = quick_plan(model, these, serial=serial)
+        assert check_plan(model, quick, serial=serial) == []

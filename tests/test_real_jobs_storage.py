@@ -15,11 +15,13 @@ from task_facts import ACCESS, SCRIPTS, plain, spare, unit
 from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, plan
 from rplanes.check.checker import format_violations
 from rplanes.decode.replay import plan_starts
+from rplanes.errors import NoPlanError
 from rplanes.explain.conflicts import conflicts
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import model_from_text
 from rplanes.pddl import pddl_task
 from rplanes.plan import Plan, Step
+from rplanes.quick.whole import quick_plan
 from rplanes.render.text import model_listing
 from rplanes.replan.core import replan
 from rplanes.replan.state import state_at
@@ -433,3 +435,15 @@ def test_show_lists_the_restraint_and_the_capacity(bay: Model) -> None:
     listing = model_listing(bay)
     assert "- (holds down new-battery)" in listing
     assert "storage: slot holds 1" in listing
+
+
+def test_quick_plans_keep_the_capacity_or_are_not_made() -> None:
+    roomy_enough = model_from_text(BIN.replace("storage: {bin: 1}", "storage: {bin: 2}"))
+    tight = model_from_text(BIN)
+    goal = [Goal("adjust-in", "box")]
+    for serial in (False, True):
+        quick = quick_plan(roomy_enough, goal, serial=serial)
+        assert check_plan(roomy_enough, quick, serial=serial) == []
+        # one cover must be held while the other is in the bin: no quick plan does that
+        with pytest.raises(NoPlanError):
+            quick_plan(tight, goal, serial=serial)
