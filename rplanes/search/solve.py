@@ -78,14 +78,7 @@ def quick_steps(
 ) -> list[Step]:
     """Return the quick plan: the serial greedy one, or in parallel mode the shorter
     of it and the two-arm list-scheduled one."""
-    try:
-        steps = greedy_plan(model, graph, bounds, start)
-    except NoPlanError:
-        if serial or not model.storage:
-            raise
-        # a full slot can need a part carried while the other arm works (R13, R7), which
-        # the serial greedy plan cannot do: the two-arm list schedule alone may
-        return list_plan(model, graph, bounds, start)
+    steps = greedy_plan(model, graph, bounds, start)
     empty_handed = any(t is None for a, t in start.arm_tool.items() if a not in start.lost)
     if start.carrying or start.under_way or start.lost or empty_handed:
         # a mid-work start: the serial plan (which ends with a tool in every working
