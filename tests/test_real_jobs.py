@@ -28,6 +28,7 @@ from rplanes.plan import Plan, Step
 from rplanes.quick.whole import quick_plan
 from rplanes.render.graph import structure_svg
 from rplanes.replan.core import replan
+from rplanes.ui.menus import model_menus
 
 ROOT = Path(__file__).resolve().parents[1]
 LISTS_PUT = (*SITES, "inspect.lp")
@@ -546,3 +547,13 @@ def test_the_quick_plans_of_real_jobs_are_valid(small: Model, serial: bool) -> N
     for model, these in ((small, [GOAL]), (stis, goals)):
         quick = quick_plan(model, these, serial=serial)
         assert check_plan(model, quick, serial=serial) == []
+
+
+def test_the_web_page_s_menus_say_what_stays_off_and_what_is_held() -> None:
+    stis = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
+    menus = model_menus(stis)
+    units = {u["name"]: u for u in menus["units"]}
+    assert units["handrail"]["stays_off"] and not units["lvps-2"]["stays_off"]
+    assert menus["storage"] == {} and "(stays off)" in menus["listing"]
+    offered = {s["script"]: s for s in units["lvps-2"]["scripts"]}
+    assert offered["swap-and-test"]["ok"] and offered["swap-and-test"]["spares"] == ["new-lvps-2"]

@@ -91,6 +91,8 @@ def model_menus(model: Model) -> dict[str, Any]:
                 "arms": list(unit.arms),
                 "connects": list(unit.connects),
                 "comes_before": list(unit.comes_before),
+                "holds_down": list(unit.holds_down),
+                "stays_off": not unit.put_back,
                 "dismantle_set": dismantle_set(model, unit.name),
                 "scripts": unit_scripts(model, unit.name),
             }
@@ -100,5 +102,6 @@ def model_menus(model: Model) -> dict[str, Any]:
             {"name": s.name, "family": s.family, "location": s.location}
             for s in model.spares.values()
         ],
+        "storage": dict(model.storage),
         "listing": model_listing(model),
     }
