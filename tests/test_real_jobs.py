@@ -19,6 +19,8 @@ from task_facts import SCRIPTS, SITES, plain, unit
 
 from rplanes import Goal, Model, ModelError, SolveOptions, Status, check_plan, plan
 from rplanes.check.checker import format_violations
+from rplanes.errors import NoPlanError
+from rplanes.explain.conflicts import conflicts
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.load.loader import load_model, model_from_text
 from rplanes.model import Faults
@@ -557,3 +559,14 @@ def test_the_web_page_s_menus_say_what_stays_off_and_what_is_held() -> None:
     assert menus["storage"] == {} and "(stays off)" in menus["listing"]
     offered = {s["script"]: s for s in units["lvps-2"]["scripts"]}
     assert offered["swap-and-test"]["ok"] and offered["swap-and-test"]["spares"] == ["new-lvps-2"]
+
+
+def test_explain_names_a_part_that_stays_off_in_a_full_bag() -> None:
+    # the rail stays in the one-place bag for good, so the old box can never go in
+    model = model_from_text(SMALL + "storage: {bag: 1}\n")
+    found = [c.text for c in conflicts(model, [GOAL], time_limit=60)]
+    assert "bag holds at most 1 part at once (storage.bag)" in found
+    assert "rail stays off once dismantled (put-back: false) (units.rail.put-back)" in found
+    with pytest.raises(NoPlanError) as info:
+        plan(model, [GOAL], SolveOptions(time_limit=60))
+    assert info.value.proven

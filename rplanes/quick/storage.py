@@ -89,6 +89,9 @@ def _place_order(
     settling = sorted(p for p in stows if p not in unstows)  # stowed for good
     if len(kept) + len(stows) <= capacity:
         return []  # the place can hold everything at once
+    staying = sum(1 for p in kept if p not in unstows) + len(settling)
+    if staying + (1 if visits else 0) > capacity:
+        raise StorageOrderError()  # the parts there for good leave no room for the rest
     # a stow waits with the take that picks its part up: an arm carrying the part
     # could not wait for the slot to empty (R7)
     taken = {put: take for take, put in graph.carry.items()}
