@@ -570,3 +570,14 @@ def test_explain_names_a_part_that_stays_off_in_a_full_bag() -> None:
     with pytest.raises(NoPlanError) as info:
         plan(model, [GOAL], SolveOptions(time_limit=60))
     assert info.value.proven
+
+
+def test_a_restore_puts_back_what_goes_back_and_leaves_what_stays_off(
+    small: Model, small_plan: Plan
+) -> None:
+    opened = next(s.end for s in small_plan.steps if s.unit == "panel" and s.action == "detach")
+    result = replan(small, small_plan, opened, Faults(stuck=("box",)), SolveOptions(time_limit=30))
+    assert result.plan is not None and len(result.plan.dropped) == 1
+    assert check_plan(small, result.plan) == [], format_violations(check_plan(small, result.plan))
+    after = [(s.unit, s.action) for s in result.plan.steps if s.start >= opened and s.kind == "act"]
+    assert after == [("panel", "attach")]  # the rail stays bagged, the bolts stay out
