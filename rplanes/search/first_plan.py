@@ -48,8 +48,10 @@ def first_plan(
     *,
     serial: bool = False,
     first_choice: bool = False,
+    seconds: float | None = None,
 ) -> list[Step]:
-    """Return some valid plan of the task, or raise NoPlanError (proven) when none exists."""
+    """Return some valid plan of the task, or raise NoPlanError: proven when none exists,
+    not proven when `seconds` run out first."""
     horizon = safe_horizon(model, graph, start)
     args = [
         "--warn=none",
@@ -77,7 +79,16 @@ def first_plan(
         atoms.extend(found.symbols(shown=True))
         return False  # the first answer is enough
 
-    if not ctl.solve(on_model=keep).satisfiable:
+    with ctl.solve(on_model=keep, async_=True) as handle:
+        if not handle.wait(seconds):
+            handle.cancel()
+            raise NoPlanError(
+                f"no first plan found within {seconds:g} s (the quick plan cannot keep the "
+                "storage capacities)",
+                proven=False,
+            )
+        satisfiable = handle.get().satisfiable
+    if not satisfiable:
         raise NoPlanError(
             f"no plan keeps the storage capacities within {horizon} ticks, "
             "a horizon that some optimal plan fits in whenever a plan exists",

@@ -111,7 +111,14 @@ def _keeping_storage(
         if not model.storage:
             raise
     return first_plan(
-        model, facts, graph, bounds, start, serial=options.serial, first_choice=options.first_choice
+        model,
+        facts,
+        graph,
+        bounds,
+        start,
+        serial=options.serial,
+        first_choice=options.first_choice,
+        seconds=options.time_limit,
     )
 
 
