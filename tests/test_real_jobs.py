@@ -581,3 +581,14 @@ def test_a_restore_puts_back_what_goes_back_and_leaves_what_stays_off(
     assert check_plan(small, result.plan) == [], format_violations(check_plan(small, result.plan))
     after = [(s.unit, s.action) for s in result.plan.steps if s.start >= opened and s.kind == "act"]
     assert after == [("panel", "attach")]  # the rail stays bagged, the bolts stay out
+
+
+def test_a_script_that_inspects_a_part_without_the_entry_is_refused() -> None:
+    model = model_from_text(
+        SMALL.replace("      inspect: [test, tested]\n", "").replace("{test: 2}", "{pull: 2}")
+    )
+    with pytest.raises(ModelError) as info:
+        plan(model, [GOAL])
+    assert "script swap-and-test needs inspect on new-box, which its action table lacks" in str(
+        info.value
+    )
