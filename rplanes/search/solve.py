@@ -100,9 +100,10 @@ def _keeping_storage(
     bounds: Bounds,
     start: StartState,
     options: SolveOptions,
+    stop: threading.Event | None,
 ) -> list[Step]:
     """Return the quick plan, or where it cannot keep a storage capacity (R13) the first
-    plan the rules find (rplanes.search.first_plan)."""
+    plan the rules find (rplanes.search.first_plan; Stopped as soon as `stop` is set)."""
     try:
         steps = quick_steps(model, graph, bounds, start, options.serial)
         if not model.storage or not any(True for _ in overfilled(model, start, steps)):
@@ -110,15 +111,18 @@ def _keeping_storage(
     except NoPlanError:
         if not model.storage:
             raise
-    return first_plan(
-        model,
-        facts,
-        graph,
-        bounds,
-        start,
-        serial=options.serial,
-        first_choice=options.first_choice,
-        seconds=options.time_limit,
+    return interruptible(
+        lambda: first_plan(
+            model,
+            facts,
+            graph,
+            bounds,
+            start,
+            serial=options.serial,
+            first_choice=options.first_choice,
+            seconds=options.time_limit,
+        ),
+        stop,
     )
 
 
@@ -297,7 +301,7 @@ def _solve(
         graph, compute_bounds(graph, start, options.serial), options.serial, options.time_limit
     )
     quick = Plan(
-        model.name, list(goals), _keeping_storage(model, facts, graph, bounds, start, options)
+        model.name, list(goals), _keeping_storage(model, facts, graph, bounds, start, options, stop)
     )
     report(
         f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
