@@ -23,7 +23,7 @@ from test_cli import ROOT, run_main
 from rplanes import Goal, check_plan, load_model, plan, replan
 from rplanes.check.gate import InvalidPlanError
 from rplanes.errors import DeadlineError, ModelError, NoPlanError, PlanFileError
-from rplanes.load.generate import generate_model
+from rplanes.generate.satellite import generate_model
 from rplanes.model import Faults, Model
 from rplanes.plan import Plan
 from rplanes.search.options import SolveOptions

@@ -11,13 +11,16 @@ One line per task::
 
     {"id": "3f2a...", "task": "tasks[0]", "model": "facts/laser-station.yaml",
      "object": "laser-station", "goals": [...], "options": {...},
-     "status": "optimal", "makespan": 30, "lower_bound": 30, "ratio": 1.0, "seconds": 0.71,
+     "outcome": "optimal", "makespan": 30, "lower_bound": 30, "ratio": 1.0, "seconds": 0.71,
      "valid": true, "plan": {...the plan file...}, "error": null}
 
-`status` is optimal, feasible (a plan not proven optimal in the time limit),
-no-plan (proven impossible or none found in time) or bad-input (the model or
-goals cannot be used). A task whose worker failed for any other reason is
-recorded as `error` and is planned again by the next run.
+`outcome` is one of rplanes.outcome.Outcome (docs/reference.md, Outcomes):
+optimal, feasible (a plan not proven optimal in the time limit), infeasible
+(proven impossible), no-plan (none found in time) or bad-input (the model or
+goals cannot be used); internal-error when the worker failed for any other
+reason or its plan broke a rule (a defect), and such a task is planned again
+by the next run. A results file written before `outcome` has `status` instead,
+read as the outcome it meant.
 """
 
 from __future__ import annotations
@@ -33,21 +36,26 @@ from rplanes.batch.tasks import Task, goals_json, options_json
 from rplanes.check.checker import check_plan, format_violations
 from rplanes.errors import ModelError, NoPlanError
 from rplanes.load.loader import model_from_text
+from rplanes.outcome import PLAN_OUTCOMES, Outcome
 from rplanes.parallel import results as parallel_results
 from rplanes.parallel.results import Record, Results, RunError
 from rplanes.parallel.streams import Runner, run_into
 from rplanes.plan import gap_ratio
 from rplanes.search.solve import solve_goals
 
-OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT, ERROR = (
-    "optimal",
-    "feasible",
-    "no-plan",
-    "bad-input",
-    "error",
-)
-DONE = frozenset({OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT})  # a rerun skips these
-PLANNED = frozenset({OPTIMAL, FEASIBLE})
+# The outcomes a rerun skips: all but an internal error, which a fixed rplanes may not meet.
+# A line written before `outcome` says `status`, in words that are outcomes too ("no-plan"
+# then also meant proven impossible: a rerun skips both alike), but for "error".
+DONE = frozenset(o.value for o in Outcome if o is not Outcome.INTERNAL_ERROR)
+PLANNED = frozenset(o.value for o in PLAN_OUTCOMES)
+OLD_STATUS = {"error": Outcome.INTERNAL_ERROR.value}
+
+
+def outcome_of(record: Record) -> str:
+    """Return the outcome of a results line, also of one written before `outcome`."""
+    ended = str(parallel_results.ended(record))
+    return ended if "outcome" in record else OLD_STATUS.get(ended, ended)
+
 
 # A batch that cannot run: an unreadable results file, a missing Dask, no scheduler.
 BatchError = RunError
@@ -66,7 +74,7 @@ def _record(task: Task) -> Record:
         "goals": goals_json(task.goals),
         **({"each": task.each} if task.each is not None and not task.goals else {}),
         "options": options_json(task.options),
-        "status": BAD_INPUT,
+        "outcome": Outcome.BAD_INPUT.value,
         "makespan": None,
         "lower_bound": None,
         "ratio": None,
@@ -88,7 +96,7 @@ def run_task(task: Task) -> Record:
     try:
         _solve_into(task, out)
     except Exception as exc:  # a bug, or a worker out of memory: record it, retry next run
-        out["status"] = ERROR
+        out["outcome"] = Outcome.INTERNAL_ERROR.value
         out["error"] = "".join(traceback.format_exception_only(type(exc), exc)).strip()
     out["seconds"] = round(time.perf_counter() - began, 3)
     return out
@@ -110,12 +118,12 @@ def _solve_into(task: Task, out: Record) -> None:
         out["error"] = str(exc)
         return
     except NoPlanError as exc:
-        out["status"] = NO_PLAN
+        out["outcome"] = exc.outcome.value  # infeasible, or no plan within the limit
         proof = "proven impossible" if exc.proven else "none found (not proven impossible)"
         out["error"] = f"{proof}: {exc.reason}"
         return
     plan = result.plan
-    out["status"] = result.status.value  # optimal or feasible
+    out["outcome"] = result.status.value  # optimal, feasible or stopped
     out["makespan"] = plan.makespan
     out["lower_bound"] = result.lower_bound
     out["ratio"] = round(gap_ratio(plan.makespan, result.lower_bound), 4)
@@ -123,7 +131,8 @@ def _solve_into(task: Task, out: Record) -> None:
     opts = task.options
     violations = check_plan(model, plan, serial=opts.serial, first_choice=opts.first_choice)
     out["valid"] = not violations
-    if violations:
+    if violations:  # the solver's answer failed the checker: a defect, planned again next run
+        out["outcome"] = Outcome.INTERNAL_ERROR.value
         out["error"] = "the plan breaks rules:\n" + format_violations(violations)
 
 
@@ -154,14 +163,14 @@ class Summary:
     duplicates: int = 0
 
     def counts(self) -> Counter[str]:
-        return Counter(str(r.get("status")) for r in self.records.values())
+        return Counter(outcome_of(r) for r in self.records.values())
 
     def failed(self) -> list[Record]:
         """Return the lines of the tasks with no valid plan."""
         return [
             r
             for r in self.records.values()
-            if r.get("status") not in PLANNED or r.get("valid") is not True
+            if outcome_of(r) not in PLANNED or r.get("valid") is not True
         ]
 
     def exit_code(self) -> int:
@@ -170,7 +179,9 @@ class Summary:
 
     def text(self) -> str:
         counts = self.counts()
-        parts = [f"{counts[s]} {s}" for s in (OPTIMAL, FEASIBLE, NO_PLAN, BAD_INPUT, ERROR)]
+        known = [o.value for o in Outcome]  # in the vocabulary's order, then any other
+        parts = [f"{counts[s]} {s}" for s in [*known, *sorted(set(counts) - set(known))]]
+        parts = [p for p in parts if not p.startswith("0 ")] or ["nothing"]
         invalid = sum(1 for r in self.records.values() if r.get("valid") is False)
         parts += [f"{invalid} invalid plan{'s' * (invalid != 1)}"] if invalid else []
         head = f"{len(self.records)} tasks ({self.skipped} already done, {self.ran} run)"
@@ -179,7 +190,7 @@ class Summary:
 
 def _crash(task: Task, exc: BaseException) -> Record:
     out = _record(task)
-    out["status"] = ERROR
+    out["outcome"] = Outcome.INTERNAL_ERROR.value
     out["error"] = f"the worker failed: {type(exc).__name__}: {exc}"
     return out
 

@@ -23,7 +23,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
 
-from rplanes.parallel.results import Record, RunError, open_results, results_line
+from rplanes.parallel.results import Record, RunError, ended, open_results, results_line
 
 Item = TypeVar("Item")
 Work = Callable[[Item], Record]  # a module-level function: it is pickled to the workers
@@ -225,7 +225,7 @@ def run_into(
             handle.write(line)
             handle.flush()
         records[record["id"]] = record
-        counts[record["status"]] += 1
+        counts[str(ended(record))] += 1
         bar.set_postfix_str(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
         bar.update(1)
         if on_record is not None:
