@@ -159,7 +159,8 @@ def _field(doc: Document, part: WrittenPart, name: str) -> None:
         elif attribute == "actions":
             part.own.actions = {action: ActionEntry(*entry) for action, entry in value.items()}
         elif attribute == "put_back":
-            part.own.put_back = doc.get((*part.key, name), typed=True)
+            flag = doc.get((*part.key, name), typed=True)  # false, or a quoted 'false'
+            part.own.put_back = flag if isinstance(flag, bool) else flag == "true"
         elif attribute == "durations":
             part.own.durations = {key: int(ticks) for key, ticks in value.items()}
         else:
