@@ -592,3 +592,8 @@ def test_a_script_that_inspects_a_part_without_the_entry_is_refused() -> None:
     assert "script swap-and-test needs inspect on new-box, which its action table lacks" in str(
         info.value
     )
+
+
+def test_put_back_may_be_quoted() -> None:
+    quoted = model_from_text(SMALL.replace("put-back: false", "put-back: 'false'", 1))
+    assert not quoted.units["rail"].put_back
