@@ -16,6 +16,7 @@ from collections.abc import Iterator, Sequence
 from rplanes.check.core import PART_KINDS, Context, Violation, at
 from rplanes.check.jobs import derive_jobs
 from rplanes.check.midwork import midwork
+from rplanes.check.realjobs import restraints, storage
 from rplanes.check.replanned import check_replanned
 from rplanes.check.rules import (
     access,
@@ -96,6 +97,8 @@ def _over_time(
     yield from connections(ctx)
     yield from arms(ctx, first_choice)
     yield from midwork(ctx)
+    yield from restraints(ctx)
+    yield from storage(ctx)
     if whole:  # a replanned timeline's lists change at the tick (check_replanned)
         yield from order(ctx)
         yield from carrying(ctx)
@@ -156,7 +159,7 @@ def _fields(model: Model, step: Step) -> list[Violation]:
         found.append(at("R2", step, f"names an unknown tool {step.tool!r}"))
     if step.kind == "move" and step.place not in _places(model):
         found.append(at("R3", step, f"moves to an unknown place {step.place!r}"))
-    ticks = model.duration(step.kind, verb)
+    ticks = model.duration(step.kind, verb, step.unit if step.kind in PART_KINDS else None)
     if step.end - step.start != ticks:
         span = step.end - step.start
         found.append(

@@ -11,8 +11,11 @@ TASK_FILES = (
     "restore.lp",
     "lists.lp",
     "sites.lp",
+    "inspect.lp",
     "access.lp",
+    "restraints.lp",
     "resources.lp",
+    "durations.lp",
     "faults.lp",
 )
 # Time-stepped rules over `#program step(t).`: the schedule and its rules.
@@ -22,6 +25,7 @@ SCHEDULE_FILES = (
     "tools.lp",
     "carrying.lp",
     "crowding.lp",
+    "storage.lp",
     "serial.lp",
     "midwork.lp",
     "endstate.lp",

@@ -16,11 +16,13 @@ from clingo import Function, Number, String, Symbol
 
 from rplanes.model import (
     BARE,
+    PART_DURATION_KINDS,
     PRIMITIVE_KINDS,
     UNFIX,
     Goal,
     Model,
     Part,
+    Spare,
     StartState,
     default_start,
 )
@@ -64,6 +66,12 @@ SIGNATURES: dict[tuple[str, int], str] = {
     ("script_step", 4): "script_step(S,I,C,R): the I-th step of script S does C on role R",
     ("kind_duration", 2): "kind_duration(K,D): primitives of kind K last D ticks",
     ("verb_duration", 2): "verb_duration(V,D): primitives with verb V last D ticks",
+    # real jobs (docs/reference.md, Real jobs); none of these is written for a model without them
+    ("stays_off", 1): "stays_off(X): once dismantled, unit X is not put back (put-back: false)",
+    ("part_kind_duration", 3): "part_kind_duration(X,K,D): part X's primitives of kind K last D",
+    ("part_verb_duration", 3): "part_verb_duration(X,V,D): part X's primitives with verb V last D",
+    ("holds_down", 2): "holds_down(Y,X): unit Y holds spare X down: out of the way for its unstow",
+    ("capacity", 2): "capacity(P,N): storage place P holds at most N parts at once",
 }
 
 
@@ -116,6 +124,18 @@ def _part_facts(part: Part, model: Model, lost: frozenset[str]) -> Iterable[Fact
         yield _f("unplug_verb", name, _s(part.unplug))
     if part.plug is not None:
         yield _f("plug_verb", name, _s(part.plug))
+    yield from _real_job_facts(part)
+
+
+def _real_job_facts(part: Part) -> Iterable[Fact]:
+    """Yield the facts of a part's real-job fields: only those it writes."""
+    name = _s(part.name)
+    if not part.put_back and not isinstance(part, Spare):
+        yield _f("stays_off", name)
+    for key, ticks in part.durations.items():
+        if key in PART_DURATION_KINDS:
+            yield _f("part_kind_duration", name, Function(key), Number(ticks))
+        yield _f("part_verb_duration", name, _s(key), Number(ticks))
 
 
 def _model_facts(
@@ -134,6 +154,8 @@ def _model_facts(
             yield _f("comes_before", _s(unit.name), _s(after))
         for k in unit.connects:
             yield _f("connects", _s(unit.name), _s(k))
+        for held in unit.holds_down:
+            yield _f("holds_down", _s(unit.name), _s(held))
         yield from _part_facts(unit, model, lost)
     for spare in model.spares.values():
         yield _f("spare", _s(spare.name))
@@ -150,6 +172,8 @@ def _model_facts(
                 action_symbol(step.action),
                 Function(step.role),
             )
+    for place, capacity in model.storage.items():
+        yield _f("capacity", _s(place), Number(capacity))
     for key, ticks in model.durations.items():
         if key in PRIMITIVE_KINDS:
             yield _f("kind_duration", Function(key), Number(ticks))

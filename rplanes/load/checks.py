@@ -18,6 +18,7 @@ from rplanes.load.reader import (
     part_label,
     with_defaults,
 )
+from rplanes.load.realjobs import check_real_jobs, spare_reference
 from rplanes.load.validate import (
     Key,
     Report,
@@ -63,6 +64,7 @@ def check_draft(report: Report, draft: Draft, meaning: bool = True) -> None:
                 key: Key = ("scripts", name) if index is None else ("scripts", name, index)
                 report.add(key, message, "reorder or change the script's steps")
     _check_durations(report, draft)
+    check_real_jobs(report, draft)
 
 
 def _check_robot(report: Report, model: Draft) -> None:
@@ -123,6 +125,8 @@ def _check_refs(report: Report, model: Draft, part: WrittenPart) -> None:
                 )
     for name in ("comes-before", "comes-after", "connects"):
         for index, unit in enumerate(getattr(part, name.replace("-", "_"))):
+            if unit not in model.units and spare_reference(report, model, part, name, index, unit):
+                continue  # a spare held down, rightly or reported there
             if unit not in model.units:
                 report.add(
                     (*part.key, name, index),
@@ -200,7 +204,7 @@ def _check_merged(
         check_reach(
             report, (*part.key, "tool"), label, str(values.tool), values.arms or (), model.robot
         )
-    if part.key[0] == "units" and run(_LISTS):
+    if part.key[0] == "units" and (run(_LISTS) or "put_back" in mine):
         _check_lists(report, part, replace(values, actions=values.actions or {}))
     if part.connects and "unplug" not in bad and "plug" not in bad:
         lacking = [name for name in ("unplug", "plug") if getattr(values, name) is None]
@@ -223,13 +227,16 @@ def _check_lists(report: Report, part: WrittenPart, values: Fields) -> None:
         return (*part.key, "actions") if "actions" in mine else part.key
 
     label = part_label(part)
+    # an unreadable put-back has been reported; its reassemble list is not judged on a guess
+    put_back = values.put_back is not False and "put_back" not in part.bad
     check_lists(
         report,
         key_of,
         label,
         values.actions or {},
         values.dismantle or (),
-        values.reassemble or (),
+        () if not put_back else values.reassemble or (),
+        put_back=put_back,
     )
 
 

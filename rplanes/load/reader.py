@@ -63,6 +63,8 @@ class Fields:
     reassemble: tuple[str, ...] | None = None
     unplug: str | None = None
     plug: str | None = None
+    put_back: bool | None = None
+    durations: dict[str, int] | None = None
 
     def written(self) -> frozenset[str]:
         """Return the names of the fields that have a value."""
@@ -100,6 +102,7 @@ class Draft:
     spares: dict[str, WrittenPart] = field(default_factory=dict)
     scripts: dict[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
     durations: dict[str, int] = field(default_factory=dict)
+    storage: dict[str, int] = field(default_factory=dict)  # place -> parts it holds at once
 
 
 def _draft(doc: Document) -> Draft:
@@ -124,6 +127,9 @@ def _draft(doc: Document) -> Draft:
     for name, ticks in doc.entries(("durations",)):
         if doc.ok(("durations", name)):
             out.durations[name] = int(ticks)
+    for name, capacity in doc.entries(("storage",)):
+        if doc.ok(("storage", name)):
+            out.storage[name] = int(capacity)
     return out
 
 
@@ -152,6 +158,11 @@ def _field(doc: Document, part: WrittenPart, name: str) -> None:
             part.bad.add(attribute)
         elif attribute == "actions":
             part.own.actions = {action: ActionEntry(*entry) for action, entry in value.items()}
+        elif attribute == "put_back":
+            flag = doc.get((*part.key, name), typed=True)  # false, or a quoted 'false'
+            part.own.put_back = flag if isinstance(flag, bool) else flag == "true"
+        elif attribute == "durations":
+            part.own.durations = {key: int(ticks) for key, ticks in value.items()}
         else:
             setattr(part.own, attribute, tuple(value) if isinstance(value, list) else value)
     elif attribute in ("family", "location"):
@@ -171,6 +182,8 @@ def merged(family: WrittenPart, part: WrittenPart) -> tuple[Fields, set[str]]:
     out = replace(family.own, **{name: getattr(part.own, name) for name in own})
     if family.own.actions is not None and part.own.actions is not None:
         out.actions = {**family.own.actions, **part.own.actions}
+    if family.own.durations is not None and part.own.durations is not None:
+        out.durations = {**family.own.durations, **part.own.durations}
     inherited = {name for name in family.bad if name == "actions" or name not in own}
     bad = part.bad | inherited
     return with_defaults(out), bad

@@ -17,6 +17,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import PUTS, Model, StartState
 from rplanes.plan import Step
+from rplanes.quick.storage import storage_safe
 
 
 @dataclass
@@ -64,6 +65,7 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
     nothing else first (R7): until then every other job goes to another arm, which
     may not take the tool the carrying arm holds. When none may, NoPlanError.
     """
+    graph = storage_safe(model, graph, start)  # R13 as precedences
     world = _World(model, graph, dict(start.arm_place), dict(start.arm_tool))
     preds = graph.preds()
     puts = set(graph.carry.values())

@@ -15,7 +15,7 @@ import functools
 import random
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from rplanes.bounds.compute import Bounds
 from rplanes.decode.replay import plan_starts
@@ -31,6 +31,7 @@ from rplanes.quick.list_schedule import (
     makespan_of,
     noisy_rule,
 )
+from rplanes.quick.storage import StorageOrderError, storage_safe
 from rplanes.stopping import watching
 
 __all__ = [
@@ -183,6 +184,12 @@ def improve_list_plan(
     `seed` and number of passes give the same plan.
     """
     began = budget.clock()
+    try:
+        safe = storage_safe(task.model, task.graph, task.start)  # R13 as precedences
+    except StorageOrderError:
+        return best, 0  # no order keeps the capacities for sure: the plan given stays
+    if safe is not task.graph:
+        task = replace(task, graph=safe)
 
     def more(done: int, makespan: int) -> bool:
         if makespan <= task.bounds.lower or budget.stop():

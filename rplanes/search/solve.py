@@ -43,9 +43,12 @@ import threading
 from collections.abc import Sequence
 from dataclasses import replace
 
+from clingo import Symbol
+
 from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.bounds.destructive import narrowed, raised
 from rplanes.check.gate import gate
+from rplanes.check.realjobs import overfilled
 from rplanes.decode.replay import decode_starts, plan_starts
 from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
@@ -59,6 +62,7 @@ from rplanes.quick.list_search import Task as ListTask
 from rplanes.search import portfolio
 from rplanes.search.banded import Banded, banded_search
 from rplanes.search.deadline import deadline_upper, refuted, solve_within
+from rplanes.search.first_plan import first_plan
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.options import Progress, SolveOptions, SolveResult, Status
 from rplanes.search.session import (
@@ -102,6 +106,39 @@ def quick_steps(
         return steps
     parallel = list_plan(model, graph, bounds, start)
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
+
+
+def _keeping_storage(
+    model: Model,
+    facts: list[Symbol],
+    graph: TaskGraph,
+    bounds: Bounds,
+    start: StartState,
+    options: SolveOptions,
+    stop: threading.Event | None,
+) -> list[Step]:
+    """Return the quick plan, or where it cannot keep a storage capacity (R13) the first
+    plan the rules find (rplanes.search.first_plan; Stopped as soon as `stop` is set)."""
+    try:
+        steps = quick_steps(model, graph, bounds, start, options.serial)
+        if not model.storage or not any(True for _ in overfilled(model, start, steps)):
+            return steps
+    except NoPlanError:
+        if not model.storage:
+            raise
+    return interruptible(
+        lambda: first_plan(
+            model,
+            facts,
+            graph,
+            bounds,
+            start,
+            serial=options.serial,
+            first_choice=options.first_choice,
+            seconds=options.time_limit,
+        ),
+        stop,
+    )
 
 
 def mid_work(start: StartState) -> bool:
@@ -247,7 +284,7 @@ def _solve(
     bounds = raised(
         graph, compute_bounds(graph, task.start, options.serial), options.serial, options.time_limit
     )
-    steps = quick_steps(model, graph, bounds, task.start, options.serial)
+    steps = _keeping_storage(model, list(task.facts), graph, bounds, task.start, options, stop)
     quick = task.plan(steps, optimal=not graph.jobs)
     clock.report(
         f"quick plan: makespan {quick.makespan}, lower bound {bounds.lower} "
