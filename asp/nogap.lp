@@ -5,7 +5,7 @@
 % So this cuts no optimum; it only spares the solver plans that waste time.
 %
 % Reads:
-%   query(t), run(A,J,t), move_before(A,t), move_ticks(M), late(T) (makespan.lp)
+%   query(t), run(A,J,t), move_len(A,t,M), late(T) (makespan.lp)
 % Defines:
 %   move_cover(T,t)    tick T is taken by a move before a job starting at t
 %   idle(T)            no arm runs or moves in tick T (fixed horizon only)
@@ -19,7 +19,7 @@
 #program step(t).
 
 % Define
-move_cover(T,t) :- move_before(_,t), move_ticks(M), T = t-M..t-1.
+move_cover(T,t) :- move_len(_,t,M), T = t-M..t-1.
 
 % Test
 :- horizon_is_makespan = 1, query(t), T = 0..t-1,

@@ -2,13 +2,15 @@
 %
 % Reads:
 %   step(S), step_part(S,X), step_kind(S,K), step_verb(S,V), where(S,P), may_act(X,A,R),
-%   part_tool(X,K), part_bare(X), arm(A,I), bare_tool(A,K), tool(K), tool_rack(P),
+%   part_tool(X,K), part_bare(X), action_tool(X,C,K), action_bare(X,C), seq(X,N,L,C),
+%   arm(A,I), bare_tool(A,K), tool(K), tool_rack(P),
 %   kind_duration(K,D), verb_duration(V,D)
 % Defines:
 %   job(J)             J is a step or a tool change: rel(K) (put K back), acq(K) (take K)
 %   dur(J,D)           job J lasts D ticks
 %   move_ticks(D)      a move lasts D ticks
 %   place_of(J,P)      job J happens at place P
+%   own_tool(S)        act S needs its abstract action's own tool, not its part's (R2)
 %   needs(S,A,K)       arm A needs tool K for step S
 %   can_take(A,K)      arm A may hold tool K
 %   allowed(A,S)       arm A may do step S
@@ -39,8 +41,13 @@ place_of(S,P) :- where(S,P).
 place_of(rel(K),P) :- job(rel(K)), tool_rack(P).
 place_of(acq(K),P) :- job(acq(K)), tool_rack(P).
 
-needs(S,A,K) :- step_part(S,X), part_tool(X,K), arm(A,_).
-needs(S,A,K) :- step_part(S,X), part_bare(X), bare_tool(A,K).
+% an act whose abstract action names its own tool needs that one, not the part's
+own_tool(act(X,N)) :- seq(X,N,_,C), action_tool(X,C,_).
+own_tool(act(X,N)) :- seq(X,N,_,C), action_bare(X,C).
+needs(act(X,N),A,K) :- step(act(X,N)), seq(X,N,_,C), action_tool(X,C,K), arm(A,_).
+needs(act(X,N),A,K) :- step(act(X,N)), seq(X,N,_,C), action_bare(X,C), bare_tool(A,K).
+needs(S,A,K) :- step_part(S,X), part_tool(X,K), arm(A,_), not own_tool(S).
+needs(S,A,K) :- step_part(S,X), part_bare(X), bare_tool(A,K), not own_tool(S).
 
 rank(A,S,R) :- step_part(S,X), may_act(X,A,R), needs(S,A,K), can_take(A,K).
 allowed(A,S) :- rank(A,S,1).

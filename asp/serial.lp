@@ -2,7 +2,7 @@
 % (the seed's output; docs/reference.md, Rules R1-R10).
 %
 % Reads:
-%   run(A,J,t), move_before(A,t), move_ticks(M)
+%   run(A,J,t), move_len(A,t,M)
 % Defines: nothing; only constraints.
 
 % Switch: one primitive at a time in the whole robot
@@ -15,6 +15,6 @@
 % Test
 :- serial = 1, run(A,_,t), run(B,_,t), A < B.
 % another arm works, or moves, while this one moves
-:- serial = 1, move_before(A,t), move_ticks(M), run(B,_,t-I), B != A, I = 1..M.
-:- serial = 1, move_before(A,t), move_ticks(M), move_before(B,t-I), B != A, I = 0..M-1.
+:- serial = 1, move_len(A,t,M), run(B,_,t-I), B != A, I = 1..M.
+:- serial = 1, move_len(A,t,M), move_before(B,t-I), B != A, I = 0..M-1.
 

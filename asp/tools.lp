@@ -1,11 +1,13 @@
 % Tools: each arm holds one tool, changed only at the rack, one arm per tool (R2).
 % A release of K is job rel(K), an acquire job acq(K); both happen at the
-% tool rack. A tool is out of the rack from its acquire's start to its
+% tool rack. A tool with copies (tool_copies) may be out with that many arms at
+% once; plan steps name the tool, never a copy. A tool is out of the rack from its acquire's start to its
 % release's end. Between a release and the next acquire the arm holds `none`,
 % which no step and no release accepts, so the acquire follows at the rack.
 %
 % Reads:
-%   init_holds(A,K), arm(A,I), can_take(A,K), dur(J,D), run(A,J,t), start(A,J,t), needs(S,A,K), step(S)
+%   init_holds(A,K), arm(A,I), can_take(A,K), dur(J,D), run(A,J,t), start(A,J,t), needs(S,A,K),
+%   step(S), tool_copies(K,N)
 % Defines:
 %   holds(A,K,t)       arm A holds tool K (or none) at tick t
 %   in_use(A,K,t)      tool K is with arm A (held or being acquired) at tick t
@@ -33,5 +35,6 @@ in_use(A,K,t) :- run(A,acq(K),t).
 % Test
 % a step needs its tool in hand
 :- start(A,S,t), step(S), needs(S,A,K), not holds(A,K,t).
-% a tool is with one arm at a time
-:- in_use(A,K,t), in_use(B,K,t), A < B.
+% a tool is with one arm at a time, or with at most as many as it has copies
+:- in_use(A,K,t), in_use(B,K,t), A < B, not tool_copies(K,_).
+:- tool_copies(K,N), #count{ A : in_use(A,K,t) } > N.

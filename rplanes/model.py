@@ -42,6 +42,12 @@ ROLES = ("target", "replacement")
 BARE = "bare"  # a tool field naming the acting arm's own bare tool
 HOME = "home"  # the place where the arms start
 PRIMITIVE_KINDS = ("move", "release", "acquire", "act", "unplug", "plug")
+HAND_OVER = "hand-over"  # the primitive that passes a carried part to the other arm (R12)
+TRAVEL = "travel"  # the durations key of a move between two sites (R11)
+# Every kind a plan step may have; hand-over only where the robot allows it.
+STEP_KINDS = (*PRIMITIVE_KINDS, HAND_OVER)
+# Every kind a `durations` key may name: a verb spelled like these is an error.
+DURATION_KINDS = (*PRIMITIVE_KINDS, TRAVEL, HAND_OVER)
 
 DEFAULT_DISMANTLE = ("detach", "stow")
 DEFAULT_REASSEMBLE = ("unstow", "attach")
@@ -53,6 +59,7 @@ class ActionEntry:
 
     verb: str
     where: str
+    tool: str | None = None  # the action's own tool, over the part's (R2); BARE allowed
 
 
 @dataclass(frozen=True)
@@ -69,6 +76,11 @@ class Part:
     unplug: str | None = None
     plug: str | None = None
     connects: tuple[str, ...] = ()
+
+    def tool_for(self, action: str | None) -> str:
+        """Return the tool `action` needs (None: an unplug or plug): its own, else the part's."""
+        entry = self.actions.get(action) if action is not None else None
+        return entry.tool if entry is not None and entry.tool is not None else self.tool
 
 
 @dataclass(frozen=True)
@@ -93,6 +105,12 @@ class Robot:
     bare: Mapping[str, str]  # arm -> its bare tool
     tools: tuple[str, ...]  # tools kept in the rack at the start
     tool_rack: str
+    copies: Mapping[str, int] = field(default_factory=dict)  # tool -> copies, when not 1
+    hand_over: bool = False  # an arm may pass a carried part to another (R12)
+
+    def copies_of(self, tool: str) -> int:
+        """Return how many arms may hold `tool` at once (R2): its copies, else 1."""
+        return self.copies.get(tool, 1)
 
     def bare_of(self, arm: str) -> str:
         """Return the bare tool of `arm`."""
@@ -125,6 +143,23 @@ class Model:
     spares: Mapping[str, Spare] = field(default_factory=dict)
     scripts: Mapping[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
     durations: Mapping[str, int] = field(default_factory=dict)  # kind or verb -> ticks
+    sites: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # site -> its places
+    travel: Mapping[frozenset[str], int] = field(default_factory=dict)  # two sites -> ticks
+
+    def site_of(self, place: str) -> str:
+        """Return the site `place` is in; a place in no site is a site of its own (R11)."""
+        for site, places in self.sites.items():
+            if place in places:
+                return site
+        return place
+
+    def move_ticks(self, origin: str, place: str) -> int:
+        """Return the ticks of a move from `origin` to `place` (R11)."""
+        move = self.durations.get("move", 1)
+        a, b = self.site_of(origin), self.site_of(place)
+        if a == b:
+            return move
+        return self.travel.get(frozenset((a, b)), self.durations.get(TRAVEL, move))
 
     def part(self, name: str) -> Part:
         """Return the unit or spare called `name`."""

@@ -9,7 +9,7 @@ from typing import Any
 
 from rplanes.errors import PlanFileError
 from rplanes.inputs import InputError, load_json, read_text
-from rplanes.model import PRIMITIVE_KINDS, Faults, Goal
+from rplanes.model import STEP_KINDS, Faults, Goal
 
 # Which optional fields each kind of step carries in the plan file, in print order.
 FIELDS_BY_KIND: Mapping[str, tuple[str, ...]] = {
@@ -19,7 +19,10 @@ FIELDS_BY_KIND: Mapping[str, tuple[str, ...]] = {
     "act": ("unit", "action", "verb", "place"),
     "unplug": ("unit", "verb", "place"),
     "plug": ("unit", "verb", "place"),
+    "hand-over": ("unit", "place"),  # and `to`, written after `arm`
 }
+# Fields a kind of step has only sometimes: an act's tool, where its action has its own.
+OPTIONAL_BY_KIND: Mapping[str, tuple[str, ...]] = {"act": ("tool",)}
 
 
 @dataclass(frozen=True)
@@ -36,13 +39,23 @@ class Step:
     unit: str | None = None
     action: str | None = None
     verb: str | None = None
+    to: str | None = None  # a hand-over's taking arm (`arm` gives)
+
+    def arms(self) -> tuple[str, ...]:
+        """Return every arm busy with this step: its own, and a hand-over's taking arm."""
+        return (self.arm,) if self.to is None else (self.arm, self.to)
 
     def to_json(self) -> dict[str, Any]:
         """Return the step as a plan-file object."""
         out: dict[str, Any] = {"start": self.start, "end": self.end, "arm": self.arm}
+        if self.kind == "hand-over":
+            out["to"] = self.to
         out["kind"] = self.kind
         for name in FIELDS_BY_KIND[self.kind]:
             out[name] = getattr(self, name)
+        for name in OPTIONAL_BY_KIND.get(self.kind, ()):
+            if getattr(self, name) is not None:
+                out[name] = getattr(self, name)
         out["text"] = self.text
         return out
 
@@ -171,11 +184,14 @@ def plan_from_json(data: Any, source: str = "plan") -> Plan:
         if not isinstance(s, dict):
             raise PlanFileError(f"{where}: a step is an object")
         kind = _field(s, "kind", str, where)
-        if kind not in PRIMITIVE_KINDS:
-            raise PlanFileError(
-                f"{where}: unknown kind {kind!r} (one of {', '.join(PRIMITIVE_KINDS)})"
-            )
+        if kind not in STEP_KINDS:
+            raise PlanFileError(f"{where}: unknown kind {kind!r} (one of {', '.join(STEP_KINDS)})")
         extra = {name: _field(s, name, str, where) for name in FIELDS_BY_KIND[kind]}
+        for name in OPTIONAL_BY_KIND.get(kind, ()):
+            if s.get(name) is not None:
+                extra[name] = _field(s, name, str, where)
+        if kind == "hand-over":
+            extra["to"] = _field(s, "to", str, where)
         start, end = _field(s, "start", int, where), _field(s, "end", int, where)
         steps.append(
             Step(

@@ -16,7 +16,7 @@ from clingo import Symbol
 
 from rplanes.bounds.changes import Clear, Masks, change_ticks, cut_ticks
 from rplanes.bounds.edges import edge_idle, edges_total
-from rplanes.bounds.graph import JobGraph, bits, number_jobs
+from rplanes.bounds.graph import JobGraph, bits, number_jobs, relaxed_start
 from rplanes.bounds.moves import MoveCount
 from rplanes.bounds.tools import ToolLine, sequence, tool_jobs, tool_precedences
 from rplanes.errors import NoPlanError
@@ -52,6 +52,7 @@ def _setup(job: Job, graph: JobGraph, start: StartState) -> int:
 
 def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) -> Bounds:
     """Return earliest starts, tails and a lower bound on the makespan."""
+    start = relaxed_start(graph, start)
     numbered, names = number_jobs(graph)
     preds = numbered.preds()
     try:

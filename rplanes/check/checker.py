@@ -17,6 +17,7 @@ from rplanes.check.core import PART_KINDS, Context, Violation, at
 from rplanes.check.jobs import derive_jobs
 from rplanes.check.midwork import midwork
 from rplanes.check.replanned import check_replanned
+from rplanes.check.robotics import hand_overs, travel
 from rplanes.check.rules import (
     access,
     arms,
@@ -30,7 +31,16 @@ from rplanes.check.rules import (
     tool_changes,
 )
 from rplanes.check.world import replay
-from rplanes.model import ABSTRACT_ACTIONS, HOME, PRIMITIVE_KINDS, Model, StartState, default_start
+from rplanes.model import (
+    ABSTRACT_ACTIONS,
+    BARE,
+    HAND_OVER,
+    HOME,
+    STEP_KINDS,
+    Model,
+    StartState,
+    default_start,
+)
 from rplanes.plan import Plan, Step
 
 __all__ = ["Violation", "check_plan", "format_violations"]
@@ -96,6 +106,8 @@ def _over_time(
     yield from connections(ctx)
     yield from arms(ctx, first_choice)
     yield from midwork(ctx)
+    yield from travel(ctx)
+    yield from hand_overs(ctx, first_choice)
     if whole:  # a replanned timeline's lists change at the tick (check_replanned)
         yield from order(ctx)
         yield from carrying(ctx)
@@ -122,13 +134,15 @@ def _header(model: Model, plan: Plan) -> list[Violation]:
 
 def _unreadable(model: Model, step: Step) -> str | None:
     """Return why `step` cannot be replayed at all, or None."""
-    if step.kind not in PRIMITIVE_KINDS:
+    if step.kind not in STEP_KINDS:
         return f"has an unknown kind {step.kind!r}"
     if step.arm not in model.robot.arms:
         return f"names an unknown arm {step.arm!r}"
     if step.end <= step.start or step.start < 0:
         return f"runs from {step.start} to {step.end}, which is no span of ticks"
-    if step.kind not in PART_KINDS:
+    if step.kind == HAND_OVER and (step.to not in model.robot.arms or step.to == step.arm):
+        return f"hands over to {step.to!r}, which is no other arm of the robot"
+    if step.kind not in PART_KINDS | {HAND_OVER}:
         return None
     unit = step.unit or ""
     if unit not in model.units and unit not in model.spares:
@@ -156,6 +170,13 @@ def _fields(model: Model, step: Step) -> list[Violation]:
         found.append(at("R2", step, f"names an unknown tool {step.tool!r}"))
     if step.kind == "move" and step.place not in _places(model):
         found.append(at("R3", step, f"moves to an unknown place {step.place!r}"))
+    if step.kind == "act" and step.tool is not None:
+        tool = model.part(step.unit or "").tool_for(step.action)
+        own = model.robot.bare.get(step.arm, tool) if tool == BARE else tool
+        if step.tool != own:
+            found.append(at("R2", step, f"names tool {step.tool!r}, but {step.action} needs {own}"))
+    if step.kind == "move":
+        return found  # a move's length depends on where it comes from (R11)
     ticks = model.duration(step.kind, verb)
     if step.end - step.start != ticks:
         span = step.end - step.start

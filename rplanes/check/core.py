@@ -11,6 +11,7 @@ from rplanes.plan import Step
 
 # The order violations of one tick are listed in.
 RULES: tuple[str, ...] = ("plan", "R1", "R2", "R3", "R4", "R5", "R6", "R7", "R8", "R9", "R10")
+RULES += ("R11", "R12")
 RULES += ("serial", "first-choice", "fault")
 PART_KINDS = frozenset({"act", "unplug", "plug"})  # the primitives that work on a part
 
@@ -48,9 +49,9 @@ class Context:
     start: StartState
     steps: tuple[Step, ...]  # sorted by start, then arm
 
-    def tool_for(self, part: str, arm: str) -> str:
-        """Return the tool `arm` must hold to work on `part` (R2)."""
-        tool = self.model.part(part).tool
+    def tool_for(self, part: str, arm: str, action: str | None = None) -> str:
+        """Return the tool `arm` must hold for `action` on `part` (None: an unplug or plug; R2)."""
+        tool = self.model.part(part).tool_for(action)
         return self.model.robot.bare.get(arm, BARE) if tool == BARE else tool
 
 

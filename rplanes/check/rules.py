@@ -8,7 +8,8 @@ from itertools import pairwise
 
 from rplanes.check.core import PART_KINDS, Context, Violation, at, describe, overlapping_pairs
 from rplanes.check.jobs import ATTACHED
-from rplanes.model import FIX, PUTS, TAKES, UNFIX
+from rplanes.check.robotics import carry_spans, passes_of
+from rplanes.model import FIX, UNFIX
 from rplanes.plan import Step
 
 NOT_TOUCHING = frozenset({"stow", "unstow"})  # done at a storage place, they need no access
@@ -16,7 +17,7 @@ NOT_TOUCHING = frozenset({"stow", "unstow"})  # done at a storage place, they ne
 
 def by_arm(ctx: Context, arm: str) -> list[Step]:
     """Return the steps of `arm`, in start order."""
-    return [s for s in ctx.steps if s.arm == arm]
+    return [s for s in ctx.steps if arm in s.arms()]
 
 
 def on_part(ctx: Context, part: str, kind: str | None = None) -> list[Step]:
@@ -101,32 +102,30 @@ def order(ctx: Context) -> Iterator[Violation]:
 
 
 def carrying(ctx: Context) -> Iterator[Violation]:
-    """Find carried parts put down by another arm, or held through anything but moves (R7)."""
-    for part, jobs in ctx.jobs.lists.items():
-        acts = on_part(ctx, part, "act")
-        nth = [sum(1 for j in jobs[:i] if j.action == job.action) for i, job in enumerate(jobs)]
-        for i, (take, put) in enumerate(pairwise(jobs)):
-            if take.action not in TAKES or put.action not in PUTS or take.segment != put.segment:
-                continue
-            took = _occurrence(acts, take.action, nth[i])
-            puts = _occurrence(acts, put.action, nth[i + 1])
-            if took is None or puts is None:
-                continue  # a missing act is R10's to report
-            yield from _carried(ctx, part, took, puts)
+    """Find carried parts put down by another arm, or held through anything but moves (R7).
 
-
-def _occurrence(acts: list[Step], action: str, n: int) -> Step | None:
-    matching = [s for s in acts if s.action == action]
-    return matching[n] if n < len(matching) else None
+    A hand-over (R12) passes the part on: from its end the taking arm carries it.
+    """
+    for part, took, puts in carry_spans(ctx):
+        yield from _carried(ctx, part, took, puts)
 
 
 def _carried(ctx: Context, part: str, took: Step, puts: Step) -> Iterator[Violation]:
-    if puts.arm != took.arm:
-        yield at("R7", puts, f"puts down {part}, which {took.arm} carries")
-    for step in by_arm(ctx, took.arm):
-        busy = step.kind != "move" and step not in (took, puts)
-        if busy and step.start < puts.start and step.end > took.end:
-            yield at("R7", step, f"runs while the arm carries {part}")
+    passes = passes_of(ctx, part, took, puts)
+    carrier, since, spans = took.arm, took.end, []
+    for step in passes:
+        if step.arm != carrier:
+            yield at("R12", step, f"hands over {part}, which {carrier} carries")
+        spans.append((carrier, since, step.start))
+        carrier, since = step.to or "", step.end
+    spans.append((carrier, since, puts.start))
+    if puts.arm != carrier:
+        yield at("R7", puts, f"puts down {part}, which {carrier} carries")
+    for arm, begin, end in spans:
+        for step in by_arm(ctx, arm):
+            busy = step.kind != "move" and step not in (took, puts) and step not in passes
+            if busy and step.start < end and step.end > begin:
+                yield at("R7", step, f"runs while the arm carries {part}")
 
 
 def connections(ctx: Context) -> Iterator[Violation]:

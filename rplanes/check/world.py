@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from rplanes.check.core import Context, Violation, at
 from rplanes.check.jobs import ATTACHED, LEAVES, NEEDS, STOWED
-from rplanes.model import HOME
+from rplanes.model import HOME, Model
 from rplanes.plan import Step
 
 
@@ -23,7 +23,7 @@ class World:
 
     place: dict[str, str | None]  # arm -> place, None while it moves
     held: dict[str, str | None]  # arm -> tool, None between a release and an acquire
-    rack: set[str]  # tools in the tool rack
+    rack: dict[str, int]  # tools in the tool rack -> how many copies of each
     status: dict[str, str]
     stored_at: dict[str, str]
     found: list[Violation] = field(default_factory=list)
@@ -34,7 +34,6 @@ def start_world(ctx: Context) -> World:
     model, start = ctx.model, ctx.start
     robot = model.robot
     held = {arm: start.arm_tool.get(arm, robot.bare.get(arm)) for arm in robot.arms}
-    every_tool = set(robot.tools) | set(robot.bare.values())
     status = {name: ATTACHED for name in model.units}
     status.update({name: STOWED for name in model.spares})
     status.update(start.status)
@@ -43,10 +42,20 @@ def start_world(ctx: Context) -> World:
     return World(
         place={arm: start.arm_place.get(arm, HOME) for arm in robot.arms},
         held=held,
-        rack=every_tool - {t for t in held.values() if t is not None},
+        rack=_rack(model, held),
         status=status,
         stored_at={name: where for name, where in stored_at.items() if status.get(name) == STOWED},
     )
+
+
+def _rack(model: Model, held: dict[str, str | None]) -> dict[str, int]:
+    """Return the copies of each tool in the rack: all of them but those held (R2)."""
+    robot = model.robot
+    rack = {tool: robot.copies_of(tool) for tool in [*robot.tools, *robot.bare.values()]}
+    for tool in held.values():
+        if tool is not None and tool in rack:
+            rack[tool] -= 1
+    return rack
 
 
 def replay(ctx: Context) -> list[Violation]:
@@ -97,14 +106,21 @@ def _begin_tool_change(ctx: Context, world: World, step: Step) -> None:
         world.found.append(at("R2", step, f"acquires a tool while the arm holds {held}"))
     if owner is not None and owner != step.arm:
         world.found.append(at("R2", step, f"takes {tool}, the bare tool of {owner}"))
-    if tool not in world.rack:
-        world.found.append(at("R2", step, f"acquires {tool}, which is not in the rack"))
-    world.rack.discard(tool)  # it is out of the rack from the acquire's start
+    if world.rack.get(tool, 0) < 1:
+        copies = ctx.model.robot.copies_of(tool)
+        every = f" (all {copies} copies are out)" if copies > 1 else ""
+        world.found.append(at("R2", step, f"acquires {tool}, which is not in the rack{every}"))
+    else:  # it is out of the rack from the acquire's start
+        world.rack[tool] -= 1
 
 
 def _begin_part_step(ctx: Context, world: World, step: Step) -> None:
     part = step.unit or ""
-    tool, held = ctx.tool_for(part, step.arm), world.held[step.arm]
+    if step.kind == "hand-over":
+        _begin_hand_over(world, step)
+        return
+    action = step.action if step.kind == "act" else None
+    tool, held = ctx.tool_for(part, step.arm, action), world.held[step.arm]
     if held != tool:
         world.found.append(at("R2", step, f"needs {tool} but the arm holds {held or 'nothing'}"))
     status = world.status.get(part)
@@ -121,6 +137,16 @@ def _begin_part_step(ctx: Context, world: World, step: Step) -> None:
         world.found.append(at("R3", step, f"happens at {step.place}, no connection of {part}"))
     if status != ATTACHED:
         world.found.append(at("R8", step, f"needs {part} attached, but it is {status}"))
+
+
+def _begin_hand_over(world: World, step: Step) -> None:
+    """Both arms of a hand-over are at its place (R3, R12); R4 allows them there together."""
+    _where(world, step, step.place)
+    taker = step.to or ""
+    now = world.place.get(taker, step.place)
+    if now != step.place:
+        found = "moving" if now is None else f"at {now}"
+        world.found.append(at("R12", step, f"hands over at {step.place}, but {taker} is {found}"))
 
 
 def _act_place(ctx: Context, world: World, part: str, action: str) -> str:
@@ -147,7 +173,7 @@ def _finish(ctx: Context, world: World, step: Step) -> None:
     elif step.kind == "release":
         held = world.held[step.arm]
         if held is not None:
-            world.rack.add(held)
+            world.rack[held] = world.rack.get(held, 0) + 1
         world.held[step.arm] = None
     elif step.kind == "acquire":
         world.held[step.arm] = step.tool

@@ -43,7 +43,8 @@ def decode_starts(atoms: Iterable[Symbol], graph: TaskGraph, start: StartState) 
             else:
                 job_place, kind = graph.jobs[job].place, graph.jobs[job].kind
             if job_place != place:
-                steps.append(step_of(Move(job_place), arm, tick - graph.move_ticks, tick))
+                ticks = graph.move_length(place, job_place)
+                steps.append(step_of(Move(job_place), arm, tick - ticks, tick))
                 place = job_place
             if job.name in ("rel", "acq"):
                 name = _text(job.arguments[0])

@@ -49,6 +49,7 @@ def step_of(what: Job | Move | ToolChange, arm: str, start: int, end: int) -> St
         return Step(
             start, end, arm, "act", what.place, text,
             unit=what.part, action=what.action, verb=what.verb,
+            tool=what.tools.get(arm) if what.own_tool else None,
         )  # fmt: skip
     text = _wire_text(what.verb, what.part)
     return Step(start, end, arm, what.kind, what.place, text, unit=what.part, verb=what.verb)

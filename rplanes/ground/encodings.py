@@ -13,6 +13,7 @@ TASK_FILES = (
     "sites.lp",
     "access.lp",
     "resources.lp",
+    "travel.lp",
     "faults.lp",
 )
 # Time-stepped rules over `#program step(t).`: the schedule and its rules.

@@ -16,7 +16,7 @@ from clingo import Function, Number, String, Symbol
 
 from rplanes.model import (
     BARE,
-    PRIMITIVE_KINDS,
+    DURATION_KINDS,
     UNFIX,
     Goal,
     Model,
@@ -64,6 +64,12 @@ SIGNATURES: dict[tuple[str, int], str] = {
     ("script_step", 4): "script_step(S,I,C,R): the I-th step of script S does C on role R",
     ("kind_duration", 2): "kind_duration(K,D): primitives of kind K last D ticks",
     ("verb_duration", 2): "verb_duration(V,D): primitives with verb V last D ticks",
+    ("action_tool", 3): "action_tool(X,C,K): abstract action C on part X needs tool K",
+    ("action_bare", 2): "action_bare(X,C): abstract action C on part X needs the arm's bare tool",
+    ("tool_copies", 2): "tool_copies(K,N): N copies of tool K are in the rack at the start",
+    ("in_site", 2): "in_site(P,S): place P is in site S",
+    ("travel", 3): "travel(S1,S2,D): a move between sites S1 and S2 lasts D ticks",
+    ("hand_over", 0): "hand_over: an arm that carries a part may pass it to another arm",
 }
 
 
@@ -112,10 +118,34 @@ def _part_facts(part: Part, model: Model, lost: frozenset[str]) -> Iterable[Fact
         yield _f("dismantle_step", name, Number(i), action_symbol(action))
     for i, action in enumerate(part.reassemble, start=1):
         yield _f("reassemble_step", name, Number(i), action_symbol(action))
+    yield from _action_tool_facts(part)
     if part.unplug is not None:
         yield _f("unplug_verb", name, _s(part.unplug))
     if part.plug is not None:
         yield _f("plug_verb", name, _s(part.plug))
+
+
+def _action_tool_facts(part: Part) -> Iterable[Fact]:
+    """The tools of the actions that name their own (docs/reference.md, A tool per action)."""
+    for action, entry in part.actions.items():
+        if entry.tool == BARE:
+            yield _f("action_bare", _s(part.name), action_symbol(action))
+        elif entry.tool is not None:
+            yield _f("action_tool", _s(part.name), action_symbol(action), _s(entry.tool))
+
+
+def _place_facts(model: Model) -> Iterable[Fact]:
+    """Tool copies, sites, travel and hand-over: none for a model without them."""
+    for tool, copies in model.robot.copies.items():
+        yield _f("tool_copies", _s(tool), Number(copies))
+    for site, places in model.sites.items():
+        for place in places:
+            yield _f("in_site", _s(place), _s(site))
+    for pair, ticks in model.travel.items():
+        a, b = sorted(pair)
+        yield _f("travel", _s(a), _s(b), Number(ticks))
+    if model.robot.hand_over:
+        yield _f("hand_over")
 
 
 def _model_facts(
@@ -150,9 +180,10 @@ def _model_facts(
                 action_symbol(step.action),
                 Function(step.role),
             )
+    yield from _place_facts(model)
     for key, ticks in model.durations.items():
-        if key in PRIMITIVE_KINDS:
-            yield _f("kind_duration", Function(key), Number(ticks))
+        if key in DURATION_KINDS:
+            yield _f("kind_duration", Function(key.replace("-", "_")), Number(ticks))
         # A key naming a kind may name a verb too (the verb wins for acts).
         yield _f("verb_duration", _s(key), Number(ticks))
 

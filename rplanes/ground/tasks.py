@@ -34,6 +34,7 @@ class Job:
     duration: int
     ranks: dict[str, int]  # allowed arm -> its rank in the part's arms list
     tools: dict[str, str]  # arm -> the tool it needs for this job
+    own_tool: bool = False  # an act whose abstract action names its own tool (R2)
 
 
 @dataclass
@@ -48,6 +49,22 @@ class TaskGraph:
     acquire_ticks: int
     rack: str
     needed: dict[int, list[str]] = field(default_factory=dict)  # goal number -> dismantle set
+    sites: dict[str, str] = field(default_factory=dict)  # place -> its site, if not its own
+    gaps: dict[tuple[str, str], int] = field(default_factory=dict)  # sites -> a move's ticks
+    travel_ticks: int | None = None  # a move between sites given no gap; None: move_ticks
+    shortest_move: int | None = None  # no move lasts less; None: move_ticks
+    copies: dict[str, int] = field(default_factory=dict)  # tool -> copies, when not 1
+    hand_over: bool = False  # an arm may pass a carried part to another (R12)
+
+    def move_length(self, origin: str, place: str) -> int:
+        """Return the ticks of a move from `origin` to `place` (R11; asp/travel.lp)."""
+        a, b = self.sites.get(origin, origin), self.sites.get(place, place)
+        if a == b:
+            return self.move_ticks
+        found = self.gaps.get((a, b))
+        if found is not None:
+            return found
+        return self.move_ticks if self.travel_ticks is None else self.travel_ticks
 
     def preds(self) -> dict[Symbol, list[Symbol]]:
         """Return each job's direct predecessors."""
@@ -105,6 +122,7 @@ def read_task_graph(atoms: list[Symbol]) -> TaskGraph:
     tools: dict[Symbol, dict[str, str]] = defaultdict(dict)
     for a in by["needs"]:
         tools[a[0]][_text(a[1])] = _text(a[2])
+    own = {a[0] for a in by["own_tool"]}
     jobs: dict[Symbol, Job] = {}
     for (s,) in by["step"]:
         action: Symbol | None = None
@@ -123,6 +141,7 @@ def read_task_graph(atoms: list[Symbol]) -> TaskGraph:
             duration=dur[s],
             ranks={a: r for a, r in ranks[s].items() if (s, a) in allowed},
             tools=tools[s],
+            own_tool=s in own,
         )
     ticks = {a[0].name: a[1].number for a in by["ticks"]}
     rel = [d for s, d in dur.items() if s.name == "rel"]
@@ -138,4 +157,10 @@ def read_task_graph(atoms: list[Symbol]) -> TaskGraph:
         acquire_ticks=ticks["acquire"],
         rack=_text(by["tool_rack"][0][0]),
         needed={g: sorted(us) for g, us in needed.items()},
+        sites={_text(a[0]): _text(a[1]) for a in by["in_site"]},
+        gaps={(_text(a[0]), _text(a[1])): a[2].number for a in by["gap"]},
+        travel_ticks=by["travel_ticks"][0][0].number if by["travel_ticks"] else None,
+        shortest_move=by["shortest_move"][0][0].number if by["shortest_move"] else None,
+        copies={_text(a[0]): a[1].number for a in by["tool_copies"]},
+        hand_over=bool(by["hand_over"]),
     )

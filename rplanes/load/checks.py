@@ -18,6 +18,7 @@ from rplanes.load.reader import (
     part_label,
     with_defaults,
 )
+from rplanes.load.robotics import check_robotics
 from rplanes.load.validate import (
     Key,
     Report,
@@ -29,7 +30,7 @@ from rplanes.load.validate import (
     script_problems,
     suggest,
 )
-from rplanes.model import BARE, PRIMITIVE_KINDS
+from rplanes.model import BARE, DURATION_KINDS
 
 __all__ = ["check_draft"]
 
@@ -63,6 +64,7 @@ def check_draft(report: Report, draft: Draft, meaning: bool = True) -> None:
                 key: Key = ("scripts", name) if index is None else ("scripts", name, index)
                 report.add(key, message, "reorder or change the script's steps")
     _check_durations(report, draft)
+    check_robotics(report, draft)
 
 
 def _check_robot(report: Report, model: Draft) -> None:
@@ -250,11 +252,11 @@ def _check_durations(report: Report, model: Draft) -> None:
     for part in [*model.families.values(), *model.units.values(), *model.spares.values()]:
         verbs.update(entry.verb for entry in (part.own.actions or {}).values())
         verbs.update(v for v in (part.own.unplug, part.own.plug) if v is not None)
-    names = [*PRIMITIVE_KINDS, *sorted(verbs)]
+    names = [*DURATION_KINDS, *sorted(verbs)]
     for name in model.durations:
         if name not in names:
             report.add(
                 ("durations", name),
                 f"{name} is neither a primitive kind nor a verb{suggest(name, names)}",
-                f"use a kind ({', '.join(PRIMITIVE_KINDS)}) or a verb of an action table",
+                f"use a kind ({', '.join(DURATION_KINDS)}) or a verb of an action table",
             )

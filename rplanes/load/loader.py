@@ -110,6 +110,8 @@ def _build(model: Draft, path: str) -> Model:
         spares=spares,
         scripts={**SEED_SCRIPTS, **model.scripts},
         durations=dict(model.durations),
+        sites={site: tuple(places) for site, places in model.places.sites.items()},
+        travel={frozenset((t.first, t.second)): t.ticks for t in model.places.travel},
     )
 
 

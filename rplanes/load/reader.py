@@ -17,6 +17,7 @@ import yaml
 
 from rplanes.errors import Problem
 from rplanes.inputs import InputError, check_text, compose_yaml
+from rplanes.load.robotics import Places, read_hand_over, read_places, read_tool_entry
 from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import (
     ABSTRACT_ACTIONS,
@@ -44,8 +45,10 @@ __all__ = [
     "with_defaults",
 ]
 
-TOP_KEYS = ("object", "robot", "families", "units", "spares", "scripts", "durations")
-ROBOT_KEYS = ("arms", "bare", "tools", "tool-rack")
+TOP_KEYS = (
+    "object", "robot", "families", "units", "spares", "scripts", "durations", "sites", "travel",
+)  # fmt: skip
+ROBOT_KEYS = ("arms", "bare", "tools", "tool-rack", "hand-over")
 FAMILY_KEYS = ("tool", "arms", "actions", "dismantle", "reassemble", "unplug", "plug")
 UNIT_KEYS = ("family", "comes-before", "comes-after", "connects", *FAMILY_KEYS)
 SPARE_KEYS = ("family", "location", *FAMILY_KEYS)
@@ -128,6 +131,8 @@ class Draft:
     spares: dict[str, WrittenPart] = field(default_factory=dict)
     scripts: dict[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
     durations: dict[str, int] = field(default_factory=dict)
+    # sites, travel, tool copies and hand-over, read and checked by rplanes.load.robotics
+    places: Places = field(default_factory=Places)
 
 
 def _describe(node: yaml.Node) -> str:
@@ -228,6 +233,7 @@ class _Reader:
             out.scripts = self.scripts(top["scripts"])
         if "durations" in top:
             out.durations = self.durations(top["durations"])
+        read_places(self.report, top, out.places)
         return out
 
     def robot(self, node: yaml.Node | None, out: Draft) -> None:
@@ -244,13 +250,38 @@ class _Reader:
         if arms == []:
             self.report.add(("robot", "arms"), "the robot has no arms", "list its arms")
         bare = self.bare(entries["bare"]) if "bare" in entries else None
-        tools = self.names(entries["tools"], ("robot", "tools"), True) if "tools" in entries else []
+        tools = self.tools(entries["tools"], out) if "tools" in entries else []
         rack = None
         if "tool-rack" in entries:
             rack = self.name(entries["tool-rack"], ("robot", "tool-rack"))
-        out.robot = Robot(tuple(arms or ()), bare or {}, tuple(tools or ()), rack or "")
+        hand_over = read_hand_over(self.report, entries.get("hand-over"))
+        out.robot = Robot(
+            tuple(arms or ()), bare or {}, tuple(tools or ()), rack or "",
+            copies=dict(out.places.copies), hand_over=hand_over,
+        )  # fmt: skip
         values: dict[str, object] = {"arms": arms, "bare": bare, "tools": tools, "tool-rack": rack}
         out.robot_bad = {name for name, value in values.items() if value is None}
+
+    def tools(self, node: yaml.Node, out: Draft) -> list[str] | None:
+        """Read the shared tools: names, or one-key mappings `{name: copies}` (R2)."""
+        key: Key = ("robot", "tools")
+        if not isinstance(node, yaml.SequenceNode):
+            return self.names(node, key, True)
+        names: list[str] = []
+        for index, item in enumerate(node.value):
+            self.mark((*key, index), item)
+            if isinstance(item, yaml.MappingNode):
+                found = read_tool_entry(self.report, item, (*key, index))
+                name = None if found is None else found[0]
+                if found is not None and found[1] != 1:
+                    out.places.copies[found[0]] = found[1]
+            else:
+                name = self.name(item, (*key, index))
+            if name is not None and name in names:
+                self.report.add((*key, index), f"{name} is listed twice", "list it once")
+            elif name is not None:
+                names.append(name)
+        return names if len(names) == len(node.value) else None
 
     def bare(self, node: yaml.Node) -> dict[str, str] | None:
         """Read the robot's bare tools: arm -> tool name."""
@@ -322,14 +353,17 @@ class _Reader:
         return table if len(table) == len(entries) else None
 
     def entry(self, node: yaml.Node, key: Key) -> ActionEntry | None:
-        """Read one action entry: a 2-element list [verb, where]."""
-        if isinstance(node, yaml.SequenceNode) and len(node.value) == 2:
+        """Read one action entry: [verb, where], or [verb, where, tool] (its own tool)."""
+        if isinstance(node, yaml.SequenceNode) and len(node.value) in (2, 3):
             words = self.names(node, key)
-            return ActionEntry(words[0], words[1]) if words else None
+            if not words:
+                return None
+            return ActionEntry(words[0], words[1], words[2] if len(words) == 3 else None)
         self.report.add(
             key,
-            f"an action entry is a 2-element list [verb, where], found {_describe(node)}",
-            f"write e.g. {key[-1]}: [unscrew, outset]",
+            "an action entry is a list [verb, where] or [verb, where, tool], "
+            f"found {_describe(node)}",
+            f"write e.g. {key[-1]}: [unscrew, outset] or [unscrew, outset, power-tool]",
         )
         return None
 

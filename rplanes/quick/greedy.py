@@ -34,7 +34,7 @@ class _World:
 
     def go(self, arm: str, place: str) -> None:
         if self.place[arm] != place:
-            self._emit(arm, Move(place), self.graph.move_ticks)
+            self._emit(arm, Move(place), self.graph.move_length(self.place[arm], place))
             self.place[arm] = place
 
     def change(self, arm: str, tool: str) -> None:

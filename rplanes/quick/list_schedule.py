@@ -239,8 +239,9 @@ class ListScheduler:
         me = trial.arms[arm]
         t = me.free
         if me.place != g.rack:
-            trial.prims.append(_Prim(t, t + g.move_ticks, arm, "move", g.rack, None))
-            t += g.move_ticks
+            move = g.move_length(me.place, g.rack)
+            trial.prims.append(_Prim(t, t + move, arm, "move", g.rack, None))
+            t += move
             me.place = g.rack
         if me.tool is not None:
             held = me.tool
@@ -263,7 +264,7 @@ class ListScheduler:
         """Append the move (if any) and job `j` itself; return the job's start."""
         job = self.jobs[j]
         me = trial.arms[arm]
-        move = self.graph.move_ticks if me.place != job.place else 0
+        move = self.graph.move_length(me.place, job.place) if me.place != job.place else 0
         s = placer.slot(max(me.free + move, ready), job.duration, job.place, job.part)
         if move:
             trial.prims.append(_Prim(s - move, s, arm, "move", job.place, None))
@@ -378,7 +379,7 @@ class ListScheduler:
         best: Choice | None = None
         best_key: tuple[int, ...] = ()
         arms = self.state.arms
-        move = self.graph.move_ticks
+        move = self.graph.move_length
         for j in self._candidates():
             if among is not None and j not in among:
                 continue
@@ -386,7 +387,8 @@ class ListScheduler:
             ready = max((self.state.end[p] for p in self.preds[j]), default=0)
             for arm, rank in job.ranks.items():
                 me = arms[arm]
-                soonest = max(ready, me.free + (move if me.place != job.place else 0))
+                trip = move(me.place, job.place) if me.place != job.place else 0
+                soonest = max(ready, me.free + trip)
                 if best is not None and soonest > best_key[0]:
                     continue  # it starts no sooner than that: its key is worse
                 trial = self.trial(arm, j)
