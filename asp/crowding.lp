@@ -2,7 +2,7 @@
 % on one part at the same time (R6: a part's actions happen one by one).
 %
 % Reads:
-%   run(A,J,t), place_of(J,P), step_part(S,X)
+%   run(A,J,t), place_of(J,P), step_part(S,X), companion(J)
 % Defines:
 %   occupies(A,P,t)    arm A works at place P during tick t
 %   working(A,X,t)     arm A works on part X during tick t
@@ -10,7 +10,8 @@
 #program step(t).
 
 % Define
-occupies(A,P,t) :- run(A,J,t), place_of(J,P).
+% a hand-over's taking arm works with the giving arm, which occupies the place (R12)
+occupies(A,P,t) :- run(A,J,t), place_of(J,P), not companion(J).
 working(A,X,t)  :- run(A,S,t), step_part(S,X).
 
 % Test

@@ -11,7 +11,7 @@
 % bound that branch and bound propagates is tighter.
 %
 % Reads:
-%   step(S), start(A,J,t), rank(A,S,R), move_before(A,t)
+%   step(S), start(A,J,t), rank(A,S,R), move_before(A,t), companion(J)
 % Defines:
 %   steps(N)           N steps to do, each one primitive (a constant of level 3)
 
@@ -25,5 +25,5 @@ steps(N) :- N = #count{ S : step(S) }.
 
 % Optimize
 #minimize{ 1@2,S : start(A,S,t), rank(A,S,R), R > 1 }.
-#minimize{ 1@1,A,J,t : start(A,J,t), not step(J) }.
+#minimize{ 1@1,A,J,t : start(A,J,t), not step(J), not companion(J) }.
 #minimize{ 1@1,A,t,move : move_before(A,t) }.

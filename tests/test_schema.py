@@ -80,8 +80,8 @@ BROKEN: dict[str, Callable[[Data], None]] = {
     "an empty name": _set(("robot", "tool-rack"), ""),
     "comes-before not a list": _set(("units", "screw1", "comes-before"), "door1"),
     "an action entry of one word": _set(("families", "screw", "actions", "detach"), ["unscrew"]),
-    "an action entry of three words": _set(
-        ("families", "screw", "actions", "detach"), ["unscrew", "outset", "now"]
+    "an action entry of four words": _set(
+        ("families", "screw", "actions", "detach"), ["unscrew", "outset", "screwdriver", "now"]
     ),
     "units not a mapping": _set(("units",), ["screw1"]),
     "no units": _set(("units",), {}),

@@ -12,7 +12,7 @@ from rplanes.ground.tasks import Job
 from rplanes.model import FIX, TAKES
 from rplanes.plan import Step
 
-__all__ = ["Move", "ToolChange", "step_of"]
+__all__ = ["HandOver", "Move", "ToolChange", "step_of"]
 
 TO_ACTIONS = FIX | {"adjust-in", "adjust-out"}
 
@@ -33,8 +33,20 @@ class ToolChange:
     rack: str
 
 
-def step_of(what: Job | Move | ToolChange, arm: str, start: int, end: int) -> Step:
+@dataclass(frozen=True)
+class HandOver:
+    """A hand-over of `part` at `place` to the arm `to` (R12)."""
+
+    part: str
+    place: str
+    to: str
+
+
+def step_of(what: Job | Move | ToolChange | HandOver, arm: str, start: int, end: int) -> Step:
     """Return the step of `what` on `arm` over the ticks [start, end), with its text."""
+    if isinstance(what, HandOver):
+        text = f"(HAND-OVER {_up(what.part)} FROM {_up(arm)} TO {_up(what.to)})"
+        return Step(start, end, arm, "hand-over", what.place, text, unit=what.part, to=what.to)
     if isinstance(what, Move):
         return Step(start, end, arm, "move", what.place, _move_text(arm, what.place))
     if isinstance(what, ToolChange):

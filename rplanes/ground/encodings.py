@@ -14,6 +14,7 @@ TASK_FILES = (
     "access.lp",
     "resources.lp",
     "travel.lp",
+    "handing.lp",
     "faults.lp",
 )
 # Time-stepped rules over `#program step(t).`: the schedule and its rules.
@@ -22,6 +23,7 @@ SCHEDULE_FILES = (
     "moves.lp",
     "tools.lp",
     "carrying.lp",
+    "handover.lp",
     "crowding.lp",
     "serial.lp",
     "midwork.lp",

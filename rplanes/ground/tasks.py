@@ -55,6 +55,8 @@ class TaskGraph:
     shortest_move: int | None = None  # no move lasts less; None: move_ticks
     copies: dict[str, int] = field(default_factory=dict)  # tool -> copies, when not 1
     hand_over: bool = False  # an arm may pass a carried part to another (R12)
+    hand_ticks: int = 1  # a hand-over lasts this long
+    hand_places: frozenset[tuple[Symbol, str]] = frozenset()  # (put, place) a hand-over may be at
 
     def move_length(self, origin: str, place: str) -> int:
         """Return the ticks of a move from `origin` to `place` (R11; asp/travel.lp)."""
@@ -163,4 +165,6 @@ def read_task_graph(atoms: list[Symbol]) -> TaskGraph:
         shortest_move=by["shortest_move"][0][0].number if by["shortest_move"] else None,
         copies={_text(a[0]): a[1].number for a in by["tool_copies"]},
         hand_over=bool(by["hand_over"]),
+        hand_ticks=by["hand_ticks"][0][0].number if by["hand_ticks"] else 1,
+        hand_places=frozenset((a[0], _text(a[1])) for a in by["hand_place"]),
     )

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds
-from rplanes.decode.steps import Move, ToolChange, step_of
+from rplanes.decode.steps import HandOver, Move, ToolChange, step_of
 from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import PUTS, Model, StartState
@@ -55,6 +55,29 @@ class _World:
             self.change(arm, need)
         self.go(arm, job.place)
         self._emit(arm, job, job.duration)
+
+    def hand_over(self, giver: str, taker: str, part: str, put: Job) -> None:
+        """Pass `part` from `giver` to `taker` where the giver is, the taker holding the
+        put's tool (R12); the giver, carrying, changes no tool."""
+        need = put.tools[taker]
+        if self.tool[taker] != need:
+            copies = self.graph.copies.get(need, 1)
+            holders = [a for a, held in self.tool.items() if a != taker and held == need]
+            if giver in holders and copies < 2:
+                raise NoPlanError(
+                    f"the quick plan cannot hand {part} over: {giver} holds its {need}",
+                    proven=False,
+                )
+            for other in holders:
+                if other != giver and len(holders) >= copies:
+                    self.change(other, self.model.robot.bare_of(other))
+            self.change(taker, need)
+        place = self.place[giver]
+        self.go(taker, place)
+        what = HandOver(part, place, taker)
+        self.steps.append(step_of(what, giver, self.clock, self.clock + self.graph.hand_ticks))
+        self.clock += self.graph.hand_ticks
+        self.place[taker] = place
 
 
 def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:
@@ -100,6 +123,11 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         done.add(j)
         put = graph.carry.get(j)
         if put is not None:
+            ranks = graph.jobs[put].ranks
+            if graph.hand_over and arm not in ranks and ranks:
+                taker = min(ranks, key=lambda a: ranks[a])
+                world.hand_over(arm, taker, job.part, graph.jobs[put])
+                arm = taker
             world.do(arm, graph.jobs[put])
             done.add(put)
     for arm, held in sorted(world.tool.items()):  # every working arm ends holding a tool (R2)

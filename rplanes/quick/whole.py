@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from rplanes.bounds.compute import compute_bounds
+from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import Goal, Model, StartState, default_start
@@ -28,6 +29,11 @@ def quick_plan(
     bounds = compute_bounds(graph, begin, serial)
     steps = greedy_plan(model, graph, bounds, begin)
     if not serial:
-        parallel = list_plan(model, graph, bounds, begin)
+        try:
+            parallel = list_plan(model, graph, bounds, begin)
+        except NoPlanError:
+            if not graph.hand_over:
+                raise
+            parallel = steps  # a part only a hand-over moves: the list scheduler never hands over
         steps = min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
     return Plan(model.name, list(goals), steps)

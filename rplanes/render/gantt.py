@@ -50,7 +50,10 @@ KIND_STYLES: tuple[tuple[str, tuple[str, ...], str], ...] = (
     ("act", ("act",), "#3b76c4"),
     ("unplug/plug", ("unplug", "plug"), "#3aa356"),
 )
-KIND_COLOUR = {kind: colour for _, kinds, colour in KIND_STYLES for kind in kinds}
+HAND_OVER_STYLE = ("hand-over", ("hand-over",), "#8e44ad")  # in the legend only when used
+KIND_COLOUR = {
+    kind: colour for _, kinds, colour in (*KIND_STYLES, HAND_OVER_STYLE) for kind in kinds
+}
 DARK_KINDS = frozenset({"act", "unplug", "plug"})  # labelled in white
 CARRY_COLOUR = "#d7bde2"
 CARRY_EDGE = "#7d3c98"
@@ -123,6 +126,8 @@ def label_lines(step: Step) -> tuple[str, str]:
         return "move", step.place
     if step.kind in ("release", "acquire"):
         return step.kind, step.tool or ""
+    if step.kind == "hand-over":
+        return "hand-over", f"{step.unit} to {step.to}"
     return step.verb or step.action or step.kind, step.unit or ""
 
 
@@ -194,6 +199,25 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
             alpha=EXECUTED_ALPHA if executed else 1.0,
         )
         axes.add_patch(box)
+        if step.to is not None and step.to in lane_of:  # a hand-over: the taking arm too
+            taking = Rectangle(
+                (step.start, lane_of[step.to] + BOX_TOP),
+                step.end - step.start,
+                BOX_BOTTOM - BOX_TOP,
+                facecolor=KIND_COLOUR.get(step.kind, "#999999"),
+                edgecolor="white",
+                lw=0.8,
+                gid=f"{gid}-to",
+                alpha=EXECUTED_ALPHA if executed else 1.0,
+            )
+            axes.add_patch(taking)
+            tags[f"{gid}-to"] = {
+                "class": f"box {step.kind} taking",
+                "data-start": str(step.start),
+                "data-end": str(step.end),
+                "data-arm": step.to,
+                "data-text": step.text,
+            }
         tags[gid] = {
             "class": f"box {step.kind}" + (" executed" if executed else ""),
             "data-start": str(step.start),
@@ -263,7 +287,7 @@ def draw_gantt(plan: Plan, arms: Sequence[str] = ()) -> tuple[Figure, Tags]:
     )
     _axes_dressing(axes, names, span)
     _title(figure, plan)
-    _legend(axes, makespan, -0.62 / height)
+    _legend(axes, makespan, -0.62 / height, any(s.kind == "hand-over" for s in plan.steps))
     _fit_labels(figure, labels)
     return figure, tags
 
@@ -308,11 +332,13 @@ def _title(figure: Figure, plan: Plan) -> None:
     )
 
 
-def _legend(axes: Axes, makespan: Line2D, below: float) -> None:
+def _legend(axes: Axes, makespan: Line2D, below: float, hand_over: bool = False) -> None:
     """Put the legend of kinds, carrying and the makespan under the tick axis."""
     handles: list[Patch | Line2D] = [
         Patch(facecolor=colour, label=name) for name, _, colour in KIND_STYLES
     ]
+    if hand_over:
+        handles.append(Patch(facecolor=HAND_OVER_STYLE[2], label=HAND_OVER_STYLE[0]))
     handles.append(
         Patch(facecolor=CARRY_COLOUR, edgecolor=CARRY_EDGE, label="carrying (part in hand)")
     )

@@ -73,7 +73,8 @@ def plan_table(plan: Plan, arms: Sequence[str]) -> str:
     """
     cells: dict[int, dict[str, list[str]]] = defaultdict(lambda: defaultdict(list))
     for step in plan.steps:
-        cells[step.start][step.arm].append(step.text or step.kind)
+        for arm in step.arms():  # a hand-over shows in both arms' columns
+            cells[step.start][arm].append(step.text or step.kind)
     names = plan_arms(plan, arms)
     rows = [["tick", *names]]
     for tick in sorted(cells):

@@ -121,6 +121,7 @@ class Run:
 def makespan_of_starts(graph: TaskGraph, atoms: list[Symbol]) -> int:
     """Return the tick the last primitive of an answer's `start/3` atoms ends."""
     ticks = {"rel": graph.release_ticks, "acq": graph.acquire_ticks}
+    ticks.update(hand=graph.hand_ticks, recv=graph.hand_ticks)
     end = 0
     for atom in atoms:
         if atom.name != "start" or len(atom.arguments) != 3:

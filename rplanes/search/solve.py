@@ -87,7 +87,12 @@ def quick_steps(
         ]
     if serial:
         return steps
-    parallel = list_plan(model, graph, bounds, start)
+    try:
+        parallel = list_plan(model, graph, bounds, start)
+    except NoPlanError:
+        if not graph.hand_over:
+            raise
+        return steps  # a part only a hand-over moves: the list scheduler never hands over
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
 
 
@@ -156,6 +161,8 @@ def _improve(
     report: Progress,
 ) -> tuple[list[Step], int]:
     """Run list-scheduling passes from the quick plan for `seconds`, reporting each better one."""
+    if any(s.kind == "hand-over" for s in quick.steps):
+        return quick.steps, 0  # the list scheduler never hands over
     return improve_list_plan(
         model,
         graph,
