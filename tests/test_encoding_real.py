@@ -96,9 +96,7 @@ def test_durations_travel_is_the_default_between_sites_and_may_be_shortest() -> 
 
 def test_without_sites_or_travel_no_move_varies() -> None:
     facts = "place_of(j1,a). move_ticks(1)."
-    expect_atoms(
-        facts, "varied", "shortest_move", files=("travel.lp",), equal=["shortest_move(1)"]
-    )
+    expect_atoms(facts, "varied", "shortest_move", files=("travel.lp",), equal=["shortest_move(1)"])
 
 
 # moves.lp with travel.lp
@@ -205,7 +203,9 @@ def test_no_hand_over_when_the_robot_has_none() -> None:
 
 
 def test_the_giving_arm_cannot_put_down_after_handing_over() -> None:
-    assert not accepts(CARRIED + "hand_over.\n", "l,y1,0; l,hand(y2,p),1; r,recv(y2,p),1; l,y2,3", 4)
+    assert not accepts(
+        CARRIED + "hand_over.\n", "l,y1,0; l,hand(y2,p),1; r,recv(y2,p),1; l,y2,3", 4
+    )
 
 
 def test_the_taking_arm_holds_the_tool_of_the_put() -> None:
@@ -215,7 +215,9 @@ def test_the_taking_arm_holds_the_tool_of_the_put() -> None:
     starts = "l,x1,0; l,hand(x2,p),1; r,recv(x2,p),1; r,x2,3"
     answer = solve_one(
         FILES,
-        WORLD.replace("init_holds(l,n2).", "") + facts + "init_at(l,p).\n"
+        WORLD.replace("init_holds(l,n2).", "")
+        + facts
+        + "init_at(l,p).\n"
         + "".join(f"fixed({s.strip()}).\n" for s in starts.split(";")),
         step_program=FIX_STARTS,
         horizon=4,

@@ -125,7 +125,14 @@ def test_a_model_without_the_new_keys_means_what_it_meant() -> None:
             13,
             5,
         ),
-        ("- [bay2, carrier, 6]", "- [door, carrier, 6]", "travel[0][0]", "travel names the site", 12, 5),
+        (
+            "- [bay2, carrier, 6]",
+            "- [door, carrier, 6]",
+            "travel[0][0]",
+            "travel names the site",
+            12,
+            5,
+        ),
         ("{pgt: 2}", "{pgt: 0}", "robot.tools[0].pgt", "1 or more, found `0`", 5, 17),
         ("{pgt: 2}", "{pgt: many}", "robot.tools[0].pgt", "found `many`", 5, 17),
         (
@@ -166,7 +173,10 @@ def test_each_bad_value_is_one_problem_at_its_key(
 
 
 def test_a_hand_over_needs_two_arms() -> None:
-    text = edit("arms: [ev1, ev2]\n  bare: {ev1: glove-1, ev2: glove-2}", "arms: [ev1]\n  bare: {ev1: glove-1}")
+    text = edit(
+        "arms: [ev1, ev2]\n  bare: {ev1: glove-1, ev2: glove-2}",
+        "arms: [ev1]\n  bare: {ev1: glove-1}",
+    )
     text = text.replace("arms: [ev1, ev2]", "arms: [ev1]")
     problems = problems_of(text)
     assert [p.key for p in problems] == ["robot.hand-over"]

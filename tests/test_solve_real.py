@@ -1,0 +1,126 @@
+"""Solves with what real jobs add, every plan through the checker, every bound at most
+the optimum; a model without the new keys gives the facts it gave before."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from rplanes import Goal, Model, SolveOptions, Status, check_plan, load_model, model_from_text, plan
+from rplanes.bounds.compute import compute_bounds
+from rplanes.bounds.destructive import destructive_bound
+from rplanes.check.checker import format_violations
+from rplanes.errors import NoPlanError
+from rplanes.ground.facts import build_facts, facts_text
+from rplanes.ground.tasks import build_task_graph
+from rplanes.model import default_start
+from rplanes.plan import plan_from_json
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = Path(__file__).parent / "data" / "real"
+LASER_TEXT = (ROOT / "facts" / "laser-station.yaml").read_text()
+BATTERY = load_model(ROOT / "facts" / "hubble-sm4-battery.yaml")
+SWAP_BATTERY = Goal("swap", "battery-module", "new-battery-module")
+
+
+def test_the_laser_station_facts_are_what_they_were() -> None:
+    model = load_model(ROOT / "facts" / "laser-station.yaml")
+    text = facts_text(build_facts(model, [Goal("stow", "radar-rt-cable")]))
+    assert text == (DATA / "laser-station-stow-radar-rt-cable.lp").read_text()
+
+
+def laser_with(extra: str) -> Model:
+    return model_from_text(LASER_TEXT + extra, "laser-station.yaml")
+
+
+# The laser station with each feature, and small models that need them; the optimum of
+# each is what the solver proves (a change of the encodings that moves one is a bug
+# in the encodings or in the checker, which agree on every plan).
+CASES: dict[str, tuple[Model, Goal]] = {
+    "sites and travel": (
+        laser_with(
+            "sites:\n  door: [screw1, screw2, door1]\n  store: [tool-box, toolbox]\n"
+            "travel:\n  - [door, store, 3]\n"
+        ),
+        Goal("swap", "screw1"),
+    ),
+    "default travel": (
+        laser_with("\nsites: {door: [screw1, screw2, door1]}\ndurations: {travel: 2}\n"),
+        Goal("swap", "screw1"),
+    ),
+    "tool copies": (
+        model_from_text(
+            LASER_TEXT.replace("tools: [screwdriver]", "tools: [{screwdriver: 2}]"), "l"
+        ),
+        Goal("stow", "blanket"),
+    ),
+    "hand-over": (load_model(DATA / "handing.yaml"), Goal("stow", "box")),
+}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_each_feature_solves_to_a_checked_optimum_above_every_bound(name: str) -> None:
+    model, goal = CASES[name]
+    result = plan(model, [goal], SolveOptions(time_limit=60))
+    assert result.status is Status.OPTIMAL and result.plan is not None
+    assert check_plan(model, result.plan) == [], format_violations(check_plan(model, result.plan))
+    start = default_start(model)
+    graph = build_task_graph(build_facts(model, [goal], start))
+    bounds = compute_bounds(graph, start)
+    assert bounds.lower <= result.plan.makespan
+    assert destructive_bound(graph, bounds).lower <= result.plan.makespan
+
+
+def test_copies_let_both_arms_hold_the_screwdriver() -> None:
+    one = plan(load_model(ROOT / "facts" / "laser-station.yaml"), [Goal("stow", "blanket")])
+    model, goal = CASES["tool copies"]
+    two = plan(model, [goal])
+    assert one.plan is not None and two.plan is not None
+    assert two.plan.makespan <= one.plan.makespan
+
+
+def test_travel_makes_the_plan_longer_by_the_trips() -> None:
+    plain = plan(load_model(ROOT / "facts" / "laser-station.yaml"), [Goal("swap", "screw1")])
+    model, goal = CASES["sites and travel"]
+    far = plan(model, [goal])
+    assert plain.plan is not None and far.plan is not None
+    assert far.plan.makespan > plain.plan.makespan
+    moves = [s for s in far.plan.steps if s.kind == "move"]
+    assert any(s.end - s.start == 3 for s in moves)
+
+
+def test_a_part_only_a_hand_over_can_move_is_handed_over() -> None:
+    model, goal = CASES["hand-over"]
+    result = plan(model, [goal])
+    assert result.plan is not None and result.status is Status.OPTIMAL
+    passes = [s for s in result.plan.steps if s.kind == "hand-over"]
+    assert [(s.arm, s.to, s.unit) for s in passes] == [("left-arm", "right-arm", "box")]
+    assert passes[0].text == "(HAND-OVER BOX FROM LEFT-ARM TO RIGHT-ARM)"
+    data = json.loads(result.plan.dumps())
+    step = next(s for s in data["steps"] if s["kind"] == "hand-over")
+    assert list(step) == ["start", "end", "arm", "to", "kind", "unit", "place", "text"]
+    again = plan_from_json(data)
+    assert again.steps == result.plan.steps
+    assert check_plan(model, again) == []
+
+
+def test_without_hand_over_the_part_cannot_be_moved() -> None:
+    text = (DATA / "handing.yaml").read_text().replace("hand-over: true", "hand-over: false")
+    with pytest.raises(NoPlanError):
+        plan(model_from_text(text, "handing.yaml"), [Goal("stow", "box")])
+
+
+def test_the_battery_change_solves_to_its_checked_optimum() -> None:
+    result = plan(BATTERY, [SWAP_BATTERY], SolveOptions(time_limit=60))
+    assert result.plan is not None
+    assert check_plan(BATTERY, result.plan) == []
+    assert result.status is Status.OPTIMAL
+    acts = [s for s in result.plan.steps if s.unit == "battery-module" and s.kind == "act"]
+    assert {s.tool for s in acts} == {"pistol-grip-tool"}  # each action's own tool
+    travels = [s for s in result.plan.steps if s.kind == "move" and s.end - s.start > 1]
+    assert travels  # trips between the airlock, the bay and the carrier
+    start = default_start(BATTERY)
+    graph = build_task_graph(build_facts(BATTERY, [SWAP_BATTERY], start))
+    assert compute_bounds(graph, start).lower <= result.plan.makespan
