@@ -17,7 +17,7 @@ import yaml
 
 from rplanes.errors import Problem
 from rplanes.inputs import InputError, check_text, compose_yaml
-from rplanes.load.robotics import Places, read_hand_over, read_places, read_tool_entry
+from rplanes.load.real_keys import Places, read_hand_over, read_places, read_tool_entry
 from rplanes.load.validate import Key, Report, suggest
 from rplanes.model import (
     ABSTRACT_ACTIONS,

@@ -40,10 +40,11 @@ from pathlib import Path
 
 from clingo import Symbol
 
+from rplanes.errors import ModelError, Problem
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import Job, TaskGraph, build_task_graph
 from rplanes.load.loader import resolve_goals
-from rplanes.model import Goal, Model, default_start
+from rplanes.model import TRAVEL, Goal, Model, default_start
 from rplanes.pddl.names import body, encode
 
 ROBOT = "rb"  # the one object of type robot (serial mode); no encoded name lacks a hyphen
@@ -95,6 +96,7 @@ def pddl_task(
     """
     if time_scale < 1:
         raise ValueError("time_scale must be a positive integer")
+    refuse_unexpressed(model)
     resolved = resolve_goals(model, goals)
     graph = build_task_graph(build_facts(model, resolved), first_choice)
     start = default_start(model)
@@ -181,6 +183,37 @@ def _job_action(task: PddlTask, i: int) -> str:
     if s in puts:
         eff += [f"(at end (not (carrying ?a {part})))", "(at end (hand-free ?a))"]
     return _action(task, task.action_name(i), "?a - arm ?t - tool", job.duration, cond, eff)
+
+
+def refuse_unexpressed(model: Model) -> None:
+    """Raise ModelError naming each feature of `model` the PDDL export does not express.
+
+    A tool per action is expressed (each job names the tool each arm needs); the
+    domain has one move duration, a tool is one object, and no action hands over.
+    """
+    found: list[Problem] = []
+    robot = model.robot
+    if robot.hand_over:
+        found.append(_unexpressed(model, "robot.hand-over", "hand-over", "hand-over: false"))
+    if robot.copies:
+        found.append(_unexpressed(model, "robot.tools", "tool copies", "one copy of each tool"))
+    move = model.durations.get("move", 1)
+    if any(t != move for t in model.travel.values()) or (model.durations.get(TRAVEL, move) != move):
+        found.append(
+            _unexpressed(model, "travel", "sites and travel", "the same ticks for every move")
+        )
+    if found:
+        raise ModelError(found)
+
+
+def _unexpressed(model: Model, key: str, feature: str, instead: str) -> Problem:
+    return Problem(
+        model.path,
+        key,
+        f"the PDDL export does not express {feature} (its domain has one move duration, "
+        "one object per tool and no hand-over action)",
+        f"solve with rplanes, or export a copy of the model with {instead}",
+    )
 
 
 def domain_text(task: PddlTask) -> str:
