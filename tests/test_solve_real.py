@@ -12,10 +12,11 @@ from rplanes import Goal, Model, SolveOptions, Status, check_plan, load_model, m
 from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.destructive import destructive_bound
 from rplanes.check.checker import format_violations
-from rplanes.errors import NoPlanError
+from rplanes.errors import ModelError, NoPlanError
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import default_start
+from rplanes.pddl import pddl_task
 from rplanes.plan import plan_from_json
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -124,3 +125,20 @@ def test_the_battery_change_solves_to_its_checked_optimum() -> None:
     start = default_start(BATTERY)
     graph = build_task_graph(build_facts(BATTERY, [SWAP_BATTERY], start))
     assert compute_bounds(graph, start).lower <= result.plan.makespan
+
+
+def test_the_pddl_export_refuses_what_it_does_not_express() -> None:
+    with pytest.raises(ModelError) as caught:
+        pddl_task(BATTERY, [SWAP_BATTERY])
+    assert [p.key for p in caught.value.problems] == ["robot.hand-over", "robot.tools", "travel"]
+    assert all("does not express" in p.message and p.fix for p in caught.value.problems)
+
+
+def test_the_pddl_export_expresses_a_tool_per_action() -> None:
+    text = LASER_TEXT.replace("remove: [unscrew, toolbox]", "remove: [unscrew, toolbox, bare]", 1)
+    model = model_from_text(text, "laser-station.yaml")
+    task = pddl_task(model, [Goal("swap", "screw1")])
+    detach = next(
+        j for j in task.graph.jobs.values() if j.part == "screw1" and j.action == "detach"
+    )
+    assert detach.tools == {"right-arm": "null-tool-1", "left-arm": "null-tool-2"}
