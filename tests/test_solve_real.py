@@ -138,7 +138,9 @@ def test_the_pddl_export_expresses_a_tool_per_action() -> None:
     text = LASER_TEXT.replace("remove: [unscrew, toolbox]", "remove: [unscrew, toolbox, bare]", 1)
     model = model_from_text(text, "laser-station.yaml")
     task = pddl_task(model, [Goal("swap", "screw1")])
-    detach = next(
-        j for j in task.graph.jobs.values() if j.part == "screw1" and j.action == "detach"
-    )
-    assert detach.tools == {"right-arm": "null-tool-1", "left-arm": "null-tool-2"}
+    jobs = {(j.part, j.action): j for j in task.graph.jobs.values()}
+    assert jobs[("screw1", "remove")].tools == {
+        "right-arm": "null-tool-1",
+        "left-arm": "null-tool-2",
+    }
+    assert jobs[("screw1", "stow")].tools["right-arm"] == "screwdriver"  # the part's own
