@@ -12,7 +12,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from rplanes.check.core import PART_KINDS, Context, Violation, at
-from rplanes.check.rules import NOT_TOUCHING, by_arm, on_part
+from rplanes.check.robotics import carried, start_carries
+from rplanes.check.rules import NOT_TOUCHING
 from rplanes.model import UNFIX, UnderWay
 
 
@@ -27,16 +28,8 @@ def faults(ctx: Context) -> Iterator[Violation]:
 
 def carried_at_start(ctx: Context) -> Iterator[Violation]:
     """Find parts carried at the start that another arm sets down, or held through work (R7)."""
-    for arm, part in sorted(ctx.start.carrying.items()):
-        acts = on_part(ctx, part, "act")
-        if not acts:
-            continue  # the put that is never done is R10's to report
-        put = acts[0]
-        if put.arm != arm:
-            yield at("R7", put, f"sets down {part}, which {arm} carries")
-        for step in by_arm(ctx, arm):
-            if step.kind != "move" and step is not put and step.start < put.start:
-                yield at("R7", step, f"runs while the arm carries {part}")
+    for arm, part, put in start_carries(ctx):
+        yield from carried(ctx, part, arm, 0, put)
 
 
 def _under_way(ctx: Context, way: UnderWay) -> Iterator[Violation]:

@@ -38,6 +38,9 @@ def _carried(jobs: Jobs, prefix: Iterable[Step], at_tick: int) -> dict[str, str]
         take, put = wanted[i], wanted[i + 1]
         if take.action in TAKES and put.action in PUTS and take.segment == put.segment:
             carried[acts[-1].arm] = part
+    for step in sorted(prefix, key=lambda s: s.start):  # a hand-over passes the part on (R12)
+        if step.kind == "hand-over" and carried.get(step.arm) == step.unit and step.to:
+            carried[step.to] = carried.pop(step.arm)
     return carried
 
 
@@ -82,6 +85,11 @@ def state_at_tick(
                 s.tool if s.kind == "release" else None,
             )
             for s in running
+        )
+        + tuple(  # a hand-over under way keeps its taking arm busy too
+            UnderWay(s.to or "", s.end - at_tick, s.kind, s.place, s.unit)
+            for s in running
+            if s.kind == "hand-over"
         ),
         lost=lost,
         stuck=stuck,

@@ -59,13 +59,43 @@ def carry_spans(ctx: Context) -> Iterator[CarrySpan]:
                 yield part, took, puts
 
 
-def passes_of(ctx: Context, part: str, took: Step, puts: Step) -> list[Step]:
-    """Return the hand-overs of `part` between its take and its put, in time order."""
+def passes_of(ctx: Context, part: str, since: int, puts: Step) -> list[Step]:
+    """Return the hand-overs of `part` from tick `since` (its take's end) to its put."""
     return [
         s
         for s in ctx.steps
-        if s.kind == "hand-over" and s.unit == part and took.end <= s.start and s.end <= puts.start
+        if s.kind == "hand-over" and s.unit == part and since <= s.start and s.end <= puts.start
     ]
+
+
+def carried(
+    ctx: Context, part: str, carrier: str, since: int, puts: Step, took: Step | None = None
+) -> Iterator[Violation]:
+    """Find breaks of R7 and R12 while `part` is carried from tick `since` to its put,
+    by `carrier` first and, after each hand-over, by the arm that took it."""
+    passes = passes_of(ctx, part, since, puts)
+    spans = []
+    for step in passes:
+        if step.arm != carrier:
+            yield at("R12", step, f"hands over {part}, which {carrier} carries")
+        spans.append((carrier, since, step.start))
+        carrier, since = step.to or "", step.end
+    spans.append((carrier, since, puts.start))
+    if puts.arm != carrier:
+        yield at("R7", puts, f"puts down {part}, which {carrier} carries")
+    for arm, begin, end in spans:
+        for step in (s for s in ctx.steps if arm in s.arms()):
+            busy = step.kind != "move" and step not in (took, puts) and step not in passes
+            if busy and step.start < end and step.end > begin:
+                yield at("R7", step, f"runs while the arm carries {part}")
+
+
+def start_carries(ctx: Context) -> Iterator[tuple[str, str, Step]]:
+    """Yield each part an arm carries at the start, with that arm and its first act (the put)."""
+    for arm, part in sorted(ctx.start.carrying.items()):
+        acts = _acts(ctx, part)
+        if acts:  # the put that is never done is R10's to report
+            yield arm, part, acts[0]
 
 
 def held_at(ctx: Context, arm: str, tick: int) -> str | None:
@@ -84,7 +114,10 @@ def hand_overs(ctx: Context, first_choice: bool) -> Iterator[Violation]:
         return
     inside: dict[Step, Step] = {}  # hand-over -> the put it leads to
     for part, took, puts in carry_spans(ctx):
-        for step in passes_of(ctx, part, took, puts):
+        for step in passes_of(ctx, part, took.end, puts):
+            inside[step] = puts
+    for _, part, puts in start_carries(ctx):
+        for step in passes_of(ctx, part, 0, puts):
             inside[step] = puts
     for step in steps:
         part = step.unit or ""

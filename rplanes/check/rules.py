@@ -8,7 +8,7 @@ from itertools import pairwise
 
 from rplanes.check.core import PART_KINDS, Context, Violation, at, describe, overlapping_pairs
 from rplanes.check.jobs import ATTACHED
-from rplanes.check.robotics import carry_spans, passes_of
+from rplanes.check.robotics import carried, carry_spans
 from rplanes.model import FIX, UNFIX
 from rplanes.plan import Step
 
@@ -111,21 +111,7 @@ def carrying(ctx: Context) -> Iterator[Violation]:
 
 
 def _carried(ctx: Context, part: str, took: Step, puts: Step) -> Iterator[Violation]:
-    passes = passes_of(ctx, part, took, puts)
-    carrier, since, spans = took.arm, took.end, []
-    for step in passes:
-        if step.arm != carrier:
-            yield at("R12", step, f"hands over {part}, which {carrier} carries")
-        spans.append((carrier, since, step.start))
-        carrier, since = step.to or "", step.end
-    spans.append((carrier, since, puts.start))
-    if puts.arm != carrier:
-        yield at("R7", puts, f"puts down {part}, which {carrier} carries")
-    for arm, begin, end in spans:
-        for step in by_arm(ctx, arm):
-            busy = step.kind != "move" and step not in (took, puts) and step not in passes
-            if busy and step.start < end and step.end > begin:
-                yield at("R7", step, f"runs while the arm carries {part}")
+    yield from carried(ctx, part, took.arm, took.end, puts, took)
 
 
 def connections(ctx: Context) -> Iterator[Violation]:

@@ -24,7 +24,7 @@ from rplanes.load.validate import Key, Report, brief, suggest
 from rplanes.model import (
     ABSTRACT_ACTIONS,
     LEAVES_STATUS,
-    PRIMITIVE_KINDS,
+    STEP_KINDS,
     Model,
     StartState,
     UnderWay,
@@ -250,7 +250,7 @@ class _StateReader(_Reader):
                 continue
             arm = self.known_name(fields["arm"], (*key, "arm"), self.known.robot.arms)
             ticks = self.ticks(fields["ticks"], (*key, "ticks"))
-            kind = self.known_name(fields["kind"], (*key, "kind"), PRIMITIVE_KINDS)
+            kind = self.known_name(fields["kind"], (*key, "kind"), STEP_KINDS)
             extra = {
                 n: self.name(fields[n], (*key, n))
                 for n in ("place", "part", "action", "tool")

@@ -110,6 +110,11 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
     for arm, part in sorted(start.carrying.items()):
         put = _first_put(graph, part)
         if put is not None and all(p in done for p in preds.get(put, [])):
+            ranks = graph.jobs[put].ranks
+            if graph.hand_over and arm not in ranks and ranks:
+                taker = min(ranks, key=lambda a: ranks[a])
+                world.hand_over(arm, taker, part, graph.jobs[put])
+                arm = taker
             world.do(arm, graph.jobs[put])
             done.add(put)
     while len(done) < len(graph.jobs):

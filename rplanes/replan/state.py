@@ -70,7 +70,11 @@ def _carried_puts(model: Model, plan: Plan, start: StartState) -> dict[Step, Ste
         atoms = plan_starts(plan, graph)
     except UnmatchedStep as exc:
         raise PlanFileError(f"the plan does not fit its goals: {exc}") from exc
-    moving = sorted((s for s in plan.steps if s.kind != "move"), key=lambda s: (s.start, s.arm))
+    moving = [
+        twin
+        for s in sorted((s for s in plan.steps if s.kind != "move"), key=lambda s: (s.start, s.arm))
+        for twin in ((s, s) if s.kind == "hand-over" else (s,))  # its hand and its recv
+    ]
     step_of = {atom.arguments[1]: step for atom, step in zip(atoms, moving, strict=True)}
     return {step_of[take]: step_of.get(put) for take, put in graph.carry.items() if take in step_of}
 
@@ -139,6 +143,10 @@ def _replay(
             plugged.discard((step.unit or "", step.place))
         elif step.kind == "plug":
             plugged.add((step.unit or "", step.place))
+        elif step.kind == "hand-over":  # from its end the taking arm carries the part
+            carrying.pop(step.arm, None)
+            carrying[step.to or ""] = step.unit or ""
+            place[step.to or ""] = step.place
         else:
             part, action = step.unit or "", step.action or ""
             status[part] = LEAVES_STATUS[action]
@@ -164,6 +172,10 @@ def _replay(
         )
         for s in prefix
         if s.end > at
+    ) + tuple(  # a hand-over under way keeps its taking arm busy too
+        UnderWay(s.to or "", s.end - at, s.kind, place=s.place, part=s.unit)
+        for s in prefix
+        if s.end > at and s.kind == "hand-over"
     )
     return StartState(
         arm_place=place,
