@@ -15,7 +15,8 @@
 %   hold(I)            external: statement I of the model holds
 %   goal/2, target/2, replacement/2, comes_before/2, part_tool/2, part_bare/1, may_act/3,
 %   table/4, dismantle_step/3, reassemble_step/3, script_step/4, unplug_verb/2,
-%   plug_verb/2, can_take/2 (resources.lp)     the facts of the statements that hold
+%   plug_verb/2, can_take/2 (resources.lp), action_tool/3, action_bare/2, hand_over
+%                      the facts of the statements that hold
 %   first_only(X)      in first-choice mode only the first arm of part X may act on it
 %   waits_for(S2,S1)   step S2 cannot start before step S1 ends, through precedences
 
@@ -32,6 +33,8 @@ dismantle_step(X,N,C)   :- stated(I,dismantle_step(X,N,C)), hold(I).
 reassemble_step(X,N,C)  :- stated(I,reassemble_step(X,N,C)), hold(I).
 script_step(S,N,C,R)    :- stated(I,script_step(S,N,C,R)), hold(I).
 first_only(X)           :- stated(I,first_only(X)), hold(I).
+action_tool(X,C,K)      :- stated(I,action_tool(X,C,K)), hold(I).
+action_bare(X,C)        :- stated(I,action_bare(X,C)), hold(I).
 
 % what may take over when a statement is dropped
 part_bare(X)            :- unless(I,part_bare(X)), not hold(I).
@@ -42,6 +45,7 @@ dismantle_step(X,N,C)   :- unless(I,dismantle_step(X,N,C)), not hold(I).
 reassemble_step(X,N,C)  :- unless(I,reassemble_step(X,N,C)), not hold(I).
 unplug_verb(X,V)        :- unless(I,unplug_verb(X,V)), not hold(I).
 plug_verb(X,V)          :- unless(I,plug_verb(X,V)), not hold(I).
+hand_over               :- unless(I,hand_over), not hold(I).
 
 waits_for(S2,S1) :- prec(S1,S2).
 waits_for(S3,S1) :- waits_for(S3,S2), prec(S1,S2).

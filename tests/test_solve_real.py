@@ -13,6 +13,7 @@ from rplanes.bounds.compute import compute_bounds
 from rplanes.bounds.destructive import destructive_bound
 from rplanes.check.checker import format_violations
 from rplanes.errors import ModelError, NoPlanError
+from rplanes.explain.conflicts import conflicts
 from rplanes.ground.facts import build_facts, facts_text
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import default_start
@@ -144,3 +145,16 @@ def test_the_pddl_export_expresses_a_tool_per_action() -> None:
         "left-arm": "null-tool-2",
     }
     assert jobs[("screw1", "stow")].tools["right-arm"] == "screwdriver"  # the part's own
+
+
+def test_explain_names_the_hand_over_the_robot_does_not_do() -> None:
+    text = (DATA / "handing.yaml").read_text().replace("hand-over: true", "hand-over: false")
+    model = model_from_text(text, "handing.yaml")
+    found = conflicts(model, [Goal("stow", "box")])
+    assert [c.text for c in found] == [
+        "goal 1: stow box",
+        "an arm that takes a part must set it down itself: the robot hands nothing over "
+        "(robot.hand-over)",
+        "remove on box needs tool left-gripper (families.box.actions)",
+        "stow on box needs tool right-gripper (families.box.actions)",
+    ]

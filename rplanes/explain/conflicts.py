@@ -168,7 +168,12 @@ def horizon(model: Model, goals: Sequence[Goal]) -> int:
     a plug per connection.
     """
     change = model.duration("release") + model.duration("acquire")
-    per_job = 3 * model.duration("move") + 2 * change + max([1, *model.durations.values()])
+    # the longest move; and a hand-over where a take and its put need two arms' tools
+    move = max([model.duration("move"), model.duration("travel"), *model.travel.values()])
+    per_job = 3 * move + 2 * change + max([1, *model.durations.values()])
+    parts = [*model.units.values(), *model.spares.values()]
+    if any(e.tool is not None for p in parts for e in p.actions.values()):
+        per_job += model.duration("hand-over")
     jobs = 0
     units = {u for goal in goals for u in dismantle_set(model, goal.target)}
     for name in units:

@@ -108,3 +108,7 @@ class Origins:
     def bare(self, arm: str) -> str:
         """Return where the bare tool of `arm` is written."""
         return render_key(("robot", "bare", arm))
+
+    def robot(self, key: str) -> str:
+        """Return where robot key `key` is written (or would be)."""
+        return render_key(("robot", key))

@@ -114,6 +114,13 @@ def statements(
                 origins.bare(arm),
                 unless=[_f("can_take", String(a), String(bare)) for a in others],
             )
+    if not model.robot.hand_over and len(model.robot.arms) > 1 and not first_choice:
+        said.add(
+            "arm",
+            "an arm that takes a part must set it down itself: the robot hands nothing over",
+            origins.robot("hand-over"),
+            unless=[_f("hand_over")],
+        )
     for part in [*model.units.values(), *model.spares.values()]:
         _part(said, model, goals, part, first_choice)
     return said.out
@@ -146,6 +153,20 @@ def _part(
             origins.field(part.name, "tool"),
             [_f("part_tool", name, String(part.tool))],
             [_f("part_bare", name)],
+        )
+    for action, entry in part.actions.items():  # an action's own tool, over the part's
+        if entry.tool is None:
+            continue
+        own = (
+            _f("action_bare", name, action_symbol(action))
+            if entry.tool == BARE
+            else _f("action_tool", name, action_symbol(action), String(entry.tool))
+        )
+        said.add(
+            "tool",
+            f"{action} on {part.name} needs tool {entry.tool}",
+            origins.action(part.name, action),
+            [own],
         )
     unlisted = [a for a in model.robot.arms if a not in part.arms]
     if unlisted:

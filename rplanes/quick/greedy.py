@@ -123,13 +123,18 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
             raise NoPlanError("the quick plan found no job it could start next", proven=False)
         j = min(candidates, key=cost)
         job = graph.jobs[j]
-        arm = min(job.ranks, key=lambda a: job.ranks[a])
+        put = graph.carry.get(j)
+        ranks = graph.jobs[put].ranks if put is not None else job.ranks
+        both = [a for a in job.ranks if a in ranks] or list(job.ranks)  # may carry to the put
+        arm = min(both, key=lambda a: job.ranks[a])
         world.do(arm, job)
         done.add(j)
-        put = graph.carry.get(j)
         if put is not None:
-            ranks = graph.jobs[put].ranks
-            if graph.hand_over and arm not in ranks and ranks:
+            if arm not in ranks:
+                if not graph.hand_over or not ranks:
+                    raise NoPlanError(
+                        f"no arm may both take {job.part} and set it down (R7)", proven=False
+                    )
                 taker = min(ranks, key=lambda a: ranks[a])
                 world.hand_over(arm, taker, job.part, graph.jobs[put])
                 arm = taker
