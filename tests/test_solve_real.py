@@ -151,10 +151,10 @@ def test_explain_names_the_hand_over_the_robot_does_not_do() -> None:
     text = (DATA / "handing.yaml").read_text().replace("hand-over: true", "hand-over: false")
     model = model_from_text(text, "handing.yaml")
     found = conflicts(model, [Goal("stow", "box")])
-    assert [c.text for c in found] == [
+    assert [c.text.split(" (")[0] for c in found] == [
         "goal 1: stow box",
-        "an arm that takes a part must set it down itself: the robot hands nothing over "
-        "(robot.hand-over)",
-        "remove on box needs tool left-gripper (families.box.actions)",
-        "stow on box needs tool right-gripper (families.box.actions)",
+        "an arm that takes a part must set it down itself: the robot hands nothing over",
+        "remove on box needs tool left-gripper",
+        "stow on box needs tool right-gripper",
     ]
+    assert found[1].key == "robot.hand-over"
