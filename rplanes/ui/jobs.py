@@ -62,7 +62,7 @@ def arm_lists(plan: Plan, arms: Sequence[str]) -> list[dict[str, Any]]:
             "steps": [
                 {"start": s.start, "end": s.end, "kind": s.kind, "text": s.text or s.kind}
                 for s in plan.steps
-                if s.arm == arm
+                if arm in s.arms()  # a hand-over is in both arms' lists
             ],
         }
         for arm in plan_arms(plan, arms)
