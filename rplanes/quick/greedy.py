@@ -111,8 +111,10 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         put = _first_put(graph, part)
         if put is not None and all(p in done for p in preds.get(put, [])):
             ranks = graph.jobs[put].ranks
-            if graph.hand_over and arm not in ranks and ranks:
-                taker = min(ranks, key=lambda a: ranks[a])
+            others = [a for a in ranks if a != arm]
+            unable = arm not in ranks or graph.jobs[put].tools.get(arm) != world.tool[arm]
+            if graph.hand_over and unable and others:
+                taker = min(others, key=lambda a: ranks[a])
                 world.hand_over(arm, taker, part, graph.jobs[put])
                 arm = taker
             world.do(arm, graph.jobs[put])
@@ -125,17 +127,21 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         job = graph.jobs[j]
         put = graph.carry.get(j)
         ranks = graph.jobs[put].ranks if put is not None else job.ranks
-        both = [a for a in job.ranks if a in ranks] or list(job.ranks)  # may carry to the put
-        arm = min(both, key=lambda a: job.ranks[a])
+        # an arm that may carry to the put: allowed it, holding one tool for both (R7)
+        both = [a for a in job.ranks if a in ranks and (put is None or _one_tool(graph, j, put, a))]
+        arm = min(both or job.ranks, key=lambda a: job.ranks[a])
         world.do(arm, job)
         done.add(j)
         if put is not None:
-            if arm not in ranks:
-                if not graph.hand_over or not ranks:
+            others = [a for a in ranks if a != arm]
+            if arm not in both:
+                if not graph.hand_over or not others:
                     raise NoPlanError(
-                        f"no arm may both take {job.part} and set it down (R7)", proven=False
+                        f"no arm may both take {job.part} and set it down with the tool it "
+                        "holds, and the robot does not hand over (R7)",
+                        proven=False,
                     )
-                taker = min(ranks, key=lambda a: ranks[a])
+                taker = min(others, key=lambda a: ranks[a])
                 world.hand_over(arm, taker, job.part, graph.jobs[put])
                 arm = taker
             world.do(arm, graph.jobs[put])
@@ -144,6 +150,11 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         if held is None and arm not in start.lost:
             world.change(arm, model.robot.bare_of(arm))
     return world.steps
+
+
+def _one_tool(graph: TaskGraph, take: Symbol, put: Symbol, arm: str) -> bool:
+    """Return whether `arm` does the take and its put with one tool (it cannot change carrying)."""
+    return graph.jobs[take].tools.get(arm) == graph.jobs[put].tools.get(arm)
 
 
 def _first_put(graph: TaskGraph, part: str) -> Symbol | None:
