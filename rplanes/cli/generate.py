@@ -15,6 +15,7 @@ from rplanes.cli.common import (
     usage_error,
 )
 from rplanes.load.generate import GenerateError, generate_model
+from rplanes.load.realgen import RealOptions, realize
 from rplanes.load.styles import STANDARD, STYLES
 
 
@@ -58,6 +59,36 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         help="what kind of satellite (default: standard; listed below)",
     )
     sub.add_argument("--out", metavar="FILE", help="write the model here instead of stdout")
+    add_real_options(sub)
+
+
+def add_real_options(sub: argparse.ArgumentParser) -> None:
+    """Add the options of real jobs (docs/generator.md, Real jobs)."""
+    real = sub.add_argument_group("real jobs (each off by default)")
+    real.add_argument(
+        "--sites", action="store_true", help="each bay, the core, the stores and the base a site"
+    )
+    real.add_argument(
+        "--travel",
+        metavar="T",
+        type=whole_arg,
+        default=3,
+        help="ticks of a move between two sites, with --sites (default 3)",
+    )
+    real.add_argument(
+        "--copies", metavar="K", type=whole_arg, default=1, help="copies of each tool (default 1)"
+    )
+    real.add_argument(
+        "--action-tools",
+        action="store_true",
+        help="a door opens and closes with the box tool, its other actions by hand",
+    )
+    real.add_argument("--hand-over", action="store_true", help="the arms may pass a carried part")
+    real.add_argument(
+        "--workaround",
+        action="store_true",
+        help="the same model written without the features asked for, for comparison",
+    )
 
 
 def _generate(args: argparse.Namespace) -> int:
@@ -66,11 +97,17 @@ def _generate(args: argparse.Namespace) -> int:
         made = generate_model(args.units, args.seed, args.depth, args.style)
     except GenerateError as error:
         return usage_error(args, str(error))
+    if args.travel < 1 or args.copies < 1:
+        return usage_error(args, "--travel and --copies are 1 or more")
+    options = RealOptions(
+        args.sites, args.travel, args.copies, args.action_tools, args.hand_over, args.workaround
+    )
+    text = realize(made.text, options)
     if args.out is None:
-        sys.stdout.write(made.text)
+        sys.stdout.write(text)
     else:
         with open(args.out, "w", encoding="utf-8") as out:
-            out.write(made.text)
+            out.write(text)
     say(
         f"deep target: {made.target} (dismantle set {made.dismantle_size} units, "
         f"depth {made.depth}, {len(made.model.units)} units in all"
