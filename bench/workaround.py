@@ -1,6 +1,6 @@
 """Benchmark real jobs against the workaround: the same models with and without them.
 
-Usage: python bench/real_jobs.py [--sizes 10,25,50,100,200] [--seeds 1,2]
+Usage: python bench/workaround.py [--sizes 10,25,50,100,200] [--seeds 1,2]
        [--features sites,copies,action-tools,hand-over,all] [--time-limit 60]
        [--memory-gib 2] [--no-battery] [--markdown FILE]
 
@@ -213,7 +213,7 @@ def main() -> int:
         for feature in features
     ]
     lines = [
-        f"`python bench/real_jobs.py {' '.join(sys.argv[1:])}`",
+        f"`python bench/workaround.py {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}. Time limit {args.time_limit:g} s, memory cap "
         f"{args.memory_gib:g} GiB per run.",
