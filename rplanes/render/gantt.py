@@ -54,7 +54,7 @@ HAND_OVER_STYLE = ("hand-over", ("hand-over",), "#8e44ad")  # in the legend only
 KIND_COLOUR = {
     kind: colour for _, kinds, colour in (*KIND_STYLES, HAND_OVER_STYLE) for kind in kinds
 }
-DARK_KINDS = frozenset({"act", "unplug", "plug"})  # labelled in white
+DARK_KINDS = frozenset({"act", "unplug", "plug", "hand-over"})  # labelled in white
 CARRY_COLOUR = "#d7bde2"
 CARRY_EDGE = "#7d3c98"
 MAKESPAN_COLOUR = "#c0392b"

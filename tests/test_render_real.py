@@ -1,0 +1,40 @@
+"""A hand-over in the pictures and tables: both arms show it."""
+
+from __future__ import annotations
+
+from rplanes.plan import Plan, Step
+from rplanes.render.gantt import gantt_svg
+from rplanes.render.text import plan_table
+from rplanes.ui.jobs import arm_lists
+
+L, R = "left-arm", "right-arm"
+TEXT = "(HAND-OVER BOX FROM LEFT-ARM TO RIGHT-ARM)"
+PLAN = Plan(
+    "handing",
+    [],
+    [
+        Step(0, 1, L, "act", "box", "(PULL BOX)", unit="box", action="remove", verb="pull"),
+        Step(1, 2, L, "hand-over", "box", TEXT, unit="box", to=R),
+        Step(2, 3, R, "act", "box", "(DROP BOX IN BIN)", unit="box", action="stow", verb="drop"),
+    ],
+)
+
+
+def test_the_table_shows_a_hand_over_in_both_arms_columns() -> None:
+    row = next(
+        line for line in plan_table(PLAN, [R, L]).splitlines() if line.strip().startswith("1 |")
+    )
+    assert row.count(TEXT) == 2
+
+
+def test_the_gantt_draws_a_hand_over_in_both_lanes() -> None:
+    svg = gantt_svg(PLAN, [R, L])
+    assert svg.count('class="box hand-over"') == 1
+    assert svg.count('class="box hand-over taking"') == 1
+    steps = [s for s in PLAN.steps if s.kind != "hand-over"]
+    assert "hand-over" not in gantt_svg(Plan("handing", [], steps), [R, L])
+
+
+def test_the_web_page_lists_a_hand_over_under_both_arms() -> None:
+    lists = {entry["arm"]: [s["text"] for s in entry["steps"]] for entry in arm_lists(PLAN, [R, L])}
+    assert TEXT in lists[L] and TEXT in lists[R]
