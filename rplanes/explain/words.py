@@ -8,10 +8,12 @@ dropped, its relaxed facts (`unless`) may take over. The statements, by kind:
 - unit: a comes-before between two units; dropped, the order is gone.
 - tool: every action on a part needs a named tool; dropped, the acting arm's
   bare tool will do. A bare tool that a part names belongs to its arm alone;
-  dropped, any arm may hold it.
+  dropped, any arm may hold it. An action with a tool of its own needs it;
+  dropped, the part's tool will do.
 - arm: only the listed arms may act on a part (when they are not all the
   robot's arms); dropped, any arm may. In first-choice mode, only the part's
-  first arm may; dropped, any listed arm may.
+  first arm may; dropped, any listed arm may. A robot without hand-over makes
+  the arm that takes a part set it down; dropped, the arms may hand it over.
 - table: a part's action table has no entry for an action its lists or a
   goal's script may need, or a part that plugs in has no unplug or plug verb;
   dropped, an entry with an unknown verb (and place) takes over.
