@@ -480,7 +480,7 @@ def test_cli_ui_serves_until_ctrl_c() -> None:
         assert found, line
         with urllib.request.urlopen(found.group(1) + "api/models", timeout=10) as response:
             ids = [m["id"] for m in json.load(response)["models"]]
-        assert ids == ["laser-station", "simple-satellite", "first-choice"]
+        assert ids == ["hubble-sm4-battery", "laser-station", "simple-satellite", "first-choice"]
         child.send_signal(signal.SIGINT)
         assert child.wait(timeout=10) == 0
         assert child.stderr.read().strip() == "rplanes ui: stopped"
