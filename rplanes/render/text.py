@@ -122,9 +122,22 @@ def model_listing(model: Model) -> str:
     """Return the robot, units, spares and scripts of `model`, one aligned block each."""
     robot = model.robot
     bare = ", ".join(f"{arm} (bare {robot.bare_of(arm)})" for arm in robot.arms)
+    tools = [
+        f"{t} ({robot.copies_of(t)} copies)" if robot.copies_of(t) > 1 else t for t in robot.tools
+    ]
     out = [
         f"object {model.name} ({model.path})",
-        f"robot: arms {bare}; tools {_names(robot.tools)}; tool rack {robot.tool_rack}",
+        f"robot: arms {bare}; tools {_names(tools)}; tool rack {robot.tool_rack}"
+        + ("; hands parts over" if robot.hand_over else ""),
+        *(f"site {site}: {', '.join(places)}" for site, places in model.sites.items()),
+        *(
+            [
+                "travel: "
+                + ", ".join(f"{' - '.join(sorted(p))} {t}" for p, t in model.travel.items())
+            ]
+            if model.travel
+            else []
+        ),
         "",
         f"units ({len(model.units)}):",
     ]
