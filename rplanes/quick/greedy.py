@@ -81,15 +81,41 @@ class _World:
 
 
 def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:
-    """Return a valid serial plan for the jobs of `graph`."""
+    """Return a valid serial plan for the jobs of `graph`.
+
+    A part an arm carries at a mid-work start is set down by that arm, which does
+    nothing else first (R7): until then every other job goes to another arm, which
+    may not take the tool the carrying arm holds. When none may, NoPlanError.
+    """
     world = _World(model, graph, dict(start.arm_place), dict(start.arm_tool))
     preds = graph.preds()
     puts = set(graph.carry.values())
     done: set[Symbol] = set()
     rank = {j: i for i, j in enumerate(bounds.order)}
+    # arm -> the put that sets down what it carries at the start
+    pending = {
+        arm: put
+        for arm, part in sorted(start.carrying.items())
+        if (put := _first_put(graph, part)) is not None
+    }
+
+    def arm_for(j: Symbol) -> str | None:
+        """Return the arm to do job `j`: its best-ranked arm that carries nothing and
+        needs no tool a carrying arm holds, or None; for a take, one that may also do
+        its put with the same tool (it cannot change tools carrying) if any."""
+        job = graph.jobs[j]
+        held = {world.tool[a] for a in pending}
+        free = [
+            a
+            for a in job.ranks
+            if a not in pending and (world.tool[a] == job.tools[a] or job.tools[a] not in held)
+        ]
+        put = graph.carry.get(j)
+        both = [a for a in free if put is None or _carries_to(graph, j, put, a)]
+        return min(both or free, key=lambda a: job.ranks[a]) if free else None
 
     def ready(j: Symbol) -> bool:
-        if j in done or j in puts:
+        if j in done or j in puts or j in pending.values():
             return False
         if not all(p in done for p in preds.get(j, [])):
             return False
@@ -98,7 +124,8 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
 
     def cost(j: Symbol) -> tuple[int, int, int, int]:
         job = graph.jobs[j]
-        arm = min(job.ranks, key=lambda a: job.ranks[a])
+        arm = arm_for(j)
+        assert arm is not None
         return (
             int(world.tool[arm] != job.tools[arm]),
             int(world.place[arm] != job.place),
@@ -106,45 +133,54 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
             rank[j],
         )
 
-    # A part already in an arm's hand (a mid-work start) is set down first, by that arm (R7).
-    for arm, part in sorted(start.carrying.items()):
-        put = _first_put(graph, part)
-        if put is not None and all(p in done for p in preds.get(put, [])):
-            ranks = graph.jobs[put].ranks
-            others = [a for a in ranks if a != arm]
-            unable = arm not in ranks or graph.jobs[put].tools.get(arm) != world.tool[arm]
-            if graph.hand_over and unable and others:
-                taker = min(others, key=lambda a: ranks[a])
-                world.hand_over(arm, taker, part, graph.jobs[put])
-                arm = taker
+    while len(done) < len(graph.jobs):
+        # a part already in an arm's hand is set down first, by that arm, once it may go
+        down = [
+            (arm, put)
+            for arm, put in pending.items()
+            if all(p in done for p in preds.get(put, []))
+            and arm in graph.jobs[put].ranks
+            and world.tool[arm] == graph.jobs[put].tools[arm]  # no tool change carrying
+        ]
+        if down:
+            arm, put = down[0]
             world.do(arm, graph.jobs[put])
             done.add(put)
-    while len(done) < len(graph.jobs):
-        candidates = [j for j in graph.jobs if ready(j)]
+            del pending[arm]
+            continue
+        handed = [  # a part its arm cannot set down: handed over first (R12)
+            (arm, put)
+            for arm, put in pending.items()
+            if graph.hand_over and all(p in done for p in preds.get(put, []))
+        ]
+        if handed:
+            arm, put = handed[0]
+            world.hand_over(arm, _taker(graph, put, arm), graph.jobs[put].part, graph.jobs[put])
+            world.do(_taker(graph, put, arm), graph.jobs[put])
+            done.add(put)
+            del pending[arm]
+            continue
+        candidates = [j for j in graph.jobs if ready(j) and arm_for(j) is not None]
         if not candidates:
             raise NoPlanError("the quick plan found no job it could start next", proven=False)
         j = min(candidates, key=cost)
         job = graph.jobs[j]
-        put = graph.carry.get(j)
-        ranks = graph.jobs[put].ranks if put is not None else job.ranks
-        # an arm that may carry to the put: allowed it, holding one tool for both (R7)
-        both = [a for a in job.ranks if a in ranks and (put is None or _one_tool(graph, j, put, a))]
-        arm = min(both or job.ranks, key=lambda a: job.ranks[a])
-        world.do(arm, job)
+        doer = arm_for(j)
+        assert doer is not None
+        world.do(doer, job)
         done.add(j)
+        put = graph.carry.get(j)
         if put is not None:
-            others = [a for a in ranks if a != arm]
-            if arm not in both:
-                if not graph.hand_over or not others:
+            if not _carries_to(graph, j, put, doer):
+                if not graph.hand_over or not [a for a in graph.jobs[put].ranks if a != doer]:
                     raise NoPlanError(
                         f"no arm may both take {job.part} and set it down with the tool it "
                         "holds, and the robot does not hand over (R7)",
                         proven=False,
                     )
-                taker = min(others, key=lambda a: ranks[a])
-                world.hand_over(arm, taker, job.part, graph.jobs[put])
-                arm = taker
-            world.do(arm, graph.jobs[put])
+                world.hand_over(doer, _taker(graph, put, doer), job.part, graph.jobs[put])
+                doer = _taker(graph, put, doer)
+            world.do(doer, graph.jobs[put])
             done.add(put)
     for arm, held in sorted(world.tool.items()):  # every working arm ends holding a tool (R2)
         if held is None and arm not in start.lost:
@@ -152,9 +188,20 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
     return world.steps
 
 
-def _one_tool(graph: TaskGraph, take: Symbol, put: Symbol, arm: str) -> bool:
-    """Return whether `arm` does the take and its put with one tool (it cannot change carrying)."""
-    return graph.jobs[take].tools.get(arm) == graph.jobs[put].tools.get(arm)
+def _carries_to(graph: TaskGraph, take: Symbol, put: Symbol, arm: str) -> bool:
+    """Return whether `arm` may do the take and its put with one tool (none changes carrying)."""
+    return arm in graph.jobs[put].ranks and (
+        graph.jobs[take].tools.get(arm) == graph.jobs[put].tools.get(arm)
+    )
+
+
+def _taker(graph: TaskGraph, put: Symbol, giver: str) -> str:
+    """Return the arm a part is handed to for `put`: its best-ranked other arm."""
+    ranks = graph.jobs[put].ranks
+    others = [a for a in ranks if a != giver]
+    if not others:
+        raise NoPlanError("no other arm may set the part down", proven=False)
+    return min(others, key=lambda a: ranks[a])
 
 
 def _first_put(graph: TaskGraph, part: str) -> Symbol | None:
