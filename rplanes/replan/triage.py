@@ -46,6 +46,8 @@ def _blocked(
             continue
         if arm in state.lost:
             return f"{arm} is lost carrying {part}, which no other arm may set down (R7)"
+        if graph.hand_over and any(a != arm and a not in state.lost for a in job.ranks):
+            continue  # another working arm may take it over and set it down (R12)
         if term not in graph.jobs or arm not in job.ranks:
             return f"{arm} carries {part}, but may not {_doing(job)}"
         first = _only_by(graph, term, arm, state)
