@@ -9,6 +9,8 @@ import pytest
 
 from rplanes import Goal, check_plan, load_model, model_from_text, plan, replan, state_at
 from rplanes.check.checker import format_violations
+from rplanes.errors import ModelError
+from rplanes.load.state import state_from_text, state_text
 from rplanes.model import Model, UnderWay, default_start
 from rplanes.search.options import SolveOptions
 
@@ -56,3 +58,27 @@ def test_a_part_carried_at_the_tick_is_handed_over_after_it() -> None:
     assert [s.kind for s in result.plan.steps] == ["hand-over", "act"]
     assert check_plan(HANDING, result.plan, start=state) == []
     assert state != default_start(HANDING)
+
+
+def test_a_state_file_with_a_hand_over_under_way_reads_back_and_plans() -> None:
+    base = plan(SLOW, STOW_BOX).plan
+    assert base is not None
+    over = next(s for s in base.steps if s.kind == "hand-over")
+    state = state_at(SLOW, base, over.start + 1)
+    again = state_from_text(state_text(SLOW, state, over.start + 1), SLOW)
+    assert again.carrying == state.carrying and set(again.under_way) == set(state.under_way)
+    result = plan(SLOW, STOW_BOX, SolveOptions(start=again))
+    assert result.plan is not None
+    assert check_plan(SLOW, result.plan, start=again) == []
+    assert [s.arm for s in result.plan.steps if s.kind == "act"] == ["right-arm"]
+
+
+def test_a_state_file_says_who_carries_a_part_being_handed_over() -> None:
+    base = plan(SLOW, STOW_BOX).plan
+    assert base is not None
+    over = next(s for s in base.steps if s.kind == "hand-over")
+    text = state_text(SLOW, state_at(SLOW, base, over.start + 1), over.start + 1)
+    text = text.replace(", carries: box", "")
+    with pytest.raises(ModelError) as caught:
+        state_from_text(text, SLOW, "state.yaml")
+    assert any("no arm carries it" in p.message for p in caught.value.problems)

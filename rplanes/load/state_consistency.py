@@ -195,6 +195,14 @@ def _way_fields(
             f"{way.arm} works at {way.place} (under-way), not at {state.arm_place.get(way.arm)}",
             f"set arms.{way.arm}.place: {way.place}",
         )
+    if way.kind == "hand-over":  # its effect is in the state: the taking arm carries the part
+        if way.part not in state.carrying.values():
+            yield (
+                (*key, "part"),
+                f"a hand-over of {way.part} is under way, but no arm carries it",
+                "say which arm `carries` it: the one that takes it",
+            )
+        return
     if way.kind in ("unplug", "plug"):
         if way.place not in _connections(model, way.part):
             yield (
