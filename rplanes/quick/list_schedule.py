@@ -221,6 +221,8 @@ class ListScheduler:
         arms = {a: _Arm(0, start.arm_place[a], start.arm_tool[a]) for a in start.arm_place}
         self.state = _State(arms)
         self.holder: dict[str, str] = {t: a for a, t in start.arm_tool.items() if t is not None}
+        # tools with a copy for every arm: no arm waits for one, nor gives one up (R2)
+        self.plenty = {t for t, k in graph.copies.items() if k >= len(start.arm_place)}
         self.sequence: list[Item] = []  # what was placed, in order
         self.placed: list[_Trial] = []  # and how, so a prefix can be placed again at once
 
@@ -252,7 +254,11 @@ class ListScheduler:
             trial.tools_back[held] = t
             holder.pop(held, None)
             me.tool = None
-        back = trial.tools_back.get(tool, self.state.tool_back.get(tool, 0))
+        back = (
+            0
+            if tool in self.plenty
+            else trial.tools_back.get(tool, self.state.tool_back.get(tool, 0))
+        )
         s = placer.slot(max(t, back), g.acquire_ticks, g.rack, None)
         trial.prims.append(_Prim(s, s + g.acquire_ticks, arm, "acquire", g.rack, tool))
         placer.take(s, g.acquire_ticks, g.rack, None)
@@ -293,7 +299,7 @@ class ListScheduler:
             if arms[arm].tool != need:
                 if current != j:  # an arm carrying a part cannot change tools
                     return None
-                other = holder.get(need)
+                other = None if need in self.plenty else holder.get(need)
                 if other is not None and other != arm:
                     bare = self.model.robot.bare_of(other)
                     if bare == need:
