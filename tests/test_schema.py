@@ -23,7 +23,7 @@ from rplanes.errors import ModelError
 from rplanes.load import loader
 from rplanes.load.form import form_schema
 from rplanes.load.schema import model_schema, state_schema
-from rplanes.model import ABSTRACT_ACTIONS, PRIMITIVE_KINDS, ROLES
+from rplanes.model import ABSTRACT_ACTIONS, ROLES, STEP_KINDS
 
 ROOT = Path(__file__).resolve().parent.parent
 MODELS = sorted((ROOT / "facts").glob("*.yaml"))
@@ -137,7 +137,7 @@ def test_the_schemas_speak_the_models_vocabulary() -> None:
     assert tuple(state["parts"]["additionalProperties"]["properties"]["after"]["enum"]) == (
         ABSTRACT_ACTIONS
     )
-    assert tuple(state["under-way"]["items"]["properties"]["kind"]["enum"]) == PRIMITIVE_KINDS
+    assert tuple(state["under-way"]["items"]["properties"]["kind"]["enum"]) == STEP_KINDS
 
 
 def test_a_key_added_to_the_schema_is_all_the_form_check_needs() -> None:
