@@ -158,3 +158,14 @@ def test_explain_names_the_hand_over_the_robot_does_not_do() -> None:
         "stow on box needs tool right-gripper",
     ]
     assert found[1].key == "robot.hand-over"
+
+
+def test_a_hand_over_is_one_primitive_in_serial_mode_and_none_in_first_choice() -> None:
+    model, goal = CASES["hand-over"]
+    serial = plan(model, [goal], SolveOptions(serial=True))
+    assert serial.plan is not None and serial.status is Status.OPTIMAL
+    assert any(s.kind == "hand-over" for s in serial.plan.steps)
+    assert check_plan(model, serial.plan, serial=True) == []
+    with pytest.raises(NoPlanError) as caught:
+        plan(model, [goal], SolveOptions(first_choice=True))
+    assert caught.value.proven
