@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from rplanes.plan import Plan, Step
-from rplanes.render.gantt import gantt_svg
+from rplanes.render.gantt import carries, gantt_svg
 from rplanes.render.text import plan_table
 from rplanes.ui.jobs import arm_lists
 
@@ -38,3 +38,8 @@ def test_the_gantt_draws_a_hand_over_in_both_lanes() -> None:
 def test_the_web_page_lists_a_hand_over_under_both_arms() -> None:
     lists = {entry["arm"]: [s["text"] for s in entry["steps"]] for entry in arm_lists(PLAN, [R, L])}
     assert TEXT in lists[L] and TEXT in lists[R]
+
+
+def test_the_carry_passes_to_the_taking_arm_in_the_gantt() -> None:
+    found = [(c.arm, c.part, c.start, c.end) for c in carries(PLAN)]
+    assert found == [(L, "box", 0, 2), (R, "box", 1, 3)]

@@ -105,10 +105,14 @@ def carries(plan: Plan) -> list[Carry]:
         ordered = sorted(indices, key=lambda i: (steps[i].start, steps[i].end))
         for take, put in itertools.pairwise(ordered):
             a, b = steps[take], steps[put]
-            if a.action in TAKES and b.action in PUTS and a.arm == b.arm:
-                between = [s for s in steps if s.arm == a.arm and a.end <= s.start < b.start]
+            # a hand-over ends one arm's carry and starts the taking arm's (R12)
+            holder = a.to if a.kind == "hand-over" and a.to else a.arm
+            picks = a.action in TAKES or a.kind == "hand-over"
+            drops = b.action in PUTS or b.kind == "hand-over"
+            if picks and drops and holder == b.arm:
+                between = [s for s in steps if s.arm == holder and a.end <= s.start < b.start]
                 if all(s.kind == "move" for s in between):
-                    found.append(Carry(a.arm, part, take, put, a.start, b.end))
+                    found.append(Carry(holder, part, take, put, a.start, b.end))
     return sorted(found, key=lambda c: (c.start, c.arm))
 
 
