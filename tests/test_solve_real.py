@@ -119,6 +119,7 @@ def test_the_battery_change_solves_to_its_checked_optimum() -> None:
     assert result.plan is not None
     assert check_plan(BATTERY, result.plan) == []
     assert result.status is Status.OPTIMAL
+    assert result.plan.makespan == 33  # the README says so
     acts = [s for s in result.plan.steps if s.unit == "battery-module" and s.kind == "act"]
     assert {s.tool for s in acts} == {"pistol-grip-tool"}  # each action's own tool
     travels = [s for s in result.plan.steps if s.kind == "move" and s.end - s.start > 1]
