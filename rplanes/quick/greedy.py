@@ -49,9 +49,10 @@ class _World:
     def do(self, arm: str, job: Job) -> None:
         need = job.tools[arm]
         if self.tool[arm] != need:
-            for other, held in self.tool.items():
-                if other != arm and held == need:  # the other arm must give it back first
-                    self.change(other, self.model.robot.bare_of(other))
+            holders = [a for a, held in self.tool.items() if a != arm and held == need]
+            if len(holders) >= self.graph.copies.get(need, 1):  # no copy left in the rack
+                other = holders[0]  # it must give one back first
+                self.change(other, self.model.robot.bare_of(other))
             self.change(arm, need)
         self.go(arm, job.place)
         self._emit(arm, job, job.duration)
