@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import re
 import resource
 import subprocess
 import sys
@@ -48,6 +49,7 @@ from rplanes.search.solve import solve_goals
 ROOT = Path(__file__).resolve().parent.parent
 BATTERY = ROOT / "facts" / "hubble-sm4-battery.yaml"
 BATTERY_GOAL = Goal("swap", "battery-module", "new-battery-module")
+FOUND = re.compile(r"makespan (\d+) at ([0-9.]+) s")
 FEATURES = {
     "sites": RealOptions(sites=True),
     "copies": RealOptions(copies=2),
@@ -124,13 +126,17 @@ def worker(name: str, feature: str, side: str, limit: float) -> Row:
     stamps: dict[str, float] = {}
 
     def progress(message: str) -> None:
-        if message.startswith(("quick plan", "makespan")):
-            stamps["best"] = time.perf_counter() - began
+        found = FOUND.match(message)
+        if message.startswith("quick plan"):
+            stamps.setdefault("quick", time.perf_counter() - began)
+        elif found:  # a better plan, and when the solve found it
+            stamps[found.group(1)] = float(found.group(2))
 
     model, goals, row.dismantled = instance(name, feature, side)
     result = solve_goals(model, goals, SolveOptions(time_limit=limit), progress)
     row.lower, row.quick = result.lower_bound, result.quick_makespan
-    row.best, row.best_s = result.plan.makespan, stamps.get("best", 0.0)
+    row.best = result.plan.makespan
+    row.best_s = stamps.get(str(row.best), stamps.get("quick", 0.0))
     row.proven = result.plan.optimal
     row.valid = check_plan(model, result.plan) == []
     start = default_start(model)
