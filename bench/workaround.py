@@ -39,10 +39,10 @@ import clingo
 
 from rplanes import Goal, SolveOptions, check_plan, model_from_text, resolve_goals
 from rplanes.bounds.compute import compute_bounds
+from rplanes.generate.real import RealOptions, realize
+from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
-from rplanes.load.generate import generate_model
-from rplanes.load.realgen import RealOptions, realize
 from rplanes.model import Model, default_start
 from rplanes.search.solve import solve_goals
 

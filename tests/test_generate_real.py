@@ -4,8 +4,8 @@ and without options the file is what it was."""
 from __future__ import annotations
 
 from rplanes import check_plan, model_from_text, plan, resolve_goals
-from rplanes.load.generate import generate_model
-from rplanes.load.realgen import RealOptions, realize
+from rplanes.generate.real import RealOptions, realize
+from rplanes.generate.satellite import generate_model
 from rplanes.search.options import SolveOptions
 
 MADE = generate_model(12, 1)

@@ -363,7 +363,8 @@ def goal_cases(refused: bool) -> Iterator[Any]:
                 if bool(lacking(model, script, unit)) != refused:
                     continue
                 key = (name, script, unit)
-                marks = [] if key in FAST or refused else [pytest.mark.slow]
+                # the deep goals: slow, and `deep`, the set CI runs with --slow -m deep
+                marks = [] if key in FAST or refused else [pytest.mark.slow, pytest.mark.deep]
                 yield pytest.param(name, script, unit, id=f"{name}-{script}-{unit}", marks=marks)
 
 
@@ -727,8 +728,9 @@ def test_a_stop_from_another_thread_ends_the_solve_with_the_best_plan_so_far() -
     result = plan(
         model, [Goal("swap", "radar-antenna")], stop=stop, progress=stop_after_the_quick_plan
     )
-    assert result.status is Status.FEASIBLE and result.stopped
+    assert result.status is Status.STOPPED and result.stopped
     assert result.plan is not None and not result.plan.optimal
+    assert result.plan.to_json()["outcome"] == "stopped"  # the plan file says it too
     assert "before the stop" in result.reason and "time limit" not in result.reason
     assert check_plan(model, result.plan) == []
 

@@ -11,12 +11,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from rplanes.check.checker import Violation, check_plan
-from rplanes.errors import RplanesError
+from rplanes.errors import InternalError
 from rplanes.model import Model, StartState
 from rplanes.plan import Plan
 
 
-class InvalidPlanError(RplanesError):
+class InvalidPlanError(InternalError):
     """A plan the solver produced breaks a rule: an internal error, not a plan."""
 
     def __init__(self, violations: Sequence[Violation]) -> None:

@@ -14,9 +14,9 @@ from rplanes.cli.common import (
     say,
     usage_error,
 )
-from rplanes.load.generate import GenerateError, generate_model
-from rplanes.load.realgen import RealOptions, realize
-from rplanes.load.styles import STANDARD, STYLES
+from rplanes.generate.real import RealOptions, realize
+from rplanes.generate.satellite import GenerateError, generate_model
+from rplanes.generate.styles import STANDARD, STYLES
 
 
 def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

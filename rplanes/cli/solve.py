@@ -60,9 +60,10 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "the first given first: it outranks all later ones together, and all of them\n"
         "outrank the makespan. With no deadline every goal fits, so all are done.\n"
         "Every plan printed has passed the independent checker (rplanes check).\n"
-        "exit codes: 0 a plan (also one not proven optimal, after --time-limit),\n"
-        "1 no plan, 2 bad input, 3 internal error (a plan found that the checker rejects,\n"
-        "never printed).",
+        "exit codes: 0 a plan (optimal, or feasible after --time-limit, or stopped by a\n"
+        "signal), 1 no plan (infeasible, or none within the limit), 2 bad input,\n"
+        "3 internal error (a plan found that the checker rejects, never printed).\n"
+        "The plan file's `outcome` says which plan outcome (docs/reference.md).",
         _solve,
     )
     add_goals(sub)
