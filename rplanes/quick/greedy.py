@@ -172,21 +172,29 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         done.add(j)
         put = graph.carry.get(j)
         if put is not None:
-            if not _carries_to(graph, j, put, doer):
-                if not graph.hand_over or not [a for a in graph.jobs[put].ranks if a != doer]:
-                    raise NoPlanError(
-                        f"no arm may both take {job.part} and set it down with the tool it "
-                        "holds, and the robot does not hand over (R7)",
-                        proven=False,
-                    )
-                world.hand_over(doer, _taker(graph, put, doer), job.part, graph.jobs[put])
-                doer = _taker(graph, put, doer)
-            world.do(doer, graph.jobs[put])
+            world.do(_carrier(world, graph, j, put, doer), graph.jobs[put])
             done.add(put)
     for arm, held in sorted(world.tool.items()):  # every working arm ends holding a tool (R2)
         if held is None and arm not in start.lost:
             world.change(arm, model.robot.bare_of(arm))
     return world.steps
+
+
+def _carrier(world: _World, graph: TaskGraph, take: Symbol, put: Symbol, doer: str) -> str:
+    """Return the arm that does `put` after `doer` did `take`: `doer`, or the arm it hands
+    the part over to when it may not set it down with the tool it holds (R7, R12)."""
+    if _carries_to(graph, take, put, doer):
+        return doer
+    part = graph.jobs[take].part
+    if not graph.hand_over or not [a for a in graph.jobs[put].ranks if a != doer]:
+        raise NoPlanError(
+            f"no arm may both take {part} and set it down with the tool it "
+            "holds, and the robot does not hand over (R7)",
+            proven=False,
+        )
+    taker = _taker(graph, put, doer)
+    world.hand_over(doer, taker, part, graph.jobs[put])
+    return taker
 
 
 def _carries_to(graph: TaskGraph, take: Symbol, put: Symbol, arm: str) -> bool:
