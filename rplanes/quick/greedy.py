@@ -156,8 +156,7 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         ]
         if handed:
             arm, put = handed[0]
-            world.hand_over(arm, _taker(graph, put, arm), graph.jobs[put].part, graph.jobs[put])
-            world.do(_taker(graph, put, arm), graph.jobs[put])
+            _hand_down(world, graph, arm, put)
             done.add(put)
             del pending[arm]
             continue
@@ -178,6 +177,13 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         if held is None and arm not in start.lost:
             world.change(arm, model.robot.bare_of(arm))
     return world.steps
+
+
+def _hand_down(world: _World, graph: TaskGraph, arm: str, put: Symbol) -> None:
+    """Hand the part `arm` carries over to another arm, which sets it down with `put`."""
+    taker = _taker(graph, put, arm)
+    world.hand_over(arm, taker, graph.jobs[put].part, graph.jobs[put])
+    world.do(taker, graph.jobs[put])
 
 
 def _carrier(world: _World, graph: TaskGraph, take: Symbol, put: Symbol, doer: str) -> str:
