@@ -155,10 +155,7 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
             if graph.hand_over and all(p in done for p in preds.get(put, []))
         ]
         if handed:
-            arm, put = handed[0]
-            _hand_down(world, graph, arm, put)
-            done.add(put)
-            del pending[arm]
+            _hand_down(world, graph, *handed[0], done, pending)
             continue
         candidates = [j for j in graph.jobs if ready(j) and arm_for(j) is not None]
         if not candidates:
@@ -179,11 +176,20 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
     return world.steps
 
 
-def _hand_down(world: _World, graph: TaskGraph, arm: str, put: Symbol) -> None:
+def _hand_down(
+    world: _World,
+    graph: TaskGraph,
+    arm: str,
+    put: Symbol,
+    done: set[Symbol],
+    pending: dict[str, Symbol],
+) -> None:
     """Hand the part `arm` carries over to another arm, which sets it down with `put`."""
     taker = _taker(graph, put, arm)
     world.hand_over(arm, taker, graph.jobs[put].part, graph.jobs[put])
     world.do(taker, graph.jobs[put])
+    done.add(put)
+    del pending[arm]
 
 
 def _carrier(world: _World, graph: TaskGraph, take: Symbol, put: Symbol, doer: str) -> str:
