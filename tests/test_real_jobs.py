@@ -201,7 +201,7 @@ def test_bad_real_job_keys_are_reported_where_written(old: str, new: str, says: 
 def test_a_verb_spelled_like_a_kind_is_an_error(word: str) -> None:
     found = _problems(SMALL.replace("[unbolt, free]", f"[{word}, free]"))
     assert found == [
-        f"t.yaml:13:15: families.rail.actions.detach: {word} is a kind of primitive (its"
+        f"t.yaml:13:24: families.rail.actions.detach[0]: {word} is a kind of primitive (its"
         f" durations key), so it cannot be a verb (call the verb something else, e.g."
         f" {word}-part)"
     ]

@@ -23,7 +23,7 @@ from rplanes.errors import ModelError
 from rplanes.load import loader
 from rplanes.load.form import form_schema
 from rplanes.load.schema import model_schema, state_schema
-from rplanes.model import ABSTRACT_ACTIONS, PRIMITIVE_KINDS, ROLES
+from rplanes.model import ABSTRACT_ACTIONS, ROLES, STEP_KINDS
 
 ROOT = Path(__file__).resolve().parent.parent
 MODELS = sorted((ROOT / "facts").glob("*.yaml"))
@@ -83,8 +83,8 @@ BROKEN: dict[str, Callable[[Data], None]] = {
     "an empty name": _set(("robot", "tool-rack"), ""),
     "comes-before not a list": _set(("units", "screw1", "comes-before"), "door1"),
     "an action entry of one word": _set(("families", "screw", "actions", "detach"), ["unscrew"]),
-    "an action entry of three words": _set(
-        ("families", "screw", "actions", "detach"), ["unscrew", "outset", "now"]
+    "an action entry of four words": _set(
+        ("families", "screw", "actions", "detach"), ["unscrew", "outset", "screwdriver", "now"]
     ),
     "units not a mapping": _set(("units",), ["screw1"]),
     "no units": _set(("units",), {}),
@@ -137,7 +137,7 @@ def test_the_schemas_speak_the_models_vocabulary() -> None:
     assert tuple(state["parts"]["additionalProperties"]["properties"]["after"]["enum"]) == (
         ABSTRACT_ACTIONS
     )
-    assert tuple(state["under-way"]["items"]["properties"]["kind"]["enum"]) == PRIMITIVE_KINDS
+    assert tuple(state["under-way"]["items"]["properties"]["kind"]["enum"]) == STEP_KINDS
 
 
 def test_a_key_added_to_the_schema_is_all_the_form_check_needs() -> None:

@@ -30,7 +30,7 @@ from clingo import Symbol
 from rplanes.bounds.cache import chain_change_ticks
 from rplanes.bounds.changes import Clear, Masks, change_ticks, cut_ticks
 from rplanes.bounds.edges import edge_idle, edges_total
-from rplanes.bounds.graph import JobGraph, bits, number_jobs
+from rplanes.bounds.graph import JobGraph, bits, number_jobs, relaxed_start
 from rplanes.bounds.moves import MoveCount
 from rplanes.bounds.tools import ToolLine, sequence, tool_jobs, tool_precedences
 from rplanes.errors import NoPlanError
@@ -82,6 +82,7 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     primitive at a time in the whole robot. Raises NoPlanError (proven) when
     the jobs wait for each other in a cycle.
     """
+    start = relaxed_start(graph, start)
     numbered, names = number_jobs(graph)
     preds = numbered.preds()
     try:

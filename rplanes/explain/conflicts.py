@@ -168,12 +168,17 @@ def horizon(model: Model, goals: Sequence[Goal]) -> int:
     a plug per connection, and the lists of the units that hold a goal's spare down.
     """
     change = model.duration("release") + model.duration("acquire")
+    # the longest move; and a hand-over where a take and its put need two arms' tools
+    move = max([model.duration("move"), model.duration("travel"), *model.travel.values()])
     own = [
         t
         for part in [*model.units.values(), *model.spares.values()]
         for t in part.durations.values()
     ]
-    per_job = 3 * model.duration("move") + 2 * change + max([1, *model.durations.values(), *own])
+    per_job = 3 * move + 2 * change + max([1, *model.durations.values(), *own])
+    parts = [*model.units.values(), *model.spares.values()]
+    if any(e.tool is not None for p in parts for e in p.actions.values()):
+        per_job += model.duration("hand-over")
     jobs = 0
     units = {u for goal in goals for u in dismantle_set(model, goal.target)}
     # and the restraints of each goal's spare, with what comes before them (R14)

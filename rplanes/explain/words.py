@@ -8,10 +8,12 @@ dropped, its relaxed facts (`unless`) may take over. The statements, by kind:
 - unit: a comes-before between two units; dropped, the order is gone.
 - tool: every action on a part needs a named tool; dropped, the acting arm's
   bare tool will do. A bare tool that a part names belongs to its arm alone;
-  dropped, any arm may hold it.
+  dropped, any arm may hold it. An action with a tool of its own needs it;
+  dropped, the part's tool will do.
 - arm: only the listed arms may act on a part (when they are not all the
   robot's arms); dropped, any arm may. In first-choice mode, only the part's
-  first arm may; dropped, any listed arm may.
+  first arm may; dropped, any listed arm may. A robot without hand-over makes
+  the arm that takes a part set it down; dropped, the arms may hand it over.
 - table: a part's action table has no entry for an action its lists or a
   goal's script may need, or a part that plugs in has no unplug or plug verb;
   dropped, an entry with an unknown verb (and place) takes over.
@@ -133,6 +135,13 @@ def statements(
                 origins.bare(arm),
                 unless=[_f("can_take", String(a), String(bare)) for a in others],
             )
+    if not model.robot.hand_over and len(model.robot.arms) > 1 and not first_choice:
+        said.add(
+            "arm",
+            "an arm that takes a part must set it down itself: the robot hands nothing over",
+            origins.robot("hand-over"),
+            unless=[_f("hand_over")],
+        )
     for part in [*model.units.values(), *model.spares.values()]:
         _part(said, model, goals, part, first_choice)
     return said.out
@@ -165,6 +174,20 @@ def _part(
             origins.field(part.name, "tool"),
             [_f("part_tool", name, String(part.tool))],
             [_f("part_bare", name)],
+        )
+    for action, entry in part.actions.items():  # an action's own tool, over the part's
+        if entry.tool is None:
+            continue
+        own = (
+            _f("action_bare", name, action_symbol(action))
+            if entry.tool == BARE
+            else _f("action_tool", name, action_symbol(action), String(entry.tool))
+        )
+        said.add(
+            "tool",
+            f"{action} on {part.name} needs tool {entry.tool}",
+            origins.action(part.name, action),
+            [own],
         )
     unlisted = [a for a in model.robot.arms if a not in part.arms]
     if unlisted:

@@ -16,6 +16,8 @@ TASK_FILES = (
     "restraints.lp",
     "resources.lp",
     "durations.lp",
+    "travel.lp",
+    "handing.lp",
     "faults.lp",
 )
 # Time-stepped rules over `#program step(t).`: the schedule and its rules.
@@ -24,6 +26,7 @@ SCHEDULE_FILES = (
     "moves.lp",
     "tools.lp",
     "carrying.lp",
+    "handover.lp",
     "crowding.lp",
     "storage.lp",
     "serial.lp",

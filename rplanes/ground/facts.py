@@ -16,8 +16,8 @@ from clingo import Function, Number, String, Symbol
 
 from rplanes.model import (
     BARE,
+    DURATION_KINDS,
     PART_DURATION_KINDS,
-    PRIMITIVE_KINDS,
     UNFIX,
     Goal,
     Model,
@@ -72,6 +72,12 @@ SIGNATURES: dict[tuple[str, int], str] = {
     ("part_verb_duration", 3): "part_verb_duration(X,V,D): part X's primitives with verb V last D",
     ("holds_down", 2): "holds_down(Y,X): unit Y holds spare X down: out of the way for its unstow",
     ("capacity", 2): "capacity(P,N): storage place P holds at most N parts at once",
+    ("action_tool", 3): "action_tool(X,C,K): abstract action C on part X needs tool K",
+    ("action_bare", 2): "action_bare(X,C): abstract action C on part X needs the arm's bare tool",
+    ("tool_copies", 2): "tool_copies(K,N): N copies of tool K are in the rack at the start",
+    ("in_site", 2): "in_site(P,S): place P is in site S",
+    ("travel", 3): "travel(S1,S2,D): a move between sites S1 and S2 lasts D ticks",
+    ("hand_over", 0): "hand_over: an arm that carries a part may pass it to another arm",
 }
 
 
@@ -120,6 +126,7 @@ def _part_facts(part: Part, model: Model, lost: frozenset[str]) -> Iterable[Fact
         yield _f("dismantle_step", name, Number(i), action_symbol(action))
     for i, action in enumerate(part.reassemble, start=1):
         yield _f("reassemble_step", name, Number(i), action_symbol(action))
+    yield from _action_tool_facts(part)
     if part.unplug is not None:
         yield _f("unplug_verb", name, _s(part.unplug))
     if part.plug is not None:
@@ -136,6 +143,29 @@ def _real_job_facts(part: Part) -> Iterable[Fact]:
         if key in PART_DURATION_KINDS:
             yield _f("part_kind_duration", name, Function(key), Number(ticks))
         yield _f("part_verb_duration", name, _s(key), Number(ticks))
+
+
+def _action_tool_facts(part: Part) -> Iterable[Fact]:
+    """The tools of the actions that name their own (docs/reference.md, A tool per action)."""
+    for action, entry in part.actions.items():
+        if entry.tool == BARE:
+            yield _f("action_bare", _s(part.name), action_symbol(action))
+        elif entry.tool is not None:
+            yield _f("action_tool", _s(part.name), action_symbol(action), _s(entry.tool))
+
+
+def _place_facts(model: Model) -> Iterable[Fact]:
+    """Tool copies, sites, travel and hand-over: none for a model without them."""
+    for tool, copies in model.robot.copies.items():
+        yield _f("tool_copies", _s(tool), Number(copies))
+    for site, places in model.sites.items():
+        for place in places:
+            yield _f("in_site", _s(place), _s(site))
+    for pair, ticks in model.travel.items():
+        a, b = sorted(pair)
+        yield _f("travel", _s(a), _s(b), Number(ticks))
+    if model.robot.hand_over:
+        yield _f("hand_over")
 
 
 def _model_facts(
@@ -174,9 +204,10 @@ def _model_facts(
             )
     for place, capacity in model.storage.items():
         yield _f("capacity", _s(place), Number(capacity))
+    yield from _place_facts(model)
     for key, ticks in model.durations.items():
-        if key in PRIMITIVE_KINDS:
-            yield _f("kind_duration", Function(key), Number(ticks))
+        if key in DURATION_KINDS:
+            yield _f("kind_duration", Function(key.replace("-", "_")), Number(ticks))
         # A key naming a kind may name a verb too (the verb wins for acts).
         yield _f("verb_duration", _s(key), Number(ticks))
 

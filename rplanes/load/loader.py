@@ -114,6 +114,8 @@ def _build(model: Draft, path: str) -> Model:
         scripts={**SEED_SCRIPTS, **model.scripts},
         durations=dict(model.durations),
         storage=dict(model.storage),
+        sites={site: tuple(places) for site, places in model.places.sites.items()},
+        travel={frozenset((t.first, t.second)): t.ticks for t in model.places.travel},
     )
 
 

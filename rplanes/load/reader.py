@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from rplanes.load.form import Document, check_form, compose, form_schema
+from rplanes.load.real_keys import Places, read_places, read_tools
 from rplanes.load.validate import Key, Report
 from rplanes.model import (
     DEFAULT_DISMANTLE,
@@ -103,6 +104,8 @@ class Draft:
     scripts: dict[str, tuple[ScriptStep, ...]] = field(default_factory=dict)
     durations: dict[str, int] = field(default_factory=dict)
     storage: dict[str, int] = field(default_factory=dict)  # place -> parts it holds at once
+    # sites, travel, tool copies and hand-over, checked by rplanes.load.robotics
+    places: Places = field(default_factory=Places)
 
 
 def _draft(doc: Document) -> Draft:
@@ -115,8 +118,18 @@ def _draft(doc: Document) -> Draft:
     robot = {name: doc.get(("robot", name)) for name in ROBOT_FIELDS}
     if robot["tools"] is None and doc.ok(("robot", "tools")):
         robot["tools"] = []  # no shared tools
+    elif robot["tools"] is not None:
+        robot["tools"] = read_tools(robot["tools"], out.places)  # `{name: copies}` entries
+    read_places(doc, out.places)
     arms, bare, tools, rack = (robot[name] for name in ROBOT_FIELDS)
-    out.robot = Robot(tuple(arms or ()), bare or {}, tuple(tools or ()), rack or "")
+    out.robot = Robot(
+        tuple(arms or ()),
+        bare or {},
+        tuple(tools or ()),
+        rack or "",
+        copies=dict(out.places.copies),
+        hand_over=out.places.hand_over,
+    )
     out.robot_bad = {name for name, value in robot.items() if value is None}
     out.families = _parts(doc, "families")
     out.units = _parts(doc, "units")

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from clingo import Symbol
 
 from rplanes.bounds.compute import Bounds
-from rplanes.decode.steps import Move, ToolChange, step_of
+from rplanes.decode.steps import HandOver, Move, ToolChange, step_of
 from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import PUTS, Model, StartState
@@ -35,7 +35,7 @@ class _World:
 
     def go(self, arm: str, place: str) -> None:
         if self.place[arm] != place:
-            self._emit(arm, Move(place), self.graph.move_ticks)
+            self._emit(arm, Move(place), self.graph.move_length(self.place[arm], place))
             self.place[arm] = place
 
     def change(self, arm: str, tool: str) -> None:
@@ -50,12 +50,36 @@ class _World:
     def do(self, arm: str, job: Job) -> None:
         need = job.tools[arm]
         if self.tool[arm] != need:
-            for other, held in self.tool.items():
-                if other != arm and held == need:  # the other arm must give it back first
-                    self.change(other, self.model.robot.bare_of(other))
+            holders = [a for a, held in self.tool.items() if a != arm and held == need]
+            if len(holders) >= self.graph.copies.get(need, 1):  # no copy left in the rack
+                other = holders[0]  # it must give one back first
+                self.change(other, self.model.robot.bare_of(other))
             self.change(arm, need)
         self.go(arm, job.place)
         self._emit(arm, job, job.duration)
+
+    def hand_over(self, giver: str, taker: str, part: str, put: Job) -> None:
+        """Pass `part` from `giver` to `taker` where the giver is, the taker holding the
+        put's tool (R12); the giver, carrying, changes no tool."""
+        need = put.tools[taker]
+        if self.tool[taker] != need:
+            copies = self.graph.copies.get(need, 1)
+            holders = [a for a, held in self.tool.items() if a != taker and held == need]
+            if giver in holders and copies < 2:
+                raise NoPlanError(
+                    f"the quick plan cannot hand {part} over: {giver} holds its {need}",
+                    proven=False,
+                )
+            for other in holders:
+                if other != giver and len(holders) >= copies:
+                    self.change(other, self.model.robot.bare_of(other))
+            self.change(taker, need)
+        place = self.place[giver]
+        self.go(taker, place)
+        what = HandOver(part, place, taker)
+        self.steps.append(step_of(what, giver, self.clock, self.clock + self.graph.hand_ticks))
+        self.clock += self.graph.hand_ticks
+        self.place[taker] = place
 
 
 def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartState) -> list[Step]:
@@ -80,7 +104,8 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
 
     def arm_for(j: Symbol) -> str | None:
         """Return the arm to do job `j`: its best-ranked arm that carries nothing and
-        needs no tool a carrying arm holds, or None."""
+        needs no tool a carrying arm holds, or None; for a take, one that may also do
+        its put with the same tool (it cannot change tools carrying) if any."""
         job = graph.jobs[j]
         held = {world.tool[a] for a in pending}
         free = [
@@ -88,7 +113,9 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
             for a in job.ranks
             if a not in pending and (world.tool[a] == job.tools[a] or job.tools[a] not in held)
         ]
-        return min(free, key=lambda a: job.ranks[a]) if free else None
+        put = graph.carry.get(j)
+        both = [a for a in free if put is None or _carries_to(graph, j, put, a)]
+        return min(both or free, key=lambda a: job.ranks[a]) if free else None
 
     def ready(j: Symbol) -> bool:
         if j in done or j in puts or j in pending.values():
@@ -114,13 +141,23 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         down = [
             (arm, put)
             for arm, put in pending.items()
-            if all(p in done for p in preds.get(put, [])) and arm in graph.jobs[put].ranks
+            if all(p in done for p in preds.get(put, []))
+            and arm in graph.jobs[put].ranks
+            and world.tool[arm] == graph.jobs[put].tools[arm]  # no tool change carrying
         ]
         if down:
             arm, put = down[0]
             world.do(arm, graph.jobs[put])
             done.add(put)
             del pending[arm]
+            continue
+        handed = [  # a part its arm cannot set down: handed over first (R12)
+            (arm, put)
+            for arm, put in pending.items()
+            if graph.hand_over and all(p in done for p in preds.get(put, []))
+        ]
+        if handed:
+            _hand_down(world, graph, *handed[0], done, pending)
             continue
         candidates = [j for j in graph.jobs if ready(j) and arm_for(j) is not None]
         if not candidates:
@@ -133,12 +170,61 @@ def greedy_plan(model: Model, graph: TaskGraph, bounds: Bounds, start: StartStat
         done.add(j)
         put = graph.carry.get(j)
         if put is not None:
-            world.do(doer, graph.jobs[put])
+            world.do(_carrier(world, graph, j, put, doer), graph.jobs[put])
             done.add(put)
     for arm, held in sorted(world.tool.items()):  # every working arm ends holding a tool (R2)
         if held is None and arm not in start.lost:
             world.change(arm, model.robot.bare_of(arm))
     return world.steps
+
+
+def _hand_down(
+    world: _World,
+    graph: TaskGraph,
+    arm: str,
+    put: Symbol,
+    done: set[Symbol],
+    pending: dict[str, Symbol],
+) -> None:
+    """Hand the part `arm` carries over to another arm, which sets it down with `put`."""
+    taker = _taker(graph, put, arm)
+    world.hand_over(arm, taker, graph.jobs[put].part, graph.jobs[put])
+    world.do(taker, graph.jobs[put])
+    done.add(put)
+    del pending[arm]
+
+
+def _carrier(world: _World, graph: TaskGraph, take: Symbol, put: Symbol, doer: str) -> str:
+    """Return the arm that does `put` after `doer` did `take`: `doer`, or the arm it hands
+    the part over to when it may not set it down with the tool it holds (R7, R12)."""
+    if _carries_to(graph, take, put, doer):
+        return doer
+    part = graph.jobs[take].part
+    if not graph.hand_over or not [a for a in graph.jobs[put].ranks if a != doer]:
+        raise NoPlanError(
+            f"no arm may both take {part} and set it down with the tool it "
+            "holds, and the robot does not hand over (R7)",
+            proven=False,
+        )
+    taker = _taker(graph, put, doer)
+    world.hand_over(doer, taker, part, graph.jobs[put])
+    return taker
+
+
+def _carries_to(graph: TaskGraph, take: Symbol, put: Symbol, arm: str) -> bool:
+    """Return whether `arm` may do the take and its put with one tool (none changes carrying)."""
+    return arm in graph.jobs[put].ranks and (
+        graph.jobs[take].tools.get(arm) == graph.jobs[put].tools.get(arm)
+    )
+
+
+def _taker(graph: TaskGraph, put: Symbol, giver: str) -> str:
+    """Return the arm a part is handed to for `put`: its best-ranked other arm."""
+    ranks = graph.jobs[put].ranks
+    others = [a for a in ranks if a != giver]
+    if not others:
+        raise NoPlanError("no other arm may set the part down", proven=False)
+    return min(others, key=lambda a: ranks[a])
 
 
 def _first_put(graph: TaskGraph, part: str) -> Symbol | None:

@@ -222,6 +222,8 @@ class ListScheduler:
         arms = {a: _Arm(0, start.arm_place[a], start.arm_tool[a]) for a in start.arm_place}
         self.state = _State(arms)
         self.holder: dict[str, str] = {t: a for a, t in start.arm_tool.items() if t is not None}
+        # tools with a copy for every arm: no arm waits for one, nor gives one up (R2)
+        self.plenty = {t for t, k in graph.copies.items() if k >= len(start.arm_place)}
         self.sequence: list[Item] = []  # what was placed, in order
         self.placed: list[_Trial] = []  # and how, so a prefix can be placed again at once
 
@@ -240,8 +242,9 @@ class ListScheduler:
         me = trial.arms[arm]
         t = me.free
         if me.place != g.rack:
-            trial.prims.append(_Prim(t, t + g.move_ticks, arm, "move", g.rack, None))
-            t += g.move_ticks
+            move = g.move_length(me.place, g.rack)
+            trial.prims.append(_Prim(t, t + move, arm, "move", g.rack, None))
+            t += move
             me.place = g.rack
         if me.tool is not None:
             held = me.tool
@@ -252,7 +255,11 @@ class ListScheduler:
             trial.tools_back[held] = t
             holder.pop(held, None)
             me.tool = None
-        back = trial.tools_back.get(tool, self.state.tool_back.get(tool, 0))
+        back = (
+            0
+            if tool in self.plenty
+            else trial.tools_back.get(tool, self.state.tool_back.get(tool, 0))
+        )
         s = placer.slot(max(t, back), g.acquire_ticks, g.rack, None)
         trial.prims.append(_Prim(s, s + g.acquire_ticks, arm, "acquire", g.rack, tool))
         placer.take(s, g.acquire_ticks, g.rack, None)
@@ -264,7 +271,7 @@ class ListScheduler:
         """Append the move (if any) and job `j` itself; return the job's start."""
         job = self.jobs[j]
         me = trial.arms[arm]
-        move = self.graph.move_ticks if me.place != job.place else 0
+        move = self.graph.move_length(me.place, job.place) if me.place != job.place else 0
         s = placer.slot(max(me.free + move, ready), job.duration, job.place, job.part)
         if move:
             trial.prims.append(_Prim(s - move, s, arm, "move", job.place, None))
@@ -293,7 +300,7 @@ class ListScheduler:
             if arms[arm].tool != need:
                 if current != j:  # an arm carrying a part cannot change tools
                     return None
-                other = holder.get(need)
+                other = None if need in self.plenty else holder.get(need)
                 if other is not None and other != arm:
                     bare = self.model.robot.bare_of(other)
                     if bare == need:
@@ -379,7 +386,7 @@ class ListScheduler:
         best: Choice | None = None
         best_key: tuple[int, ...] = ()
         arms = self.state.arms
-        move = self.graph.move_ticks
+        move = self.graph.move_length
         for j in self._candidates():
             if among is not None and j not in among:
                 continue
@@ -387,7 +394,8 @@ class ListScheduler:
             ready = max((self.state.end[p] for p in self.preds[j]), default=0)
             for arm, rank in job.ranks.items():
                 me = arms[arm]
-                soonest = max(ready, me.free + (move if me.place != job.place else 0))
+                trip = move(me.place, job.place) if me.place != job.place else 0
+                soonest = max(ready, me.free + trip)
                 if best is not None and soonest > best_key[0]:
                     continue  # it starts no sooner than that: its key is worse
                 trial = self.trial(arm, j)

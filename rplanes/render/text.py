@@ -73,7 +73,8 @@ def plan_table(plan: Plan, arms: Sequence[str]) -> str:
     """
     cells: dict[int, dict[str, list[str]]] = defaultdict(lambda: defaultdict(list))
     for step in plan.steps:
-        cells[step.start][step.arm].append(step.text or step.kind)
+        for arm in step.arms():  # a hand-over shows in both arms' columns
+            cells[step.start][arm].append(step.text or step.kind)
     names = plan_arms(plan, arms)
     rows = [["tick", *names]]
     for tick in sorted(cells):
@@ -121,9 +122,22 @@ def model_listing(model: Model) -> str:
     """Return the robot, units, spares and scripts of `model`, one aligned block each."""
     robot = model.robot
     bare = ", ".join(f"{arm} (bare {robot.bare_of(arm)})" for arm in robot.arms)
+    tools = [
+        f"{t} ({robot.copies_of(t)} copies)" if robot.copies_of(t) > 1 else t for t in robot.tools
+    ]
     out = [
         f"object {model.name} ({model.path})",
-        f"robot: arms {bare}; tools {_names(robot.tools)}; tool rack {robot.tool_rack}",
+        f"robot: arms {bare}; tools {_names(tools)}; tool rack {robot.tool_rack}"
+        + ("; hands parts over" if robot.hand_over else ""),
+        *(f"site {site}: {', '.join(places)}" for site, places in model.sites.items()),
+        *(
+            [
+                "travel: "
+                + ", ".join(f"{' - '.join(sorted(p))} {t}" for p, t in model.travel.items())
+            ]
+            if model.travel
+            else []
+        ),
         "",
         f"units ({len(model.units)}):",
     ]

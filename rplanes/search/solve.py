@@ -104,7 +104,12 @@ def quick_steps(
         ]
     if serial:
         return steps
-    parallel = list_plan(model, graph, bounds, start)
+    try:
+        parallel = list_plan(model, graph, bounds, start)
+    except NoPlanError:
+        if not graph.hand_over:
+            raise
+        return steps  # a part only a hand-over moves: the list scheduler never hands over
     return min((parallel, steps), key=lambda s: max((x.end for x in s), default=0))
 
 
@@ -186,6 +191,8 @@ def _too_big(search: Search, why: str) -> SolveResult:
 def _improve(search: Search) -> tuple[list[Step], int]:
     """Run list-scheduling passes from the search's plan for the strategy's share of the
     time left, reporting each better one."""
+    if any(s.kind == "hand-over" for s in search.plan.steps):
+        return search.plan.steps, 0  # the list scheduler never hands over
     clock, lower = search.clock, search.bounds.lower
     seconds = search.strategy.list_share(clock.elapsed())
     task = search.task
