@@ -21,7 +21,7 @@ from rplanes.plan import gap_ratio
 
 ROOT = Path(__file__).resolve().parents[1]
 MODEL = ROOT / "facts" / "hubble-sm4-stis.yaml"
-GOALS = (Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover"))
+GOALS = (Goal("swap", "lvps-2", "new-lvps-2"), Goal("swap-and-test", "old-cover", "new-cover"))
 FOUND = re.compile(r"makespan (\d+) at ([0-9.]+) s")
 RISE = re.compile(r"lower bound (\d+) at ([0-9.]+) s")
 

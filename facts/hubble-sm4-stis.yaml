@@ -17,7 +17,7 @@
 # The order the plan must show (and, by the rules, can only show):
 #   handrail and clamp off and bagged -> capture plate on -> the fasteners out
 #   -> the two wire bundles cut -> the old cover off with the plate -> the
-#   power-supply board swapped and its aliveness test -> the new cover latched.
+#   power-supply board swapped -> the new cover latched -> the aliveness test.
 # Nothing that stayed off in 2009 (handrail, clamp, fasteners, wires, plate,
 # old cover) is ever put back: they have `put-back: false` or leave with a goal.
 
@@ -99,9 +99,16 @@ families:
       stow: [bag, disposal-bag]
       unstow: [unpack, freespace]
       replace: [latch, closed]
+      # The aliveness test, run once the box is closed. ASSUMPTION: in 2009 the
+      # ground powered the instrument after the closeout and the new board
+      # answered; an inspect touches its part (R5), and the closed box is what
+      # can be touched then, so the test is the new cover's (it stands for the
+      # box it closes).
+      inspect: [aliveness-test, tested]
     dismantle: [remove, stow]
     reassemble: [unstow, replace]
-    durations: {latch: 2} # ASSUMPTION: one tick per latch
+    durations: {latch: 2, aliveness-test: 4} # ASSUMPTION: one tick per latch; four for the test
+
 
   # The low-voltage power supply board (LVPS-2), pulled with the card extraction tool.
   power-supply-board:
@@ -112,11 +119,9 @@ families:
       stow: [bag, disposal-bag]
       unstow: [unpack, freespace]
       replace: [seat, seated]
-      # the aliveness test: power is applied and the board answers (R8: plugged)
-      inspect: [aliveness-test, tested]
     dismantle: [remove, stow]
     reassemble: [unstow, replace]
-    durations: {pull: 3, seat: 3, aliveness-test: 4} # ASSUMPTION: estimates
+    durations: {pull: 3, seat: 3} # ASSUMPTION: estimates
 
 units:
   handrail: {family: handrail, comes-before: [capture-plate]}
@@ -146,7 +151,7 @@ spares:
   new-lvps-2: {family: power-supply-board, location: repair-kit}
 
 scripts:
-  # the new board is tested once it is in
+  # the box is tested once its new cover is latched
   swap-and-test:
     [remove target, stow target, unstow replacement, replace replacement, inspect replacement]
 

@@ -110,7 +110,11 @@ def test_faults_are_each_arm_and_each_unit_acted_on_from_the_tick(
         (STUCK, "screw1"),
         (STUCK, "screw2"),
     ]
-    assert stuck_units(laser, door_plan, 19) == ["screw1"]
+    # in the last tick only the screw driven home last is acted on (either screw may be
+    # last in an optimal plan: they are alike)
+    last = [s.unit for s in door_plan.steps if s.kind == "act" and s.end > 19]
+    assert last in (["screw1"], ["screw2"])
+    assert stuck_units(laser, door_plan, 19) == last
     assert len({c.id for c in cases}) == len(cases)  # one id per case
 
 

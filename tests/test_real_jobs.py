@@ -472,7 +472,7 @@ def test_small_solves_optimally_with_a_valid_bound(small: Model, serial: bool) -
 
 def test_the_stis_repair_plan_shows_the_order_of_2009() -> None:
     model = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
-    goals = [Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover")]
+    goals = [Goal("swap", "lvps-2", "new-lvps-2"), Goal("swap-and-test", "old-cover", "new-cover")]
     result = plan(model, goals, SolveOptions(time_limit=8))
     assert result.plan is not None
     assert check_plan(model, result.plan) == [], format_violations(check_plan(model, result.plan))
@@ -497,8 +497,8 @@ def test_the_stis_repair_plan_shows_the_order_of_2009() -> None:
     assert begin("old-cover", "remove") >= max(end(w, "detach") for w in ("wires-1", "wires-2"))
     assert begin("lvps-2", "remove") >= end("old-cover", "remove")
     assert begin("new-lvps-2", "replace") >= end("lvps-2", "remove")
-    assert begin("new-lvps-2", "inspect") >= end("new-lvps-2", "replace")
-    assert begin("new-cover", "replace") >= end("new-lvps-2", "inspect")
+    assert begin("new-cover", "replace") >= end("new-lvps-2", "replace")
+    assert begin("new-cover", "inspect") >= end("new-cover", "replace")  # tested once closed
     # nothing that stayed off in 2009 goes back
     stayed_off = [
         "handrail",
@@ -532,7 +532,7 @@ def test_the_pddl_export_carries_a_part_s_own_durations(small: Model) -> None:
 
 def test_a_stuck_cover_drops_the_goals_and_leaves_what_stays_off_as_it_is() -> None:
     model = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
-    goals = [Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover")]
+    goals = [Goal("swap", "lvps-2", "new-lvps-2"), Goal("swap-and-test", "old-cover", "new-cover")]
     whole = plan(model, goals, SolveOptions(time_limit=8)).plan
     cut = next(s.end for s in whole.steps if s.unit == "wires-2")  # the last wires are cut
     result = replan(model, whole, cut, Faults(stuck=("old-cover",)), SolveOptions(time_limit=20))
@@ -545,7 +545,7 @@ def test_a_stuck_cover_drops_the_goals_and_leaves_what_stays_off_as_it_is() -> N
 @pytest.mark.parametrize("serial", [False, True])
 def test_the_quick_plans_of_real_jobs_are_valid(small: Model, serial: bool) -> None:
     stis = load_model(ROOT / "facts" / "hubble-sm4-stis.yaml")
-    goals = [Goal("swap-and-test", "lvps-2", "new-lvps-2"), Goal("swap", "old-cover", "new-cover")]
+    goals = [Goal("swap", "lvps-2", "new-lvps-2"), Goal("swap-and-test", "old-cover", "new-cover")]
     for model, these in ((small, [GOAL]), (stis, goals)):
         quick = quick_plan(model, these, serial=serial)
         assert check_plan(model, quick, serial=serial) == []
@@ -557,8 +557,8 @@ def test_the_web_page_s_menus_say_what_stays_off_and_what_is_held() -> None:
     units = {u["name"]: u for u in menus["units"]}
     assert units["handrail"]["stays_off"] and not units["lvps-2"]["stays_off"]
     assert menus["storage"] == {} and "(stays off)" in menus["listing"]
-    offered = {s["script"]: s for s in units["lvps-2"]["scripts"]}
-    assert offered["swap-and-test"]["ok"] and offered["swap-and-test"]["spares"] == ["new-lvps-2"]
+    offered = {s["script"]: s for s in units["old-cover"]["scripts"]}
+    assert offered["swap-and-test"]["ok"] and offered["swap-and-test"]["spares"] == ["new-cover"]
 
 
 def test_explain_names_a_part_that_stays_off_in_a_full_bag() -> None:
