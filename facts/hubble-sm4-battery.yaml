@@ -19,6 +19,10 @@
 #   design for change on orbit (NASA Goddard news features, 2009).
 # - Press reports of the spacewalks (e.g. Spaceflight Now and Associated Press
 #   coverage, 15 and 18 May 2009).
+# - NASA shuttle mission update, 15 May 2009 (second spacewalk): Good takes the
+#   old module out of bay 2 (six connectors, 14 bolts) while Massimino frees the
+#   new one from its stowage place in the SLIC (12 bolts); the two swap modules
+#   at the carrier, Good installs the new one, Massimino stows the old one.
 #
 # The two spacewalkers are the robot's two arms: `ev1` rides the shuttle's robot
 # arm on a foot restraint, `ev2` is free-floating. Each carries a pistol-grip tool
@@ -29,16 +33,23 @@
 #   open and is closed again at the end.
 # - A2 the module is plugged into the bay's harness by one connector group,
 #   demated and mated by hand.
-# - A3 the module's own bolts (in the bay and in the carrier slot) need the PGT;
-#   the module itself is handled by hand: the actions on the module name their own
-#   tool, the module's tool is the bare glove (for its connectors).
-# - A4 the old module goes into a second slot of the carrier (`slic-slot-old`), not
-#   the slot the new one came from: this model does not limit a slot's capacity.
+# - A3 the module's 14 bolts in the bay need the PGT: its `remove` and `replace`
+#   name that tool; the module is otherwise handled by hand (its connectors, and
+#   sliding it out of and into the carrier slot), so its tool is the bare glove.
+# - A4 the old module goes home in the carrier slot the new one came from (the
+#   update's "stows the old"): `storage: {slic-slot: 1}` lets it in only once the
+#   new one has left.
+# - A8 the 12 bolts that held the new module in the SLIC for launch are one unit,
+#   `slic-launch-bolts`, at the carrier, driven with the PGT; it names the spare in
+#   its `comes-before`, so they are out before the new module slides out.
+# - A9 the launch bolts are driven again (put back) after the new module is out,
+#   to hold the old one down for the landing; the model says "after the unstow",
+#   not "over the old module", so a plan may drive them before the old one is in.
 # - A5 the sites and how long travel between them takes: the airlock (where both
 #   start and the tools are), the bay, the carrier; ticks as below.
 # - A6 the durations of each act below.
 # - A7 both spacewalkers may work on every part (the mission split the work, but
-#   either could do each step).
+#   either could do each step; the update's split of the work is one plan of many).
 
 object: hubble-sm4-battery
 
@@ -52,7 +63,9 @@ robot:
 sites: # A5
   airlock: [home, airlock-toolbox]
   bay2: [bay2-latch-1, bay2-latch-2, bay2-door, battery-module, bay2-harness]
-  carrier: [slic-slot-new, slic-slot-old]
+  carrier: [slic-slot, slic-launch-bolts]
+
+storage: {slic-slot: 1} # A4: one module at a time
 
 travel: # A5: ticks of 5 minutes, either way
   - [airlock, bay2, 3]
@@ -69,6 +82,10 @@ durations: # A6
   swing-shut: 1
   unbolt-module: 2
   bolt-module: 2
+  slide-out: 1
+  slide-in: 1
+  unbolt-restraint: 3 # A8: 12 bolts
+  bolt-restraint: 3
   demate-connectors: 1
   mate-connectors: 1
 
@@ -100,15 +117,24 @@ families:
     dismantle: [detach]
     reassemble: [attach]
 
-  battery-module: # A3: moved by hand, its bolts driven with the PGT
-    tool: bare # the connectors are demated by hand
+  launch-bolts: # A8, A9: the new module's launch restraint bolts at the carrier
+    tool: pistol-grip-tool
+    arms: [ev1, ev2]
+    actions:
+      detach: [unbolt-restraint, open]
+      attach: [bolt-restraint, closed]
+    dismantle: [detach]
+    reassemble: [attach]
+
+  battery-module: # A3: moved by hand, its bay bolts driven with the PGT
+    tool: bare # the connectors are demated by hand, the slot is slid by hand
     arms: [ev1, ev2] # A7
     unplug: demate-connectors
     plug: mate-connectors
     actions:
       remove: [unbolt-module, freespace, pistol-grip-tool]
-      stow: [bolt-module, slic-slot-old, pistol-grip-tool]
-      unstow: [unbolt-module, freespace, pistol-grip-tool]
+      stow: [slide-in, slic-slot]
+      unstow: [slide-out, freespace]
       replace: [bolt-module, bay2, pistol-grip-tool]
     dismantle: [remove, stow]
     reassemble: [unstow, replace]
@@ -119,6 +145,7 @@ units:
   bay2-door: {family: bay-door, comes-before: [battery-module, bay2-harness]}
   bay2-harness: {family: harness}
   battery-module: {family: battery-module, connects: [bay2-harness]}
+  slic-launch-bolts: {family: launch-bolts, comes-before: [new-battery-module]} # A8
 
 spares:
-  new-battery-module: {family: battery-module, location: slic-slot-new}
+  new-battery-module: {family: battery-module, location: slic-slot}
