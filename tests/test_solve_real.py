@@ -18,7 +18,7 @@ from rplanes.ground.facts import build_facts, facts_text
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import default_start
 from rplanes.pddl import pddl_task
-from rplanes.plan import plan_from_json
+from rplanes.plan import Plan, Step, plan_from_json
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).parent / "data" / "real"
@@ -114,19 +114,47 @@ def test_without_hand_over_the_part_cannot_be_moved() -> None:
         plan(model_from_text(text, "handing.yaml"), [Goal("stow", "box")])
 
 
-def test_the_battery_change_solves_to_its_checked_optimum() -> None:
+@pytest.fixture(scope="module")
+def battery_plan() -> Plan:
+    """The battery change solved once for the tests below (about 35 s on a busy machine)."""
     result = plan(BATTERY, [SWAP_BATTERY], SolveOptions(time_limit=60))
     assert result.plan is not None
-    assert check_plan(BATTERY, result.plan) == []
+    assert check_plan(BATTERY, result.plan) == [], format_violations(
+        check_plan(BATTERY, result.plan)
+    )
     assert result.status is Status.OPTIMAL
-    assert result.plan.makespan == 33  # the README says so
-    acts = [s for s in result.plan.steps if s.unit == "battery-module" and s.kind == "act"]
-    assert {s.tool for s in acts} == {"pistol-grip-tool"}  # each action's own tool
-    travels = [s for s in result.plan.steps if s.kind == "move" and s.end - s.start > 1]
+    return result.plan
+
+
+def test_the_battery_change_solves_to_its_checked_optimum(battery_plan: Plan) -> None:
+    assert battery_plan.makespan == 48  # the README and docs/real-jobs.md say so
+    tools = {
+        s.action: s.tool
+        for s in battery_plan.steps
+        if s.kind == "act" and s.unit in ("battery-module", "new-battery-module")
+    }
+    assert tools["remove"] == tools["replace"] == "pistol-grip-tool"  # each action's own tool
+    assert tools["stow"] is tools["unstow"] is None  # the part's own: slid by hand
+    travels = [s for s in battery_plan.steps if s.kind == "move" and s.end - s.start > 1]
     assert travels  # trips between the airlock, the bay and the carrier
     start = default_start(BATTERY)
     graph = build_task_graph(build_facts(BATTERY, [SWAP_BATTERY], start))
-    assert compute_bounds(graph, start).lower <= result.plan.makespan
+    assert compute_bounds(graph, start).lower <= battery_plan.makespan
+
+
+def test_the_battery_plan_keeps_the_order_of_2009(battery_plan: Plan) -> None:
+    def act(unit: str, action: str) -> Step:
+        (found,) = [s for s in battery_plan.steps if s.unit == unit and s.action == action]
+        return found
+
+    unstow = act("new-battery-module", "unstow")
+    stow = act("battery-module", "stow")
+    bolts_out = act("slic-launch-bolts", "detach")
+    bolts_in = act("slic-launch-bolts", "attach")
+    assert unstow.place == stow.place == "slic-slot"  # the slot the new one left (R13)
+    assert unstow.end <= stow.start  # the new module out before the old one goes in
+    assert bolts_out.end <= unstow.start  # the launch bolts off before the unstow (R14)
+    assert unstow.end <= bolts_in.start  # and driven again after it (put back)
 
 
 def test_the_pddl_export_refuses_what_it_does_not_express() -> None:
