@@ -4,6 +4,7 @@ the optimum; a model without the new keys gives the facts it gave before."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -23,7 +24,8 @@ from rplanes.plan import Plan, Step, plan_from_json
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).parent / "data" / "real"
 LASER_TEXT = (ROOT / "facts" / "laser-station.yaml").read_text()
-BATTERY = load_model(ROOT / "facts" / "hubble-sm4-battery.yaml")
+BATTERY_TEXT = (ROOT / "facts" / "hubble-sm4-battery.yaml").read_text()
+BATTERY = model_from_text(BATTERY_TEXT, "hubble-sm4-battery.yaml")
 SWAP_BATTERY = Goal("swap", "battery-module", "new-battery-module")
 
 
@@ -160,8 +162,15 @@ def test_the_battery_plan_keeps_the_order_of_2009(battery_plan: Plan) -> None:
 def test_the_pddl_export_refuses_what_it_does_not_express() -> None:
     with pytest.raises(ModelError) as caught:
         pddl_task(BATTERY, [SWAP_BATTERY])
-    assert [p.key for p in caught.value.problems] == ["robot.hand-over", "robot.tools", "travel"]
-    assert all("does not express" in p.message and p.fix for p in caught.value.problems)
+    assert [p.key for p in caught.value.problems] == [
+        "storage",
+        "robot.hand-over",
+        "robot.tools",
+        "travel",
+    ]
+    assert "cannot say storage capacities" in caught.value.problems[0].message
+    assert all(p.fix for p in caught.value.problems)
+    assert all("does not express" in p.message for p in caught.value.problems[1:])
 
 
 def test_the_pddl_export_expresses_a_tool_per_action() -> None:
@@ -198,3 +207,30 @@ def test_a_hand_over_is_one_primitive_in_serial_mode_and_none_in_first_choice() 
     with pytest.raises(NoPlanError) as caught:
         plan(model, [goal], SolveOptions(first_choice=True))
     assert caught.value.proven
+
+
+def test_the_checker_rejects_the_battery_plan_out_of_that_order(battery_plan: Plan) -> None:
+    steps = battery_plan.steps
+    unstow = next(s for s in steps if s.unit == "new-battery-module" and s.action == "unstow")
+    early = [  # the old module slid in while the new one is still in the slot
+        replace(s, start=unstow.start - 1, end=unstow.start) if s.action == "stow" else s
+        for s in steps
+    ]
+    found = check_plan(BATTERY, replace(battery_plan, steps=early))
+    assert "R13" in {v.rule for v in found}
+    text = BATTERY_TEXT.replace(", comes-before: [new-battery-module]} # A8", "} # A8")
+    assert text != BATTERY_TEXT
+    loose = model_from_text(text, "hubble-sm4-battery.yaml")  # the bolts do not hold it
+    found = check_plan(loose, battery_plan)  # so they are in the swap only by holding it
+    assert [(v.rule, v.message.split(") ")[1]) for v in found] == [
+        ("R10", "is no job of the goals"),
+        ("R10", "is no job of the goals"),
+    ]
+    bolts_late = [
+        replace(s, start=unstow.end + 30, end=unstow.end + 33)
+        if s.unit == "slic-launch-bolts" and s.action == "detach"
+        else s
+        for s in steps
+    ]
+    found = check_plan(BATTERY, replace(battery_plan, steps=bolts_late))
+    assert "R14" in {v.rule for v in found}

@@ -109,8 +109,6 @@ def pddl_task(
     """
     if time_scale < 1:
         raise ValueError("time_scale must be a positive integer")
-    if model.storage:
-        raise ModelError([_no_storage(model)])
     refuse_unexpressed(model)
     resolved = resolve_goals(model, goals)
     graph = build_task_graph(build_facts(model, resolved), first_choice)
@@ -206,7 +204,7 @@ def refuse_unexpressed(model: Model) -> None:
     A tool per action is expressed (each job names the tool each arm needs); the
     domain has one move duration, a tool is one object, and no action hands over.
     """
-    found: list[Problem] = []
+    found = [_no_storage(model)] if model.storage else []  # every one at once, not the first
     robot = model.robot
     if robot.hand_over:
         found.append(_unexpressed(model, "robot.hand-over", "hand-over", "hand-over: false"))
