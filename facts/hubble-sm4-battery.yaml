@@ -39,17 +39,17 @@
 # - A4 the old module goes home in the carrier slot the new one came from (the
 #   update's "stows the old"): `storage: {slic-slot: 1}` lets it in only once the
 #   new one has left.
+# - A5 the sites and how long travel between them takes: the airlock (where both
+#   start and the tools are), the bay, the carrier; ticks as below.
+# - A6 the durations of each act below.
+# - A7 both spacewalkers may work on every part (the mission split the work, but
+#   either could do each step; the update's split of the work is one plan of many).
 # - A8 the 12 bolts that held the new module in the SLIC for launch are one unit,
 #   `slic-launch-bolts`, at the carrier, driven with the PGT; it names the spare in
 #   its `comes-before`, so they are out before the new module slides out.
 # - A9 the launch bolts are driven again (put back) after the new module is out,
 #   to hold the old one down for the landing; the model says "after the unstow",
 #   not "over the old module", so a plan may drive them before the old one is in.
-# - A5 the sites and how long travel between them takes: the airlock (where both
-#   start and the tools are), the bay, the carrier; ticks as below.
-# - A6 the durations of each act below.
-# - A7 both spacewalkers may work on every part (the mission split the work, but
-#   either could do each step; the update's split of the work is one plan of many).
 
 object: hubble-sm4-battery
 
