@@ -4,6 +4,7 @@ the optimum; a model without the new keys gives the facts it gave before."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -18,12 +19,13 @@ from rplanes.ground.facts import build_facts, facts_text
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import default_start
 from rplanes.pddl import pddl_task
-from rplanes.plan import plan_from_json
+from rplanes.plan import Plan, Step, plan_from_json
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).parent / "data" / "real"
 LASER_TEXT = (ROOT / "facts" / "laser-station.yaml").read_text()
-BATTERY = load_model(ROOT / "facts" / "hubble-sm4-battery.yaml")
+BATTERY_TEXT = (ROOT / "facts" / "hubble-sm4-battery.yaml").read_text()
+BATTERY = model_from_text(BATTERY_TEXT, "hubble-sm4-battery.yaml")
 SWAP_BATTERY = Goal("swap", "battery-module", "new-battery-module")
 
 
@@ -114,26 +116,61 @@ def test_without_hand_over_the_part_cannot_be_moved() -> None:
         plan(model_from_text(text, "handing.yaml"), [Goal("stow", "box")])
 
 
-def test_the_battery_change_solves_to_its_checked_optimum() -> None:
+@pytest.fixture(scope="module")
+def battery_plan() -> Plan:
+    """The battery change solved once for the tests below (about 35 s on a busy machine)."""
     result = plan(BATTERY, [SWAP_BATTERY], SolveOptions(time_limit=60))
     assert result.plan is not None
-    assert check_plan(BATTERY, result.plan) == []
+    assert check_plan(BATTERY, result.plan) == [], format_violations(
+        check_plan(BATTERY, result.plan)
+    )
     assert result.status is Status.OPTIMAL
-    assert result.plan.makespan == 33  # the README says so
-    acts = [s for s in result.plan.steps if s.unit == "battery-module" and s.kind == "act"]
-    assert {s.tool for s in acts} == {"pistol-grip-tool"}  # each action's own tool
-    travels = [s for s in result.plan.steps if s.kind == "move" and s.end - s.start > 1]
+    return result.plan
+
+
+def test_the_battery_change_solves_to_its_checked_optimum(battery_plan: Plan) -> None:
+    assert battery_plan.makespan == 48  # the README and docs/real-jobs.md say so
+    tools = {
+        s.action: s.tool
+        for s in battery_plan.steps
+        if s.kind == "act" and s.unit in ("battery-module", "new-battery-module")
+    }
+    assert tools["remove"] == tools["replace"] == "pistol-grip-tool"  # each action's own tool
+    assert tools["stow"] is tools["unstow"] is None  # the part's own: slid by hand
+    travels = [s for s in battery_plan.steps if s.kind == "move" and s.end - s.start > 1]
     assert travels  # trips between the airlock, the bay and the carrier
     start = default_start(BATTERY)
     graph = build_task_graph(build_facts(BATTERY, [SWAP_BATTERY], start))
-    assert compute_bounds(graph, start).lower <= result.plan.makespan
+    assert compute_bounds(graph, start).lower <= battery_plan.makespan
+
+
+def test_the_battery_plan_keeps_the_order_of_2009(battery_plan: Plan) -> None:
+    def act(unit: str, action: str) -> Step:
+        (found,) = [s for s in battery_plan.steps if s.unit == unit and s.action == action]
+        return found
+
+    unstow = act("new-battery-module", "unstow")
+    stow = act("battery-module", "stow")
+    bolts_out = act("slic-launch-bolts", "detach")
+    bolts_in = act("slic-launch-bolts", "attach")
+    assert unstow.place == stow.place == "slic-slot"  # the slot the new one left (R13)
+    assert unstow.end <= stow.start  # the new module out before the old one goes in
+    assert bolts_out.end <= unstow.start  # the launch bolts off before the unstow (R14)
+    assert unstow.end <= bolts_in.start  # and driven again after it (put back)
 
 
 def test_the_pddl_export_refuses_what_it_does_not_express() -> None:
     with pytest.raises(ModelError) as caught:
         pddl_task(BATTERY, [SWAP_BATTERY])
-    assert [p.key for p in caught.value.problems] == ["robot.hand-over", "robot.tools", "travel"]
-    assert all("does not express" in p.message and p.fix for p in caught.value.problems)
+    assert [p.key for p in caught.value.problems] == [
+        "storage",
+        "robot.hand-over",
+        "robot.tools",
+        "travel",
+    ]
+    assert "cannot say storage capacities" in caught.value.problems[0].message
+    assert all(p.fix for p in caught.value.problems)
+    assert all("does not express" in p.message for p in caught.value.problems[1:])
 
 
 def test_the_pddl_export_expresses_a_tool_per_action() -> None:
@@ -170,3 +207,30 @@ def test_a_hand_over_is_one_primitive_in_serial_mode_and_none_in_first_choice() 
     with pytest.raises(NoPlanError) as caught:
         plan(model, [goal], SolveOptions(first_choice=True))
     assert caught.value.proven
+
+
+def test_the_checker_rejects_the_battery_plan_out_of_that_order(battery_plan: Plan) -> None:
+    steps = battery_plan.steps
+    unstow = next(s for s in steps if s.unit == "new-battery-module" and s.action == "unstow")
+    early = [  # the old module slid in while the new one is still in the slot
+        replace(s, start=unstow.start - 1, end=unstow.start) if s.action == "stow" else s
+        for s in steps
+    ]
+    found = check_plan(BATTERY, replace(battery_plan, steps=early))
+    assert "R13" in {v.rule for v in found}
+    text = BATTERY_TEXT.replace(", comes-before: [new-battery-module]} # A8", "} # A8")
+    assert text != BATTERY_TEXT
+    loose = model_from_text(text, "hubble-sm4-battery.yaml")  # the bolts do not hold it
+    found = check_plan(loose, battery_plan)  # so they are in the swap only by holding it
+    assert [(v.rule, v.message.split(") ")[1]) for v in found] == [
+        ("R10", "is no job of the goals"),
+        ("R10", "is no job of the goals"),
+    ]
+    bolts_late = [
+        replace(s, start=unstow.end + 30, end=unstow.end + 33)
+        if s.unit == "slic-launch-bolts" and s.action == "detach"
+        else s
+        for s in steps
+    ]
+    found = check_plan(BATTERY, replace(battery_plan, steps=bolts_late))
+    assert "R14" in {v.rule for v in found}
