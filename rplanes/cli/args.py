@@ -139,3 +139,21 @@ def port_arg(text: str) -> int:
     if not 0 <= value <= 65535:
         raise argparse.ArgumentTypeError(f"give a port from 0 to 65535, not {text!r}")
     return value
+
+
+def add_where(sub: argparse.ArgumentParser) -> None:
+    """Add `--workers N` or `--scheduler ADDRESS`: where the commands that spread their
+    tasks over processes (batch, campaign) run them."""
+    where = sub.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        metavar="N",
+        type=workers_arg,
+        help="local worker processes (default: the CPU count)",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on the Dask cluster of this scheduler, e.g. tcp://host:8786 "
+        "(needs pip install 'rplanes[dask]')",
+    )

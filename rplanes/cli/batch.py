@@ -7,8 +7,8 @@ import os
 import sys
 
 from rplanes.cli.args import (
+    add_where,
     seconds_arg,
-    workers_arg,
 )
 from rplanes.cli.common import (
     EXIT_OK,
@@ -41,19 +41,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="RESULTS.jsonl",
         help="the results file, appended to (default: TASKS with the suffix .jsonl)",
     )
-    where = sub.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers",
-        metavar="N",
-        type=workers_arg,
-        help="local worker processes (default: the CPU count)",
-    )
-    where.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="run on the Dask cluster of this scheduler, e.g. tcp://host:8786 "
-        "(needs pip install 'rplanes[dask]')",
-    )
+    add_where(sub)
     sub.add_argument(
         "--time-limit",
         metavar="S",

@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 
-from rplanes.cli.args import count_arg, picture_arg, seconds_arg, workers_arg
+from rplanes.cli.args import add_where, count_arg, picture_arg, seconds_arg
 from rplanes.cli.common import EXIT_BAD, EXIT_NO, EXIT_OK, add_command, read_plan, say, usage_error
 from rplanes.cli.signals import sigterm_interrupts
 from rplanes.render.pictures import path_problem
@@ -67,19 +67,7 @@ def add(commands: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         metavar="RESULTS.jsonl",
         help="the results file, appended to (default: PLAN with the suffix .campaign.jsonl)",
     )
-    where = sub.add_mutually_exclusive_group()
-    where.add_argument(
-        "--workers",
-        metavar="N",
-        type=workers_arg,
-        help="local worker processes (default: the CPU count)",
-    )
-    where.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="run on the Dask cluster of this scheduler, e.g. tcp://host:8786 "
-        "(needs pip install 'rplanes[dask]')",
-    )
+    add_where(sub)
     sub.add_argument(
         "--time-limit",
         metavar="S",
