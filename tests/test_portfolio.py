@@ -67,7 +67,23 @@ def test_the_portfolio_proves_the_optimum_one_thread_proves(script: str, unit: s
     assert both.plan.makespan == one.plan.makespan == both.lower_bound
     assert both.costs == one.costs  # the lower levels optimised as well
     assert check_plan(LASER, both.plan) == []
-    assert any(line.startswith("strategy: portfolio of 2 threads") for line in lines)
+    strategy = next(line for line in lines if line.startswith("strategy: "))
+    if strategy.startswith("strategy: incremental"):
+        # the quick plan is close to the bound: the proof alone runs, on one thread, and
+        # gives the one-thread plan, step for step
+        assert both.plan.steps == one.plan.steps
+    else:
+        assert strategy.startswith("strategy: portfolio of 2 threads"), strategy
+
+
+def test_a_small_gap_runs_the_proof_alone_and_gives_the_same_plan_every_run() -> None:
+    goals = resolve_goals(LASER, [Goal("stow", "radar-rt-cable")])  # quick 32, bound 26
+    lines: list[str] = []
+    runs = [solve_goals(LASER, goals, PORTFOLIO, lines.append) for _ in range(2)]
+    assert [line for line in lines if line.startswith("strategy: ")] == [
+        "strategy: incremental, stopping at 120 s, about 494 start atoms"
+    ] * 2
+    assert runs[0].plan.steps == runs[1].plan.steps == solve_goals(LASER, goals, ONE).plan.steps
 
 
 def test_the_portfolio_keeps_serial_mode() -> None:

@@ -73,7 +73,7 @@ from rplanes.search.session import (
     control,
     makespan_of_starts,
 )
-from rplanes.search.strategy import AUTO, LIST, plan_strategy
+from rplanes.search.strategy import AUTO, INCREMENTAL, LIST, Strategy, plan_strategy
 from rplanes.search.task import Clock, Search, Task
 from rplanes.stopping import Stopped, interruptible, stop_requested, watching
 
@@ -275,6 +275,12 @@ def solve_goals(
     return result
 
 
+def _proof_alone(strategy: Strategy) -> bool:
+    """Say whether `strategy` is the incremental search from the bound up, and nothing
+    before it: what `auto` runs where the quick plan is close to the bound."""
+    return strategy.formulation == INCREMENTAL and not strategy.lns_seconds
+
+
 def _solve(
     model: Model,
     goals: Sequence[Goal],
@@ -305,8 +311,13 @@ def _solve(
         upper = deadline_upper(bounds.lower, quick.makespan, options.deadline)
     size = ground_estimate(graph, bounds, upper)
     strategy = plan_strategy(size, upper - bounds.lower, options)
+    if portfolio.applies(options) and _proof_alone(strategy):
+        # the quick plan is within a few ticks of the bound: the incremental search alone
+        # proves the optimum soon, and on one thread it returns the same plan every run
+        # (a second worker racing it would only change which optimal plan comes back)
+        task = replace(task, options=replace(options, threads=1))
     search = Search(task, clock, bounds, quick, quick.makespan, strategy)
-    if portfolio.applies(options):  # both sides at once, one thread each
+    if portfolio.applies(task.options):  # both sides at once, one thread each
         return portfolio.solve_portfolio(
             portfolio.Task(
                 model,
