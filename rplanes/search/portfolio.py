@@ -216,6 +216,30 @@ def _control(
         return None
 
 
+def _ground_to(
+    task: Task,
+    settings: Strategy,
+    known: list[Symbol],
+    makespan: int,
+    deadline: float | None,
+    measure: Callable[[list[Symbol]], int],
+    stop: threading.Event,
+) -> tuple[Run, list[Symbol]] | None:
+    """Return a one-thread run of the schedule encoding grounded on `known` up to
+    `makespan`, with the start atoms it grounded; None when stopped first."""
+    ctl = _control(replace(task.options, threads=1), settings, known, stop)
+    if ctl is None:
+        return None
+    run = Run(ctl, Clock(task.began, _silent, stop), deadline, measure)
+    try:
+        run.ground([("base", [])])
+        run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
+    except Stopped:
+        return None
+    run.horizon = makespan
+    return run, [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
+
+
 def _plan_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
     """Improve the incumbent until it meets the bound, the time is up or `stop`."""
     deadline = task.deadline()
@@ -253,17 +277,10 @@ def _neighbourhood_phase(
     settings = replace(task.strategy, formulation=BISECT)  # one grounding, many horizons
     known = [*task.facts, *bound_facts(task.bounds), ceiling(makespan)]
     measure = functools.partial(makespan_of_starts, graph)
-    ctl = _control(replace(task.options, threads=1), settings, known, stop)
-    if ctl is None:
+    grounding = _ground_to(task, settings, known, makespan, deadline, measure, stop)
+    if grounding is None:
         return
-    run = Run(ctl, Clock(task.began, _silent, stop), deadline, measure)
-    try:
-        run.ground([("base", [])])
-        run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
-    except Stopped:
-        return
-    run.horizon = makespan
-    grounded = [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
+    run, grounded = grounding
     search = Neighbourhoods(task.model, graph, grounded)
     starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
     call = task.options.lns if task.options.lns else LNS_SECONDS
@@ -368,17 +385,10 @@ def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
         starts = plan_starts(Plan(task.model.name, task.goals, steps), graph)
         narrowed = band(task.bounds, job_starts(starts), makespan, radius)
         known = [*task.facts, *bound_facts(narrowed), ceiling(makespan)]
-        ctl = _control(replace(options, threads=1), settings, known, stop)
-        if ctl is None:
+        grounding = _ground_to(task, settings, known, makespan, deadline, measure, stop)
+        if grounding is None:
             return
-        run = Run(ctl, Clock(task.began, _silent, stop), deadline, measure)
-        try:
-            run.ground([("base", [])])
-            run.ground([("step", [Number(t)]) for t in range(makespan + 1)])
-        except Stopped:
-            return
-        run.horizon = makespan
-        grounded = [a.symbol for a in run.ctl.symbolic_atoms.by_signature("start", 3)]
+        run, grounded = grounding
         search = Neighbourhoods(task.model, graph, grounded, seed=shared.statistics["bands"])
         until = time.perf_counter() + BAND_SECONDS
         if deadline is not None:
