@@ -33,6 +33,7 @@ from rplanes.bounds.edges import edge_idle, edges_total
 from rplanes.bounds.graph import JobGraph, bits, number_jobs, relaxed_start
 from rplanes.bounds.moves import MoveCount
 from rplanes.bounds.tools import ToolLine, sequence, tool_jobs, tool_precedences
+from rplanes.bounds.travel import travel_bounds, travel_varies
 from rplanes.errors import NoPlanError
 from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import StartState
@@ -94,6 +95,9 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     preds = numbered.preds()
     order = list(TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).static_order())
     earliest, tail, work, lower = _bounds(numbered, order, start, serial)
+    if travel_varies(graph):  # moves last by site: the travel no plan avoids (R11)
+        far = travel_bounds(graph, numbered, names, order, start, earliest, tail, serial)
+        earliest, tail, lower = far.earliest, far.tail, max(lower, far.lower)
 
     def named(values: dict[int, int]) -> dict[Symbol, int]:
         return {names[j]: v for j, v in values.items()}

@@ -1,0 +1,332 @@
+"""The travel no plan avoids, on models whose moves last by site (R11).
+
+The other parts of the bound read every move as the shortest any move may last
+(`rplanes.bounds.graph.number_jobs`). Here the places keep their sites: the
+*distance* between two places is the shortest walk of moves between them
+(`SiteMap`), and three things must cover it whatever the plan:
+
+- an arm, from where it starts to its first job (and by the rack when it
+  needs another tool);
+- a carried part, from its take to its put (with or without a hand-over);
+- a tool of one copy that every allowed arm needs, from one of its jobs to
+  the next.
+
+`travel_bounds` raises the heads and tails by these lags and returns the
+critical path, each such tool's tour through its places, each arm's own jobs
+with its tour through them, and the arms' work with the carried travel. Every
+term is a lower bound (docs/bounds.md, "Travel between sites").
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from clingo import Symbol
+
+from rplanes.bounds.graph import JobGraph
+from rplanes.ground.tasks import TaskGraph
+from rplanes.model import StartState
+
+_ELSEWHERE = "\x00elsewhere"  # every place of the model that the task graph does not name
+
+
+class SiteMap:
+    """The least ticks of moves between two places, over the sites of the task.
+
+    A move lasts by the sites of its ends (`TaskGraph.move_length`), and a walk
+    may pass through any site, so the distance between sites is the shortest
+    path over those lengths (the `travel` table need not obey the triangle
+    inequality). Between two places of one site it is a move, or a way out and
+    back if that is shorter; at one place nothing.
+    """
+
+    def __init__(self, task: TaskGraph, places: Iterable[str]) -> None:
+        self.task = task
+        self.site = {p: task.sites.get(p, p) for p in places}
+        names = {*self.site.values(), *task.sites.values()}
+        names |= {s for pair in task.gaps for s in pair}
+        # A place the graph does not name is a site of its own, each move to or from
+        # it lasting the travel ticks: one stand-in for all of them.
+        names.add(_ELSEWHERE)
+        sites = sorted(names)
+        dist = {(a, b): 0 if a == b else self._step(a, b) for a in sites for b in sites}
+        for via in sites:
+            for a in sites:
+                through = dist[(a, via)]
+                for b in sites:
+                    if through + dist[(via, b)] < dist[(a, b)]:
+                        dist[(a, b)] = through + dist[(via, b)]
+        self.dist = dist
+        self.loop = {
+            s: min((dist[(s, t)] + dist[(t, s)] for t in sites if t != s), default=task.move_ticks)
+            for s in sites
+        }
+
+    def _step(self, a: str, b: str) -> int:
+        """Return the ticks of one move from site `a` to another site `b`."""
+        found = self.task.gaps.get((a, b))
+        if found is not None and _ELSEWHERE not in (a, b):
+            return found
+        task = self.task
+        return task.move_ticks if task.travel_ticks is None else task.travel_ticks
+
+    def between(self, origin: str, place: str) -> int:
+        """Return the least ticks of moves that take an arm from `origin` to `place`."""
+        if origin == place:
+            return 0
+        a, b = self.site_of(origin), self.site_of(place)
+        if a == b:
+            return min(self.task.move_ticks, self.loop[a])
+        return self.dist[(a, b)]
+
+    def site_of(self, place: str) -> str:
+        """Return the site of `place`."""
+        return self.site.get(place, self.task.sites.get(place, place))
+
+
+def travel_varies(task: TaskGraph) -> bool:
+    """Return whether some move may last other than the move ticks (else nothing here
+    adds to the other parts of the bound)."""
+    move = task.move_ticks
+    if task.travel_ticks is not None and task.travel_ticks != move:
+        return True
+    return any(ticks != move for ticks in task.gaps.values())
+
+
+@dataclass(frozen=True)
+class TravelBounds:
+    """Heads and tails raised by the travel no plan avoids, and a makespan bound."""
+
+    earliest: dict[int, int]
+    tail: dict[int, int]
+    lower: int
+
+
+def travel_bounds(
+    task: TaskGraph,
+    graph: JobGraph,
+    names: Sequence[Symbol],
+    order: list[int],
+    start: StartState,
+    earliest: dict[int, int],
+    tail: dict[int, int],
+    serial: bool,
+) -> TravelBounds:
+    """Return `earliest` and `tail` raised by the travel lags, and the largest
+    makespan bound of the travel terms.
+
+    `graph` is the numbered job graph the other parts read (`names[n]` the job
+    of number `n`), `order` a topological order of it, `earliest` and `tail`
+    valid heads and tails of it.
+    """
+    jobs = graph.jobs
+    places = {job.place for job in jobs.values()} | set(start.arm_place.values()) | {graph.rack}
+    sites = SiteMap(task, places)
+    number = {name: n for n, name in enumerate(names)}
+    carry = {number[t]: number[p] for t, p in task.carry.items() if t in number and p in number}
+    lag = {(t, p): sites.between(jobs[t].place, jobs[p].place) for t, p in carry.items()}
+    tool_of = _one_tool(graph, task)
+    heads = _heads(graph, order, start, sites, earliest, lag, tool_of)
+    tails = _tails(graph, order, sites, tail, lag, tool_of)
+    critical = max((heads[j] + tails[j] for j in jobs), default=0)
+    tours = max(
+        (_tool_tour(graph, sites, heads, tails, tool, js) for tool, js in _by_tool(tool_of)),
+        default=0,
+    )
+    own = _own_tours(graph, sites, start)
+    k = 1 if serial else max(1, len({a for job in jobs.values() for a in job.ranks}))
+    work = _arms_work(graph, sites, start, lag, k)
+    return TravelBounds(heads, tails, max(critical, tours, own, work))
+
+
+def _one_tool(graph: JobGraph, task: TaskGraph) -> dict[int, str]:
+    """Return the tool of each job that every allowed arm needs for it, if it is a
+    tool of one copy: that one object is at the job's place while the job runs."""
+    out: dict[int, str] = {}
+    for j, job in graph.jobs.items():
+        tools = {job.tools.get(a) for a in job.ranks}
+        if len(tools) != 1:
+            continue
+        tool = tools.pop()
+        if tool is not None and tool not in task.copies and "\x00" not in tool:
+            out[j] = tool
+    return out
+
+
+def _by_tool(tool_of: dict[int, str]) -> list[tuple[str, list[int]]]:
+    grouped: dict[str, list[int]] = {}
+    for j, tool in tool_of.items():
+        grouped.setdefault(tool, []).append(j)
+    return sorted(grouped.items())
+
+
+def _setup(
+    job_place: str,
+    tools: dict[str, str],
+    ranks: Iterable[str],
+    graph: JobGraph,
+    start: StartState,
+    sites: SiteMap,
+) -> int:
+    """Return the fewest ticks any allowed arm needs to reach `job_place` with its tool:
+    straight there if it holds it, else by the rack, giving back what it holds."""
+    best: int | None = None
+    for arm in ranks:
+        place, held = start.arm_place[arm], start.arm_tool[arm]
+        if held == tools.get(arm):
+            ticks = sites.between(place, job_place)
+        else:
+            ticks = sites.between(place, graph.rack) + graph.acquire_ticks
+            ticks += graph.release_ticks if held is not None else 0
+            ticks += sites.between(graph.rack, job_place)
+        best = ticks if best is None else min(best, ticks)
+    return best or 0
+
+
+def _heads(
+    graph: JobGraph,
+    order: list[int],
+    start: StartState,
+    sites: SiteMap,
+    earliest: dict[int, int],
+    lag: dict[tuple[int, int], int],
+    tool_of: dict[int, str],
+) -> dict[int, int]:
+    """Return each job's earliest start, in topological order: no earlier than given,
+    than an arm can get there, than each predecessor's end (plus the carried part's
+    travel from its take), and than the end of every job above it with the same tool
+    plus that tool's travel."""
+    jobs, preds = graph.jobs, graph.preds()
+    heads: dict[int, int] = {}
+    seen: dict[int, dict[tuple[str, str], int]] = {}  # (tool, place) -> latest end above
+    for j in order:
+        job = jobs[j]
+        e = max(earliest[j], _setup(job.place, job.tools, job.ranks, graph, start, sites))
+        merged: dict[tuple[str, str], int] = {}
+        for p in preds.get(j, []):
+            e = max(e, heads[p] + jobs[p].duration + lag.get((p, j), 0))
+            for key, end in seen[p].items():
+                if end > merged.get(key, -1):
+                    merged[key] = end
+        tool = tool_of.get(j)
+        if tool is not None:
+            for (t, place), end in merged.items():
+                if t == tool:
+                    e = max(e, end + sites.between(place, job.place))
+            key = (tool, job.place)
+            merged[key] = max(merged.get(key, -1), e + job.duration)
+        heads[j] = e
+        seen[j] = merged
+    return heads
+
+
+def _tails(
+    graph: JobGraph,
+    order: list[int],
+    sites: SiteMap,
+    tail: dict[int, int],
+    lag: dict[tuple[int, int], int],
+    tool_of: dict[int, str],
+) -> dict[int, int]:
+    """Return each job's tail, the mirror of `_heads` (no arm need end anywhere)."""
+    jobs, succs = graph.jobs, graph.succs()
+    tails: dict[int, int] = {}
+    seen: dict[int, dict[tuple[str, str], int]] = {}  # (tool, place) -> longest tail below
+    for j in reversed(order):
+        job = jobs[j]
+        rest = 0
+        merged: dict[tuple[str, str], int] = {}
+        for s in succs.get(j, []):
+            rest = max(rest, lag.get((j, s), 0) + tails[s])
+            for key, value in seen[s].items():
+                if value > merged.get(key, -1):
+                    merged[key] = value
+        tool = tool_of.get(j)
+        if tool is not None:
+            for (t, place), value in merged.items():
+                if t == tool:
+                    rest = max(rest, sites.between(job.place, place) + value)
+        tails[j] = max(tail[j], job.duration + rest)
+        if tool is not None:
+            key = (tool, job.place)
+            merged[key] = max(merged.get(key, -1), tails[j])
+        seen[j] = merged
+    return tails
+
+
+def _spanning(sites: SiteMap, places: list[str], root: dict[str, int] | None = None) -> int:
+    """Return the weight of a minimum spanning tree of `places` under the distance
+    (with `root`: of the places and one more vertex, that far from each)."""
+    if not places:
+        return 0
+    best = dict(root) if root is not None else {places[0]: 0}
+    if root is None:
+        best.update({p: sites.between(places[0], p) for p in places[1:]})
+        left = set(places[1:])
+    else:
+        left = set(places)
+    total = 0
+    while left:
+        p = min(left, key=lambda x: (best[x], x))
+        total += best[p]
+        left.discard(p)
+        for q in left:
+            d = sites.between(p, q)
+            if d < best[q]:
+                best[q] = d
+    return total
+
+
+def _tool_tour(
+    graph: JobGraph,
+    sites: SiteMap,
+    heads: dict[int, int],
+    tails: dict[int, int],
+    tool: str,
+    js: list[int],
+) -> int:
+    """Return a makespan no plan beats by one tool's jobs: they run one at a time (one
+    object, held by one arm), the first no earlier than the least head, and between
+    them the tool walks through all their places; after the last, the least tail
+    beyond a job's end."""
+    jobs = graph.jobs
+    first = min(heads[j] for j in js)
+    after = min(tails[j] - jobs[j].duration for j in js)
+    places = sorted({jobs[j].place for j in js})
+    return first + sum(jobs[j].duration for j in js) + _spanning(sites, places) + after
+
+
+def _own_tours(graph: JobGraph, sites: SiteMap, start: StartState) -> int:
+    """Return a makespan no plan beats by one arm's own jobs (that no other arm may do):
+    their durations and the walk from the arm's start through all their places."""
+    mine: dict[str, list[int]] = {}
+    for j, job in graph.jobs.items():
+        if len(job.ranks) == 1:
+            mine.setdefault(next(iter(job.ranks)), []).append(j)
+    best = 0
+    for arm, js in mine.items():
+        places = sorted({graph.jobs[j].place for j in js})
+        here = start.arm_place[arm]
+        walk = _spanning(sites, places, {p: sites.between(here, p) for p in places})
+        best = max(best, sum(graph.jobs[j].duration for j in js) + walk)
+    return best
+
+
+def _arms_work(
+    graph: JobGraph,
+    sites: SiteMap,
+    start: StartState,
+    lag: dict[tuple[int, int], int],
+    k: int,
+) -> int:
+    """Return the makespan bound of the arms' work: every duration, and the larger of
+    the carried parts' travel and the arms' walk through every place of a job, shared
+    by the arms."""
+    jobs = graph.jobs
+    places = sorted({job.place for job in jobs.values()})
+    homes = set(start.arm_place.values())
+    root = {p: min(sites.between(h, p) for h in homes) for p in places} if homes else None
+    walk = _spanning(sites, places, root)
+    total = sum(job.duration for job in jobs.values()) + max(sum(lag.values()), walk)
+    return -(-total // k)
