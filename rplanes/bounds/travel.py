@@ -28,7 +28,7 @@ from rplanes.bounds.graph import JobGraph
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import StartState
 
-_ELSEWHERE = "\x00elsewhere"  # every place of the model that the task graph does not name
+_ELSEWHERE = "\x00elsewhere"  # any place of a model whose places are not given
 
 
 class SiteMap:
@@ -46,9 +46,11 @@ class SiteMap:
         self.site = {p: task.sites.get(p, p) for p in places}
         names = {*self.site.values(), *task.sites.values()}
         names |= {s for pair in task.gaps for s in pair}
-        # A place the graph does not name is a site of its own, each move to or from
-        # it lasting the travel ticks: one stand-in for all of them.
-        names.add(_ELSEWHERE)
+        names |= {task.sites.get(p, p) for p in task.places}
+        if not task.places:
+            # Every place of the model unknown: any other place is a site of its own,
+            # each move to or from it lasting the travel ticks: one stand-in for all.
+            names.add(_ELSEWHERE)
         sites = sorted(names)
         dist = {(a, b): 0 if a == b else self._step(a, b) for a in sites for b in sites}
         for via in sites:
@@ -79,6 +81,16 @@ class SiteMap:
         if a == b:
             return min(self.task.move_ticks, self.loop[a])
         return self.dist[(a, b)]
+
+    def entry(self, site: str) -> int:
+        """Return the fewest ticks of a walk into `site` from any other."""
+        return min(d for (a, b), d in self.dist.items() if b == site and a != site)
+
+    def arrival(self, place: str) -> int:
+        """Return the fewest ticks of a walk into `place` from any other place."""
+        site = self.site_of(place)
+        others = any(p != place and s == site for p, s in self.task.sites.items())
+        return min(self.entry(site), self.task.move_ticks) if others else self.entry(site)
 
     def site_of(self, place: str) -> str:
         """Return the site of `place`."""
@@ -112,13 +124,15 @@ def travel_bounds(
     earliest: dict[int, int],
     tail: dict[int, int],
     serial: bool,
+    forced: list[str],
 ) -> TravelBounds:
     """Return `earliest` and `tail` raised by the travel lags, and the largest
     makespan bound of the travel terms.
 
     `graph` is the numbered job graph the other parts read (`names[n]` the job
     of number `n`), `order` a topological order of it, `earliest` and `tail`
-    valid heads and tails of it.
+    valid heads and tails of it, `forced` the tools some job needs that no arm
+    holds at the start.
     """
     jobs = graph.jobs
     places = {job.place for job in jobs.values()} | set(start.arm_place.values()) | {graph.rack}
@@ -130,13 +144,14 @@ def travel_bounds(
     heads = _heads(graph, order, start, sites, earliest, lag, tool_of)
     tails = _tails(graph, order, sites, tail, lag, tool_of)
     critical = max((heads[j] + tails[j] for j in jobs), default=0)
+    chains = _chains(graph, order, sites, tool_of)
     tours = max(
-        (_tool_tour(graph, sites, heads, tails, tool, js) for tool, js in _by_tool(tool_of)),
+        (_tool_tour(graph, sites, heads, tails, js, chains[t]) for t, js in _by_tool(tool_of)),
         default=0,
     )
     own = _own_tours(graph, sites, start)
     k = 1 if serial else max(1, len({a for job in jobs.values() for a in job.ranks}))
-    work = _arms_work(graph, sites, start, lag, k)
+    work = _arms_work(graph, sites, start, carry, lag, forced, k)
     return TravelBounds(heads, tails, max(critical, tours, own, work))
 
 
@@ -283,18 +298,47 @@ def _tool_tour(
     sites: SiteMap,
     heads: dict[int, int],
     tails: dict[int, int],
-    tool: str,
     js: list[int],
+    chain: int,
 ) -> int:
     """Return a makespan no plan beats by one tool's jobs: they run one at a time (one
     object, held by one arm), the first no earlier than the least head, and between
     them the tool walks through all their places; after the last, the least tail
-    beyond a job's end."""
+    beyond a job's end. The walk is at least a spanning tree of their places, and at
+    least the longest walk along a chain of them (`_chains`)."""
     jobs = graph.jobs
     first = min(heads[j] for j in js)
     after = min(tails[j] - jobs[j].duration for j in js)
     places = sorted({jobs[j].place for j in js})
-    return first + sum(jobs[j].duration for j in js) + _spanning(sites, places) + after
+    walk = max(_spanning(sites, places), chain)
+    return first + sum(jobs[j].duration for j in js) + walk + after
+
+
+def _chains(
+    graph: JobGraph, order: list[int], sites: SiteMap, tool_of: dict[int, str]
+) -> dict[str, int]:
+    """Return, per tool, the longest walk along a chain of its jobs, each above the
+    next: the tool visits them in that order, so it walks at least that far."""
+    preds = graph.preds()
+    longest: dict[str, int] = {}
+    seen: dict[int, dict[tuple[str, str], int]] = {}  # (tool, place) -> longest walk to it
+    for j in order:
+        merged: dict[tuple[str, str], int] = {}
+        for p in preds.get(j, []):
+            for key, walk in seen[p].items():
+                if walk > merged.get(key, -1):
+                    merged[key] = walk
+        tool = tool_of.get(j)
+        if tool is not None:
+            place = graph.jobs[j].place
+            walk = max(
+                (w + sites.between(q, place) for (t, q), w in merged.items() if t == tool),
+                default=0,
+            )
+            merged[(tool, place)] = max(merged.get((tool, place), -1), walk)
+            longest[tool] = max(longest.get(tool, 0), walk)
+        seen[j] = merged
+    return longest
 
 
 def _own_tours(graph: JobGraph, sites: SiteMap, start: StartState) -> int:
@@ -317,16 +361,103 @@ def _arms_work(
     graph: JobGraph,
     sites: SiteMap,
     start: StartState,
+    carry: dict[int, int],
     lag: dict[tuple[int, int], int],
+    forced: list[str],
     k: int,
 ) -> int:
-    """Return the makespan bound of the arms' work: every duration, and the larger of
-    the carried parts' travel and the arms' walk through every place of a job, shared
-    by the arms."""
+    """Return the makespan bound of the arms' work: every duration, the tool changes
+    no plan avoids, and the larger of the carried parts' travel, the arms' walk
+    through every place of a job, and the arrivals into places and sites
+    (`_arrivals`), shared by the arms."""
     jobs = graph.jobs
     places = sorted({job.place for job in jobs.values()})
     homes = set(start.arm_place.values())
     root = {p: min(sites.between(h, p) for h in homes) for p in places} if homes else None
     walk = _spanning(sites, places, root)
-    total = sum(job.duration for job in jobs.values()) + max(sum(lag.values()), walk)
-    return -(-total // k)
+    empty_handed = None in start.arm_tool.values()
+    each = graph.acquire_ticks + (0 if empty_handed else graph.release_ticks)
+    total = sum(job.duration for job in jobs.values()) + each * len(forced)
+    moves = max(sum(lag.values()), walk, _arrivals(graph, sites, start, carry, bool(forced)))
+    return -(-(total + moves) // k)
+
+
+def _arrivals(
+    graph: JobGraph, sites: SiteMap, start: StartState, carry: dict[int, int], tools: bool
+) -> int:
+    """Return the least move ticks of the arrivals every plan makes into places and sites.
+
+    An arrival into a place (a site) is an arm's move from the place (the site) of
+    its last primitive into that of its next one. A place needs one per part
+    carried in from another place, and one more if a job there must end before
+    each of those puts starts, or if it has no such put, but where an arm starts
+    (then the carried ones only); the tool rack one if a tool must be taken and
+    no arm starts there. A site likewise, for parts carried in from another site.
+    Each arrival into a place lasts at least the shortest move into it; each into
+    a site the shortest travel into it, the rest beyond what its place counts.
+    """
+    jobs = graph.jobs
+    below = _below_masks(graph)
+    homes = set(start.arm_place.values())
+    home_sites = {sites.site_of(h) for h in homes}
+    at: dict[str, list[int]] = {}
+    for j, job in jobs.items():
+        at.setdefault(job.place, []).append(j)
+    if tools and graph.rack not in at and graph.rack not in homes:
+        at[graph.rack] = []
+    by_site: dict[str, list[int]] = {}
+    for place, js in at.items():
+        by_site.setdefault(sites.site_of(place), []).extend(js)
+    into = {s: sites.entry(s) for s in by_site}
+    shortest = {p: sites.arrival(p) for p in at}
+    total = 0
+    for place, js in at.items():
+        if not js:  # the tool rack, for a tool change
+            total += shortest[place]
+            continue
+        puts = [p for t, p in carry.items() if jobs[p].place == place and jobs[t].place != place]
+        total += shortest[place] * _needed(js, puts, below, place in homes)
+    for site, js in by_site.items():
+        extra = into[site] - max(shortest[p] for p in at if sites.site_of(p) == site)
+        if extra <= 0 or not js:
+            continue
+        puts = [
+            p
+            for t, p in carry.items()
+            if sites.site_of(jobs[p].place) == site and sites.site_of(jobs[t].place) != site
+        ]
+        total += extra * _needed(js, puts, below, site in home_sites)
+    return total
+
+
+def _needed(js: list[int], puts: list[int], below: dict[int, int], home: bool) -> int:
+    """Return the arrivals a place (site) with jobs `js`, `puts` of them carried in,
+    needs: one per such put, and one more unless an arm starts there, when some
+    other job there must end before every such put starts (or none is carried in)."""
+    if home:
+        return len(puts)
+    need = 0
+    for p in puts:
+        need |= 1 << p
+    alone = any((below[j] & need) == need for j in js if j not in puts)
+    return max(1, len(puts) + int(alone))
+
+
+def _below_masks(graph: JobGraph) -> dict[int, int]:
+    """Return the jobs below each job (transitively), as bits by job number."""
+    succs = graph.succs()
+    preds = graph.preds()
+    left = {j: len(succs.get(j, [])) for j in graph.jobs}
+    ready = [j for j, n in left.items() if n == 0]
+    below: dict[int, int] = {}
+    while ready:
+        j = ready.pop()
+        mask = 0
+        for s in succs.get(j, []):
+            mask |= below[s] | (1 << s)
+        below[j] = mask
+        for p in preds.get(j, []):
+            left[p] -= 1
+            if left[p] == 0:
+                ready.append(p)
+    return below

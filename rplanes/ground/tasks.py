@@ -18,6 +18,7 @@ from clingo import Symbol
 from rplanes.errors import NoPlanError
 from rplanes.ground.encodings import TASK_FILES, encoding_paths
 from rplanes.ground.facts import action_name
+from rplanes.model import HOME
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,7 @@ class TaskGraph:
     hand_over: bool = False  # an arm may pass a carried part to another (R12)
     hand_ticks: int = 1  # a hand-over lasts this long
     hand_places: frozenset[tuple[Symbol, str]] = frozenset()  # (put, place) a hand-over may be at
+    places: frozenset[str] = frozenset()  # every place of the model an arm may move to
 
     def move_length(self, origin: str, place: str) -> int:
         """Return the ticks of a move from `origin` to `place` (R11; asp/travel.lp)."""
@@ -167,4 +169,15 @@ def read_task_graph(atoms: list[Symbol]) -> TaskGraph:
         hand_over=bool(by["hand_over"]),
         hand_ticks=by["hand_ticks"][0][0].number if by["hand_ticks"] else 1,
         hand_places=frozenset((a[0], _text(a[1])) for a in by["hand_place"]),
+        places=_places(by),
     )
+
+
+def _places(by: dict[str, list[Sequence[Symbol]]]) -> frozenset[str]:
+    """Return every place of the model: home, the tool rack, the units, where the
+    parts are stored and stowed, the places in sites and where the arms start."""
+    places = {HOME, *(_text(a[0]) for a in by["unit"]), *(_text(a[0]) for a in by["tool_rack"])}
+    places |= {_text(a[1]) for a in by["init_stored"]} | {_text(a[1]) for a in by["init_at"]}
+    places |= {_text(a[0]) for a in by["in_site"]} | {_text(a[1]) for a in by["where"]}
+    places |= {_text(a[3]) for a in by["table"] if str(a[1]) == "stow"}
+    return frozenset(places)
