@@ -136,6 +136,11 @@ def label_lines(step: Step) -> tuple[str, str]:
     return step.verb or step.action or step.kind, step.unit or ""
 
 
+def taking_label_lines(step: Step) -> tuple[str, str]:
+    """Return the verb and the object of the label of a hand-over's taking arm."""
+    return "take", f"{step.unit} from {step.arm}"
+
+
 def gantt_svg(plan: Plan, arms: Sequence[str] = (), strips: Sequence[Strip] = ()) -> str:
     """Return the Gantt chart of `plan` as SVG text (lanes: `arms` first, then any other)."""
     with picture_style():
@@ -236,6 +241,7 @@ def draw_gantt(
                 "data-arm": step.to,
                 "data-text": step.text,
             }
+            labels.append(_label(axes, step, lane_of[step.to], f"label-{index}-to", taking))
         tags[gid] = {
             "class": f"box {step.kind}" + (" executed" if executed else ""),
             "data-start": str(step.start),
@@ -243,20 +249,7 @@ def draw_gantt(
             "data-arm": step.arm,
             "data-text": step.text,
         }
-        verb, what = label_lines(step)
-        text = axes.text(
-            (step.start + step.end) / 2,
-            y + (BOX_TOP + BOX_BOTTOM) / 2,
-            "",
-            ha="center",
-            va="center",
-            fontsize=LABEL_SIZE,
-            color="white" if step.kind in DARK_KINDS else "#1c2833",
-            gid=f"label-{index}",
-            linespacing=1.1,
-        )
-        choices = [(f"{verb}\n{what}", 0.0), (f"{verb}\n{what}", 90.0), (verb, 90.0)]
-        labels.append((text, box, choices if what else choices[2:]))
+        labels.append(_label(axes, step, y, f"label-{index}", box))
     for k, carry in enumerate(carries(plan)):
         gid = f"carry-{k}"
         y = lane_of[carry.arm]
@@ -374,6 +367,28 @@ def _legend(axes: Axes, makespan: Line2D, below: float, hand_over: bool = False)
         borderaxespad=0,
     )
     legend.set_gid("legend")
+
+
+def _label(
+    axes: Axes, step: Step, lane: int, gid: str, box: Rectangle
+) -> tuple[Text, Rectangle, list[tuple[str, float]]]:
+    """Return the empty label of `step`'s box in `lane` and the texts it may show;
+    the box of a hand-over's taking arm (gid ending "-to") says what it takes."""
+    taking = gid.endswith("-to")
+    verb, what = taking_label_lines(step) if taking else label_lines(step)
+    text = axes.text(
+        (step.start + step.end) / 2,
+        lane + (BOX_TOP + BOX_BOTTOM) / 2,
+        "",
+        ha="center",
+        va="center",
+        fontsize=LABEL_SIZE,
+        color="white" if step.kind in DARK_KINDS else "#1c2833",
+        gid=gid,
+        linespacing=1.1,
+    )
+    choices = [(f"{verb}\n{what}", 0.0), (f"{verb}\n{what}", 90.0), (verb, 90.0)]
+    return text, box, choices if what else choices[2:]
 
 
 def _fit_labels(
