@@ -245,3 +245,11 @@ def _job_of(graph: TaskGraph, step: Step) -> Symbol | None:
         and (step.kind != "act" or job.action == step.action)
     ]
     return found[0] if len(found) == 1 else None
+
+
+def test_a_model_of_one_site_has_no_way_in() -> None:
+    task = _task(sites={"a1": "a", "a2": "a"}, travel_ticks=3, places=frozenset({"a1", "a2"}))
+    sites = SiteMap(task, ["a1", "a2"])
+    assert sites.between("a1", "a2") == 1
+    assert sites.entry("a") == 1
+    assert sites.arrival("a2") == 1

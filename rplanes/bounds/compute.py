@@ -96,8 +96,7 @@ def compute_bounds(graph: TaskGraph, start: StartState, serial: bool = False) ->
     order = list(TopologicalSorter({j: preds.get(j, []) for j in numbered.jobs}).static_order())
     earliest, tail, work, lower = _bounds(numbered, order, start, serial)
     if travel_varies(graph):  # moves last by site: the travel no plan avoids (R11)
-        forced = _forced_tools(numbered, start)
-        far = travel_bounds(graph, numbered, names, order, start, earliest, tail, serial, forced)
+        far = travel_bounds(graph, numbered, names, order, start, earliest, tail, serial)
         earliest, tail, lower = far.earliest, far.tail, max(lower, far.lower)
 
     def named(values: dict[int, int]) -> dict[Symbol, int]:

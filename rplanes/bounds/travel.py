@@ -83,8 +83,10 @@ class SiteMap:
         return self.dist[(a, b)]
 
     def entry(self, site: str) -> int:
-        """Return the fewest ticks of a walk into `site` from any other."""
-        return min(d for (a, b), d in self.dist.items() if b == site and a != site)
+        """Return the fewest ticks of a walk into `site` from any other (the move ticks
+        if there is no other: then no walk comes in)."""
+        walks = [d for (a, b), d in self.dist.items() if b == site and a != site]
+        return min(walks, default=self.task.move_ticks)
 
     def arrival(self, place: str) -> int:
         """Return the fewest ticks of a walk into `place` from any other place."""
@@ -124,15 +126,13 @@ def travel_bounds(
     earliest: dict[int, int],
     tail: dict[int, int],
     serial: bool,
-    forced: list[str],
 ) -> TravelBounds:
     """Return `earliest` and `tail` raised by the travel lags, and the largest
     makespan bound of the travel terms.
 
     `graph` is the numbered job graph the other parts read (`names[n]` the job
     of number `n`), `order` a topological order of it, `earliest` and `tail`
-    valid heads and tails of it, `forced` the tools some job needs that no arm
-    holds at the start.
+    valid heads and tails of it.
     """
     jobs = graph.jobs
     places = {job.place for job in jobs.values()} | set(start.arm_place.values()) | {graph.rack}
@@ -151,7 +151,7 @@ def travel_bounds(
     )
     own = _own_tours(graph, sites, start)
     k = 1 if serial else max(1, len({a for job in jobs.values() for a in job.ranks}))
-    work = _arms_work(graph, sites, start, carry, lag, forced, k)
+    work = _arms_work(graph, sites, start, carry, lag, _forced(task, start), k)
     return TravelBounds(heads, tails, max(critical, tours, own, work))
 
 
@@ -167,6 +167,19 @@ def _one_tool(graph: JobGraph, task: TaskGraph) -> dict[int, str]:
         if tool is not None and tool not in task.copies and "\x00" not in tool:
             out[j] = tool
     return out
+
+
+def _forced(task: TaskGraph, start: StartState) -> list[str]:
+    """Return the tools some job needs whichever allowed arm does it and no arm holds
+    at the start (a copy of it counts): someone acquires each at the rack. The task's
+    own tool names, not the bounds' copy per arm (`relaxed_job`)."""
+    held = {t.split("\x00")[0] for t in start.arm_tool.values() if t is not None}
+    needed = set()
+    for job in task.jobs.values():
+        tools = {job.tools.get(a) for a in job.ranks}
+        if len(tools) == 1 and None not in tools:
+            needed |= {t for t in tools if t is not None}
+    return sorted(needed - held)
 
 
 def _by_tool(tool_of: dict[int, str]) -> list[tuple[str, list[int]]]:
