@@ -28,7 +28,7 @@ from rplanes.errors import NoPlanError
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Model, default_start
-from rplanes.plan import Step
+from rplanes.plan import Plan, Step
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -253,3 +253,39 @@ def test_a_model_of_one_site_has_no_way_in() -> None:
     assert sites.between("a1", "a2") == 1
     assert sites.entry("a") == 1
     assert sites.arrival("a2") == 1
+
+
+def _move(arm: str, start: int, end: int, place: str) -> Step:
+    return Step(start, end, arm, "move", place, f"(MOVE {arm.upper()} TO {place.upper()})")
+
+
+def test_a_walk_may_stop_on_the_way_where_the_table_is_no_metric() -> None:
+    # bay-stores is 6 in the table, but bay-base-stores walks it in 2 + 1: the bound
+    # reads the walk, so it stays under this checked plan of 12 ticks.
+    text = _far_bin(6).replace("  - [base, stores, 6]\n", "")
+    model = model_from_text(text, "far-bin.yaml")
+    goal = Goal("stow", "u1")
+    right, left = "right-arm", "left-arm"
+    steps = [
+        _move(right, 0, 2, "u0"),
+        Step(2, 3, right, "act", "u0", "(UNDO U0)", unit="u0", action="detach", verb="undo"),
+        _move(right, 3, 5, "home"),
+        _move(right, 5, 6, "bin"),
+        Step(6, 7, right, "act", "bin", "(DROP U0 IN BIN)", unit="u0", action="stow", verb="drop"),
+        Step(7, 8, right, "act", "bin", "(LIFT U0)", unit="u0", action="unstow", verb="lift"),
+        _move(right, 8, 9, "home"),
+        _move(right, 9, 11, "u0"),
+        Step(
+            11, 12, right, "act", "u0", "(FIX U0 TO MOUNT)", unit="u0", action="attach", verb="fix"
+        ),
+        _move(left, 1, 3, "u1"),
+        Step(3, 4, left, "act", "u1", "(PULL U1)", unit="u1", action="remove", verb="pull"),
+        _move(left, 4, 6, "home"),
+        _move(left, 6, 7, "bin"),
+        Step(8, 9, left, "act", "bin", "(DROP U1 IN BIN)", unit="u1", action="stow", verb="drop"),
+    ]
+    walked = Plan("far-bin", [goal], steps)
+    assert check_plan(model, walked) == []
+    graph, lower = _bounds(model, goal)
+    assert travel_varies(graph)
+    assert lower <= walked.makespan == 12
