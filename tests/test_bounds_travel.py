@@ -289,3 +289,23 @@ def test_a_walk_may_stop_on_the_way_where_the_table_is_no_metric() -> None:
     graph, lower = _bounds(model, goal)
     assert travel_varies(graph)
     assert lower <= walked.makespan == 12
+
+
+def test_sites_no_travel_entry_names_are_all_alike() -> None:
+    # 400 places, each a site of its own: the walks are found over the named sites
+    # and one stand-in for the rest, at once.
+    places = [f"p{i}" for i in range(400)]
+    task = _task(
+        gaps={("p0", "p1"): 1, ("p1", "p0"): 1},
+        travel_ticks=5,
+        places=frozenset(places),
+    )
+    sites = SiteMap(task, places)
+    assert len(sites.vertices) == 3
+    assert sites.between("p0", "p1") == 1
+    assert sites.between("p0", "p7") == 5
+    assert sites.between("p8", "p9") == 5
+    assert sites.loop("p8") == 10
+    assert sites.loop("p0") == 2
+    assert sites.arrival("p1") == 1
+    assert sites.arrival("p9") == 5

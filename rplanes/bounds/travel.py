@@ -28,50 +28,90 @@ from rplanes.bounds.graph import JobGraph
 from rplanes.ground.tasks import TaskGraph
 from rplanes.model import StartState
 
-_ELSEWHERE = "\x00elsewhere"  # any place of a model whose places are not given
+_PLAIN = "\x00plain"  # every site that no `travel` entry names: all alike
 
 
 class SiteMap:
     """The least ticks of moves between two places, over the sites of the task.
 
     A move lasts by the sites of its ends (`TaskGraph.move_length`), and a walk
-    may pass through any site, so the distance between sites is the shortest
-    path over those lengths (the `travel` table need not obey the triangle
-    inequality). Between two places of one site it is a move, or a way out and
-    back if that is shorter; at one place nothing.
+    may stop at any place of the model on the way, so the distance between sites
+    is the shortest path over those lengths (the `travel` table need not obey the
+    triangle inequality). Between two places of one site it is a move, or a way
+    out and back if that is shorter; at one place nothing.
+
+    A site that no `travel` entry names (a *plain* site) is the travel ticks from
+    every other site, so a walk from or to it lasts at least those: the shortest
+    paths are taken over the named sites and one vertex that stands for all plain
+    ones (if the model has any), which keeps the search small when every place is
+    a site of its own.
     """
 
     def __init__(self, task: TaskGraph, places: Iterable[str]) -> None:
         self.task = task
-        self.site = {p: task.sites.get(p, p) for p in places}
-        names = {*self.site.values(), *task.sites.values()}
-        names |= {s for pair in task.gaps for s in pair}
-        names |= {task.sites.get(p, p) for p in task.places}
-        if not task.places:
-            # Every place of the model unknown: any other place is a site of its own,
-            # each move to or from it lasting the travel ticks: one stand-in for all.
-            names.add(_ELSEWHERE)
-        sites = sorted(names)
-        dist = {(a, b): 0 if a == b else self._step(a, b) for a in sites for b in sites}
-        for via in sites:
-            for a in sites:
+        self.site = {p: task.sites.get(p, p) for p in {*places, *task.places}}
+        named = {s for pair in task.gaps for s in pair}
+        plain = {s for s in [*self.site.values(), *task.sites.values()] if s not in named}
+        # without every place of the model, any other place may be a plain site
+        self.plains = len(plain) if task.places else len(plain) + 2
+        self.travel = task.move_ticks if task.travel_ticks is None else task.travel_ticks
+        vertices = sorted(named | ({_PLAIN} if self.plains else set()))
+        dist = {(a, b): 0 if a == b else self._step(a, b) for a in vertices for b in vertices}
+        for via in vertices:
+            for a in vertices:
                 through = dist[(a, via)]
-                for b in sites:
+                for b in vertices:
                     if through + dist[(via, b)] < dist[(a, b)]:
                         dist[(a, b)] = through + dist[(via, b)]
         self.dist = dist
-        self.loop = {
-            s: min((dist[(s, t)] + dist[(t, s)] for t in sites if t != s), default=task.move_ticks)
-            for s in sites
-        }
+        self.vertices = vertices
+        self.named = named
+        crowded: dict[str, int] = {}
+        for place in {*self.site, *task.sites}:
+            site = self.site_of(place)
+            crowded[site] = crowded.get(site, 0) + 1
+        self.crowded = {site for site, n in crowded.items() if n > 1}  # two places or more
+        self._entry: dict[str, int] = {}
+        self._loop: dict[str, int] = {}
 
     def _step(self, a: str, b: str) -> int:
-        """Return the ticks of one move from site `a` to another site `b`."""
+        """Return the ticks of one move from vertex `a` to another vertex `b`."""
         found = self.task.gaps.get((a, b))
-        if found is not None and _ELSEWHERE not in (a, b):
-            return found
-        task = self.task
-        return task.move_ticks if task.travel_ticks is None else task.travel_ticks
+        return self.travel if found is None else found
+
+    def _vertex(self, site: str) -> str:
+        return site if site in self.named else _PLAIN
+
+    def _sites(self, a: str, b: str) -> int:
+        """Return the shortest walk from site `a` to another site `b`."""
+        va, vb = self._vertex(a), self._vertex(b)
+        if va == vb:  # two plain sites
+            return self.travel
+        return self.dist[(va, vb)]
+
+    def _others(self, site: str) -> list[str]:
+        """Return the vertices a walk out of `site` may reach: the named sites but it,
+        and the plain stand-in if some plain site other than it exists."""
+        mine = self._vertex(site)
+        out = [v for v in self.vertices if v not in (mine, _PLAIN)]
+        if self.plains > (1 if mine == _PLAIN else 0):
+            out.append(_PLAIN)
+        return out
+
+    def loop(self, site: str) -> int:
+        """Return the shortest walk out of `site` and back (the move ticks if none)."""
+        if site not in self._loop:
+            walks = [self._to(site, v) + self._from(v, site) for v in self._others(site)]
+            self._loop[site] = min(walks, default=self.task.move_ticks)
+        return self._loop[site]
+
+    def _to(self, site: str, vertex: str) -> int:
+        mine = self._vertex(site)
+        return self.travel if mine == vertex == _PLAIN else self.dist[(mine, vertex)]
+
+    def _from(self, vertex: str, site: str) -> int:
+        mine = self._vertex(site)
+        return self.travel if mine == vertex == _PLAIN else self.dist[(vertex, mine)]
 
     def between(self, origin: str, place: str) -> int:
         """Return the least ticks of moves that take an arm from `origin` to `place`."""
@@ -79,20 +119,23 @@ class SiteMap:
             return 0
         a, b = self.site_of(origin), self.site_of(place)
         if a == b:
-            return min(self.task.move_ticks, self.loop[a])
-        return self.dist[(a, b)]
+            return min(self.task.move_ticks, self.loop(a))
+        return self._sites(a, b)
 
     def entry(self, site: str) -> int:
         """Return the fewest ticks of a walk into `site` from any other (the move ticks
         if there is no other: then no walk comes in)."""
-        walks = [d for (a, b), d in self.dist.items() if b == site and a != site]
-        return min(walks, default=self.task.move_ticks)
+        if site not in self._entry:
+            walks = [self._from(v, site) for v in self._others(site)]
+            self._entry[site] = min(walks, default=self.task.move_ticks)
+        return self._entry[site]
 
     def arrival(self, place: str) -> int:
         """Return the fewest ticks of a walk into `place` from any other place."""
         site = self.site_of(place)
-        others = any(p != place and s == site for p, s in self.task.sites.items())
-        return min(self.entry(site), self.task.move_ticks) if others else self.entry(site)
+        if site in self.crowded:
+            return min(self.entry(site), self.task.move_ticks, self.loop(site))
+        return self.entry(site)
 
     def site_of(self, place: str) -> str:
         """Return the site of `place`."""
