@@ -29,14 +29,12 @@ the tasks where `auto` is at least as good as the best of the other variants
 from __future__ import annotations
 
 import argparse
-import json
-import resource
-import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
+from bench.isolated import run_capped, serve_worker
 from bench.run import SCRIPTS, machine, tasks
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.generate.satellite import generate_model
@@ -145,28 +143,10 @@ def worker(name: str, variant: str, limit: float) -> Row:
 
 def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Row:
     """Run `worker` in a fresh process with a memory cap and a hard timeout."""
-    cap = int(memory_gib * 2**30)
-
-    def limit_memory() -> None:
-        resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
-
-    command = [sys.executable, "-m", "bench.portfolio", "--worker", name, variant, str(limit)]
-    try:
-        done = subprocess.run(
-            command,
-            capture_output=True,
-            text=True,
-            timeout=limit + 120,
-            preexec_fn=limit_memory,
-            check=False,
-        )
-    except subprocess.TimeoutExpired:
-        return Row(name, variant, error="hard timeout")
-    if done.returncode != 0:
-        tail = (done.stderr.strip().splitlines() or ["?"])[-1]
-        memory = "MemoryError" in done.stderr or "std::bad_alloc" in done.stderr
-        return Row(name, variant, error="out of memory" if memory else tail[:80])
-    data = json.loads(done.stdout.strip().splitlines()[-1])
+    done = run_capped("bench.portfolio", [name, variant], limit, memory_gib)
+    if done.data is None:
+        return Row(name, variant, error=done.error)
+    data = done.data
     data["best"] = [tuple(x) for x in data["best"]]
     data["bound"] = [tuple(x) for x in data["bound"]]
     return Row(**data)
@@ -197,9 +177,7 @@ def never_worse(rows: dict[str, Row], limit: float) -> tuple[bool, bool] | None:
 
 
 def main() -> int:
-    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
-        name, variant, limit = sys.argv[2], sys.argv[3], float(sys.argv[4])
-        print(json.dumps(asdict(worker(name, variant, limit))))
+    if serve_worker(worker):
         return 0
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--limits", default="10,60", help="seconds, comma-separated")

@@ -31,14 +31,13 @@ threads (`--parallel-mode=2`).
 from __future__ import annotations
 
 import argparse
-import json
 import resource
-import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+from bench.isolated import run_capped, serve_worker
 from bench.run import machine
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
 from rplanes.bounds.compute import compute_bounds
@@ -140,29 +139,8 @@ def worker(name: str, variant: str, limit: float) -> Row:
 
 def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Row:
     """Run `worker` in a fresh process with a memory cap and a hard timeout."""
-    cap = int(memory_gib * 2**30)
-
-    def limit_memory() -> None:
-        resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
-
-    command = [sys.executable, "-m", "bench.scale", "--worker", name, variant, str(limit)]
-    try:
-        done = subprocess.run(
-            command,
-            capture_output=True,
-            text=True,
-            timeout=limit + 120,
-            preexec_fn=limit_memory,
-            cwd=ROOT,  # where `-m bench.scale` finds the package
-            check=False,
-        )
-    except subprocess.TimeoutExpired:
-        return Row(name, variant, error="hard timeout")
-    if done.returncode != 0:
-        tail = (done.stderr.strip().splitlines() or ["?"])[-1]
-        memory = "MemoryError" in done.stderr or "std::bad_alloc" in done.stderr
-        return Row(name, variant, error="out of memory" if memory else tail[:80])
-    return Row(**json.loads(done.stdout.strip().splitlines()[-1]))
+    done = run_capped("bench.scale", [name, variant], limit, memory_gib)
+    return Row(**done.data) if done.data is not None else Row(name, variant, error=done.error)
 
 
 HEADER = (
@@ -186,9 +164,7 @@ def line(row: Row) -> str:
 
 
 def main() -> int:
-    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
-        name, variant, limit = sys.argv[2], sys.argv[3], float(sys.argv[4])
-        print(json.dumps(asdict(worker(name, variant, limit))))
+    if serve_worker(worker):
         return 0
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="10,25,50,100,200")

@@ -1,6 +1,6 @@
 """Benchmark real jobs against the workaround: the same models with and without them.
 
-Usage: python bench/workaround.py [--sizes 10,25,50,100,200] [--seeds 1,2]
+Usage: python -m bench.workaround [--sizes 10,25,50,100,200] [--seeds 1,2]
        [--features sites,copies,action-tools,hand-over,all] [--time-limit 60]
        [--memory-gib 2] [--no-battery] [--markdown FILE]
 
@@ -25,11 +25,8 @@ realism costs the search: the gap and the time to the best plan.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import re
-import resource
-import subprocess
 import sys
 import time
 from dataclasses import asdict, dataclass
@@ -37,6 +34,7 @@ from pathlib import Path
 
 import clingo
 
+from bench.isolated import run_capped, serve_worker
 from rplanes import Goal, SolveOptions, check_plan, model_from_text, resolve_goals
 from rplanes.bounds.compute import compute_bounds
 from rplanes.generate.real import RealOptions, realize
@@ -147,27 +145,8 @@ def worker(name: str, feature: str, side: str, limit: float) -> Row:
 
 def run_isolated(name: str, feature: str, side: str, limit: float, memory_gib: float) -> Row:
     """Run `worker` in a fresh process with a memory cap and a hard timeout."""
-    cap = int(memory_gib * 2**30)
-
-    def limit_memory() -> None:
-        resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
-
-    command = [sys.executable, __file__, "--worker", name, feature, side, str(limit)]
-    try:
-        done = subprocess.run(
-            command,
-            capture_output=True,
-            text=True,
-            timeout=limit + 120,
-            preexec_fn=limit_memory,
-            check=False,
-        )
-    except subprocess.TimeoutExpired:
-        return Row(name, feature, side, error="hard timeout")
-    if done.returncode != 0:
-        tail = (done.stderr.strip().splitlines() or ["?"])[-1]
-        return Row(name, feature, side, error=tail[:80])
-    return Row(**json.loads(done.stdout.strip().splitlines()[-1]))
+    done = run_capped("bench.workaround", [name, feature, side], limit, memory_gib)
+    return Row(**done.data) if done.data is not None else Row(name, feature, side, error=done.error)
 
 
 HEADER = (
@@ -192,9 +171,7 @@ def machine() -> str:
 
 
 def main() -> int:
-    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
-        name, feature, side, limit = sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5])
-        print(json.dumps(asdict(worker(name, feature, side, limit))))
+    if serve_worker(worker):
         return 0
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--sizes", default="10,25,50,100,200")
@@ -219,7 +196,7 @@ def main() -> int:
         for feature in features
     ]
     lines = [
-        f"`python bench/workaround.py {' '.join(sys.argv[1:])}`",
+        f"`python -m bench.workaround {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}. Time limit {args.time_limit:g} s, memory cap "
         f"{args.memory_gib:g} GiB per run.",
