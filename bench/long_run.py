@@ -30,12 +30,18 @@ second table has each run.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
-from bench.portfolio import VARIANTS, Row, options, run_isolated
+from bench.portfolio import (
+    VARIANTS,
+    Row,
+    append_resume,
+    options,
+    read_resume,
+    run_isolated,
+)
 from bench.run import machine
 from rplanes.search.portfolio import cores
 
@@ -137,29 +143,6 @@ def run_line(row: Row) -> str:
         f"| {row.bound[0][1]} | {bound.value} | {bound.seconds:.1f} | {proven} "
         f"| {'yes' if row.valid else 'INVALID'} |"
     )
-
-
-def read_resume(path: Path, limit: float) -> dict[tuple[str, str], Row]:
-    """Return the runs a resume file holds at this time limit, by (task, strategy)."""
-    done: dict[tuple[str, str], Row] = {}
-    if not path.exists():
-        return done
-    for text in path.read_text().splitlines():
-        if not text.strip():
-            continue
-        data = json.loads(text)
-        if data.pop("limit") != limit:
-            continue  # a run at another limit measures something else
-        data["best"] = [tuple(x) for x in data["best"]]
-        data["bound"] = [tuple(x) for x in data["bound"]]
-        row = Row(**data)
-        done[(row.task, row.variant)] = row
-    return done
-
-
-def append_resume(path: Path, row: Row, limit: float) -> None:
-    with path.open("a") as out:
-        out.write(json.dumps({"limit": limit, **asdict(row)}) + "\n")
 
 
 def task_names(args: argparse.Namespace) -> list[str]:

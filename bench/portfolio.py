@@ -2,8 +2,8 @@
 
 Usage: python -m bench.portfolio [--limits 10,60] [--variants auto,auto1,incremental,...]
        [--laser] [--sizes 10,25,50,100,200] [--seeds 1] [--styles standard,deep,...]
-       [--task "FILE:SCRIPT TARGET[;SCRIPT TARGET...]" ...] [--memory-gib 2]
-       [--markdown FILE]
+       [--task "FILE:SCRIPT TARGET[;SCRIPT TARGET...]" ...] [--short 100,200]
+       [--memory-gib 2] [--resume FILE] [--dry-run] [--markdown FILE]
 
 Tasks: with `--laser`, every goal bench/run.py plans on the bundled models (the
 laser station and the simple satellite); the swap of the deep target of
@@ -20,6 +20,14 @@ are read off the progress lines as they came (the bound rises on `lower bound
 N at T s` lines, the best falls on `makespan N at T s` lines), so one run gives
 every column. Every final plan is checked with rplanes.check.checker.
 
+To fit a sweep in the time there is: `--variants` picks the variants,
+`--short SIZES` runs the generated tasks of those sizes only to the smallest
+limit (their columns past it blank, and out of the count at those limits),
+and `--dry-run` prints how many runs there are and how long they take at most
+(a run that proves the optimum ends sooner). With `--resume FILE` each
+finished run is appended to FILE (JSON Lines) as it ends and the runs FILE
+holds are not run again: a sweep stopped with Ctrl-C goes on where it stopped.
+
 Columns per limit L: the best makespan within L s, the bound then, and `*`
 when the plan was proven optimal within L s. The last lines count, per limit,
 the tasks where `auto` is at least as good as the best of the other variants
@@ -29,9 +37,10 @@ the tasks where `auto` is at least as good as the best of the other variants
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from bench.isolated import run_capped, serve_worker
@@ -152,12 +161,44 @@ def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Ro
     return Row(**data)
 
 
-def cells(row: Row, limits: list[float]) -> str:
+def read_resume(path: Path, limit: float) -> dict[tuple[str, str], Row]:
+    """Return the runs a resume file (JSON Lines) holds at this limit, by (task, variant)."""
+    done: dict[tuple[str, str], Row] = {}
+    for text in path.read_text().splitlines() if path.exists() else []:
+        if text.strip():
+            data = json.loads(text)
+            if data.pop("limit") == limit:  # a run at another limit measures something else
+                data["best"] = [tuple(x) for x in data["best"]]
+                data["bound"] = [tuple(x) for x in data["bound"]]
+                done[(data["task"], data["variant"])] = Row(**data)
+    return done
+
+
+def append_resume(path: Path, row: Row, limit: float) -> None:
+    """Add a finished run to a resume file, as it ends."""
+    with path.open("a") as out:
+        out.write(json.dumps({"limit": limit, **asdict(row)}) + "\n")
+
+
+def generated_size(name: str) -> int | None:
+    """Return the units of a generated task's name (`gen:STYLE:N/S`), None for others."""
+    if not name.startswith("gen:"):
+        return None
+    return int(name.split(":")[-1].split("/")[0])
+
+
+def run_limit(name: str, limits: list[float], short: set[int]) -> float:
+    """Return how long a task runs: to the largest limit, or the smallest for short sizes."""
+    return limits[0] if generated_size(name) in short else limits[-1]
+
+
+def cells(row: Row, limits: list[float], ran: float) -> str:
+    """Return a run's cells per limit; those past the limit it ran to stay blank."""
     if row.error:
         return " | ".join([row.error] + [""] * (2 * len(limits) - 1))
     out: list[str] = []
     for limit in limits:
-        best, bound, proven = row.at(limit)
+        best, bound, proven = row.at(limit) if limit <= ran else (None, None, False)
         out.append("" if best is None else f"{best}{'*' if proven else ''}")
         out.append("" if bound is None else str(bound))
     return " | ".join(out)
@@ -171,14 +212,13 @@ def never_worse(rows: dict[str, Row], limit: float) -> tuple[bool, bool] | None:
     others = [r.at(limit) for v, r in rows.items() if v != "auto" and not r.error]
     bests = [b for b, _, _ in others if b is not None]
     bounds = [b for _, b, _ in others if b is not None]
-    plan_ok = best is not None and (not bests or best <= min(bests))
-    bound_ok = bound is not None and (not bounds or bound >= max(bounds))
+    # no plan (or bound) by then is worse only when another variant had one
+    plan_ok = not bests if best is None else not bests or best <= min(bests)
+    bound_ok = not bounds if bound is None else not bounds or bound >= max(bounds)
     return plan_ok, bound_ok
 
 
-def main() -> int:
-    if serve_worker(worker):
-        return 0
+def arguments() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--limits", default="10,60", help="seconds, comma-separated")
     parser.add_argument("--variants", default=",".join(VARIANTS))
@@ -187,15 +227,47 @@ def main() -> int:
     parser.add_argument("--seeds", default="1")
     parser.add_argument("--styles", default="standard", help="generator styles, comma-separated")
     parser.add_argument(
+        "--short",
+        default="",
+        metavar="SIZES",
+        help="generated sizes that run only to the smallest limit, comma-separated",
+    )
+    parser.add_argument(
         "--task", action="append", default=[], help='a model and its goals: "FILE:SCRIPT TARGET"'
     )
     parser.add_argument("--memory-gib", type=float, default=2.0)
+    parser.add_argument("--resume", metavar="FILE", help="JSON Lines of finished runs")
+    parser.add_argument("--dry-run", action="store_true", help="count the runs and stop")
     parser.add_argument("--markdown", metavar="FILE", help="also write the table here")
-    args = parser.parse_args()
+    return parser.parse_args()
+
+
+def plan_runs(args: argparse.Namespace, limits: list[float]) -> list[tuple[str, float]]:
+    """Return each task with the limit it runs to; with --dry-run, say how long at most."""
+    short = {int(x) for x in args.short.split(",") if x}
+    runs = [(name, run_limit(name, limits, short)) for name in task_names(args)]
+    variants = len(args.variants.split(","))
+    if args.dry_run:
+        most = sum(limit for _, limit in runs) * variants
+        print(
+            f"{len(runs)} tasks x {variants} variants = {len(runs) * variants} runs, "
+            f"{most:.0f} s ({most / 3600:.1f} h) if none ends before its limit"
+        )
+    return runs
+
+
+def main() -> int:
+    if serve_worker(worker):
+        return 0
+    args = arguments()
     limits = sorted(float(x) for x in args.limits.split(","))
     variants = args.variants.split(",")
     for variant in variants:
         options(variant, False, 1.0)  # an unknown variant stops here, before any run
+    runs = plan_runs(args, limits)
+    if args.dry_run:
+        return 0
+    resume = Path(args.resume) if args.resume else None
     heads = [f"{h} {limit:g} s" for limit in limits for h in ("best", "bound")]
     lines = [
         f"`python -m bench.portfolio {' '.join(sys.argv[1:])}`",
@@ -207,16 +279,21 @@ def main() -> int:
     ]
     print("\n".join(lines), flush=True)
     tally = {limit: [0, 0, 0] for limit in limits}  # tasks, plan never worse, bound never worse
-    for name in task_names(args):
+    done = {limit: read_resume(resume, limit) if resume else {} for limit in limits}
+    for name, ran in runs:
         rows: dict[str, Row] = {}
         for variant in variants:
-            row = run_isolated(name, variant, max(limits), args.memory_gib)
+            row = done[ran].get((name, variant))
+            if row is None:
+                row = run_isolated(name, variant, ran, args.memory_gib)
+                if resume:
+                    append_resume(resume, row, ran)
             rows[variant] = row
             valid = "" if row.error else "yes" if row.valid else "INVALID"
-            text = f"| {name} | {variant} | {cells(row, limits)} | {valid} |"
+            text = f"| {name} | {variant} | {cells(row, limits, ran)} | {valid} |"
             lines.append(text)
             print(text, flush=True)
-        for limit in limits:
+        for limit in (x for x in limits if x <= ran):
             verdict = never_worse(rows, limit)
             if verdict is not None:
                 tally[limit][0] += 1

@@ -14,8 +14,17 @@ from pathlib import Path
 import pytest
 
 from bench import isolated
-from bench.long_run import append_resume, moved, read_resume, summarize
-from bench.portfolio import Row, run_isolated
+from bench.long_run import moved, summarize
+from bench.portfolio import (
+    Row,
+    append_resume,
+    cells,
+    generated_size,
+    never_worse,
+    read_resume,
+    run_isolated,
+    run_limit,
+)
 
 
 def test_a_capped_run_returns_the_workers_checked_result() -> None:
@@ -93,3 +102,31 @@ def test_the_resume_file_gives_back_the_runs_at_the_same_limit(tmp_path: Path) -
     append_resume(path, row("fixed", [(0.5, 90)], [(0.5, 60)]), 60.0)
     assert read_resume(path, 3600.0) == {("gen:25/1", "auto"): first}
     assert read_resume(tmp_path / "none.jsonl", 3600.0) == {}
+
+
+def test_the_portfolio_table_leaves_blank_what_a_run_did_not_reach() -> None:
+    steps = row("auto", [(0.5, 90), (8.0, 85), (60.0, 80)], [(0.5, 60), (60.0, 61)])
+    assert cells(steps, [10.0, 60.0], 60.0) == "85 | 60 | 80 | 61"
+    assert cells(steps, [10.0, 60.0], 10.0) == "85 | 60 |  | "
+    assert cells(Row("gen:25/1", "auto", error="hard timeout"), [10.0, 60.0], 60.0) == (
+        "hard timeout |  |  | "
+    )
+
+
+def test_auto_without_a_plan_by_the_limit_is_worse_only_if_another_had_one() -> None:
+    late = row("auto", [(12.0, 90)], [(12.0, 60)])
+    nobody = row("fixed", [(11.0, 90)], [(11.0, 60)])
+    assert never_worse({"auto": late, "fixed": nobody}, 10.0) == (True, True)
+    assert never_worse({"auto": late, "fixed": row("fixed", [(9.0, 95)], [(9.0, 50)])}, 10.0) == (
+        False,
+        False,
+    )
+    assert never_worse({"auto": late, "fixed": late}, 12.0) == (True, True)
+
+
+def test_short_sizes_run_only_to_the_smallest_limit() -> None:
+    assert generated_size("gen:many-tools:200/3") == 200
+    assert generated_size("facts/laser-station.yaml:swap radar-antenna") is None
+    assert run_limit("gen:200/1", [10.0, 60.0], {100, 200}) == 10.0
+    assert run_limit("gen:50/1", [10.0, 60.0], {100, 200}) == 60.0
+    assert run_limit("facts/laser-station.yaml:swap door1", [10.0, 60.0], {100, 200}) == 60.0
