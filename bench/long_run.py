@@ -2,7 +2,7 @@
 
 Usage: python -m bench.long_run [--sizes 25] [--seeds 1,2,3] [--styles standard]
        [--strategies auto,incremental,fixed,bisect] [--time-limit 3600]
-       [--memory-gib 4] [--resume FILE] [--markdown FILE]
+       [--memory-gib 8] [--resume FILE] [--dry-run] [--markdown FILE]
 
 Each instance is the swap of the deep target of `rplanes generate --units N
 --seed S --style STYLE`, named as bench/portfolio.py names it (`gen:N/S`,
@@ -17,6 +17,7 @@ worker), and every final plan is checked with rplanes.check.checker.
 With `--resume FILE` each finished run is appended to FILE (JSON Lines) as it
 ends, and the runs FILE already holds (same instance, strategy and time limit)
 are not run again: a sweep stopped with Ctrl-C goes on where it stopped.
+`--dry-run` says how many runs are left and how long they take at most.
 
 Columns of the first table, per instance: the quick plan and the bound at the
 start (the best of the strategies' own: each begins with the same list
@@ -185,8 +186,10 @@ def main() -> int:
     parser.add_argument("--styles", default="standard", help="generator styles, comma-separated")
     parser.add_argument("--strategies", default=",".join(STRATEGIES), help=", ".join(VARIANTS))
     parser.add_argument("--time-limit", type=float, default=3600.0, help="seconds per run")
-    parser.add_argument("--memory-gib", type=float, default=4.0)
+    # one run at a time: room for an hour of clingo's learnt constraints
+    parser.add_argument("--memory-gib", type=float, default=8.0)
     parser.add_argument("--resume", metavar="FILE", help="JSON Lines of finished runs")
+    parser.add_argument("--dry-run", action="store_true", help="count the runs and stop")
     parser.add_argument("--markdown", metavar="FILE", help="also write the tables here")
     args = parser.parse_args()
     strategies = [s for s in args.strategies.split(",") if s]
@@ -195,12 +198,15 @@ def main() -> int:
     resume = Path(args.resume) if args.resume else None
     done = read_resume(resume, args.time_limit) if resume else {}
     names = task_names(args)
+    left = sum((n, s) not in done for n in names for s in strategies)
     print(
-        f"{len(names)} instances x {len(strategies)} strategies x {args.time_limit:g} s, "
-        f"{sum((n, s) in done for n in names for s in strategies)} runs already in the resume file",
+        f"{len(names)} instances x {len(strategies)} strategies x {args.time_limit:g} s: "
+        f"{left} runs to go, {left * args.time_limit / 3600:.1f} h at most",
         file=sys.stderr,
         flush=True,
     )
+    if args.dry_run:
+        return 0
     try:
         runs = sweep(names, strategies, args, done, resume)
     except KeyboardInterrupt:
