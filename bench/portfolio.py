@@ -15,10 +15,10 @@ default (the portfolio, one thread per core this process may use), `auto1` is
 alone (one thread, their defaults).
 
 Each (task, variant) runs once, in its own process with an address-space cap,
-for the largest limit; the best makespan and the bound at each smaller limit
-are read off the progress lines as they came (the bound rises on `lower bound
-N at T s` lines, the best falls on `makespan N at T s` lines), so one run gives
-every column. Every final plan is checked with rplanes.check.checker.
+for the largest limit (the smallest with `--short`); the best makespan and the
+bound at each smaller limit are read off the progress lines as they came (the
+bound rises on `lower bound N at T s` lines, the best falls on `makespan N at
+T s` lines), so one run gives every column. Every final plan is checked with rplanes.check.checker.
 
 To fit a sweep in the time there is: `--variants` picks the variants,
 `--short SIZES` runs the generated tasks of those sizes only to the smallest

@@ -129,4 +129,5 @@ def test_short_sizes_run_only_to_the_smallest_limit() -> None:
     assert generated_size("facts/laser-station.yaml:swap radar-antenna") is None
     assert run_limit("gen:200/1", [10.0, 60.0], {100, 200}) == 10.0
     assert run_limit("gen:50/1", [10.0, 60.0], {100, 200}) == 60.0
+    assert run_limit("gen:50/1", [10.0], set()) == 10.0  # `--limits 10` alone: 10 s a run
     assert run_limit("facts/laser-station.yaml:swap door1", [10.0, 60.0], {100, 200}) == 60.0
