@@ -42,6 +42,7 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 from bench.isolated import run_capped, serve_worker
 from bench.run import SCRIPTS, machine, tasks
@@ -153,12 +154,13 @@ def worker(name: str, variant: str, limit: float) -> Row:
 def run_isolated(name: str, variant: str, limit: float, memory_gib: float) -> Row:
     """Run `worker` in a fresh process with a memory cap and a hard timeout."""
     done = run_capped("bench.portfolio", [name, variant], limit, memory_gib)
-    if done.data is None:
-        return Row(name, variant, error=done.error)
-    data = done.data
-    data["best"] = [tuple(x) for x in data["best"]]
-    data["bound"] = [tuple(x) for x in data["bound"]]
-    return Row(**data)
+    return row_from(done.data) if done.data is not None else Row(name, variant, error=done.error)
+
+
+def row_from(data: dict[str, Any]) -> Row:
+    """Return the row a JSON object holds, its (seconds, value) steps as tuples again."""
+    steps = {key: [tuple(x) for x in data[key]] for key in ("best", "bound")}
+    return Row(**{**data, **steps})
 
 
 def read_resume(path: Path, limit: float) -> dict[tuple[str, str], Row]:
@@ -168,9 +170,7 @@ def read_resume(path: Path, limit: float) -> dict[tuple[str, str], Row]:
         if text.strip():
             data = json.loads(text)
             if data.pop("limit") == limit:  # a run at another limit measures something else
-                data["best"] = [tuple(x) for x in data["best"]]
-                data["bound"] = [tuple(x) for x in data["bound"]]
-                done[(data["task"], data["variant"])] = Row(**data)
+                done[(data["task"], data["variant"])] = row_from(data)
     return done
 
 
