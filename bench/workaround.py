@@ -1,6 +1,6 @@
 """Benchmark real jobs against the workaround: the same models with and without them.
 
-Usage: python -m bench.workaround [--sizes 10,25,50,100,200] [--seeds 1,2]
+Usage: python bench/workaround.py [--sizes 10,25,50,100,200] [--seeds 1,2]
        [--features sites,copies,action-tools,hand-over,all] [--time-limit 60]
        [--memory-gib 2] [--no-battery] [--markdown FILE]
 
@@ -34,7 +34,6 @@ from pathlib import Path
 
 import clingo
 
-from bench.isolated import run_capped, serve_worker
 from rplanes import Goal, SolveOptions, check_plan, model_from_text, resolve_goals
 from rplanes.bounds.compute import compute_bounds
 from rplanes.generate.real import RealOptions, realize
@@ -45,6 +44,10 @@ from rplanes.model import Model, default_start
 from rplanes.search.solve import solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
+if not __package__:  # run by path, `python bench/workaround.py`: the package is the folder above
+    sys.path.insert(0, str(ROOT))
+from bench.isolated import run_capped, serve_worker  # noqa: E402
+
 BATTERY = ROOT / "facts" / "hubble-sm4-battery.yaml"
 BATTERY_GOAL = Goal("swap", "battery-module", "new-battery-module")
 FOUND = re.compile(r"makespan (\d+) at ([0-9.]+) s")
@@ -196,7 +199,7 @@ def main() -> int:
         for feature in features
     ]
     lines = [
-        f"`python -m bench.workaround {' '.join(sys.argv[1:])}`",
+        f"`python bench/workaround.py {' '.join(sys.argv[1:])}`",
         "",
         f"Machine: {machine()}. Time limit {args.time_limit:g} s, memory cap "
         f"{args.memory_gib:g} GiB per run.",
