@@ -2,7 +2,7 @@
 
 Usage: python bench/workaround.py [--sizes 10,25,50,100,200] [--seeds 1,2]
        [--features sites,copies,action-tools,hand-over,all] [--time-limit 60]
-       [--memory-gib 2] [--no-battery] [--markdown FILE]
+       [--threads N] [--memory-gib 2] [--no-battery] [--markdown FILE]
 
 Each generated instance is the swap of the deep target of `rplanes generate
 --units N --seed S` with one feature of real jobs (`--sites`, `--copies 2`,
@@ -11,7 +11,8 @@ with the feature (`real`) and as the same model had to be written without it
 (`workaround`: `rplanes generate ... --workaround`; no sites, one tool name per
 copy, no tool of an action's own, no hand-over). The bundled Hubble battery
 change (facts/hubble-sm4-battery.yaml) is compared with its own workaround,
-written the same way. Each run is its own process with the time limit and a
+written the same way, on `--threads` threads (every core by default, as `rplanes solve`
+runs). Each run is its own process with the time limit and a
 memory cap; every plan is checked with rplanes.check.checker.
 
 Columns: jobs, *bound* (rplanes.bounds.compute before solving), *lower bound*
@@ -41,6 +42,7 @@ from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
 from rplanes.model import Model, default_start
+from rplanes.search.portfolio import cores
 from rplanes.search.solve import solve_goals
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -120,8 +122,8 @@ def instance(name: str, feature: str, side: str) -> tuple[Model, list[Goal], int
     return model, goals, generated.dismantle_size
 
 
-def worker(name: str, feature: str, side: str, limit: float) -> Row:
-    """Run one instance in this process; return what it measured."""
+def worker(name: str, feature: str, side: str, threads: str, limit: float) -> Row:
+    """Run one instance in this process on `threads` threads; return what it measured."""
     row = Row(name, feature, side)
     began = time.perf_counter()
     stamps: dict[str, float] = {}
@@ -134,7 +136,8 @@ def worker(name: str, feature: str, side: str, limit: float) -> Row:
             stamps[found.group(1)] = float(found.group(2))
 
     model, goals, row.dismantled = instance(name, feature, side)
-    result = solve_goals(model, goals, SolveOptions(time_limit=limit), progress)
+    options = SolveOptions(time_limit=limit, threads=int(threads))
+    result = solve_goals(model, goals, options, progress)
     row.lower, row.quick = result.lower_bound, result.quick_makespan
     row.best = result.plan.makespan
     row.best_s = stamps.get(str(row.best), stamps.get("quick", 0.0))
@@ -146,9 +149,11 @@ def worker(name: str, feature: str, side: str, limit: float) -> Row:
     return row
 
 
-def run_isolated(name: str, feature: str, side: str, limit: float, memory_gib: float) -> Row:
+def run_isolated(
+    name: str, feature: str, side: str, threads: int, limit: float, memory_gib: float
+) -> Row:
     """Run `worker` in a fresh process with a memory cap and a hard timeout."""
-    done = run_capped("bench.workaround", [name, feature, side], limit, memory_gib)
+    done = run_capped("bench.workaround", [name, feature, side, str(threads)], limit, memory_gib)
     return Row(**done.data) if done.data is not None else Row(name, feature, side, error=done.error)
 
 
@@ -181,6 +186,9 @@ def main() -> int:
     parser.add_argument("--seeds", default="1,2")
     parser.add_argument("--features", default=",".join(FEATURES))
     parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument(
+        "--threads", type=int, default=cores(), help="threads per solve (default: every core)"
+    )
     parser.add_argument("--memory-gib", type=float, default=2.0)
     parser.add_argument("--no-battery", action="store_true", help="leave the battery change out")
     parser.add_argument("--markdown", metavar="FILE", help="also write the table here")
@@ -201,8 +209,8 @@ def main() -> int:
     lines = [
         f"`python bench/workaround.py {' '.join(sys.argv[1:])}`",
         "",
-        f"Machine: {machine()}. Time limit {args.time_limit:g} s, memory cap "
-        f"{args.memory_gib:g} GiB per run.",
+        f"Machine: {machine()}; {args.threads} threads. Time limit {args.time_limit:g} s, "
+        f"memory cap {args.memory_gib:g} GiB per run.",
         "",
         HEADER,
         "|" + " --- |" * 13,
@@ -210,7 +218,8 @@ def main() -> int:
     print("\n".join(lines), flush=True)
     for name, feature in runs:
         for side in ("real", "workaround"):
-            text = line(run_isolated(name, feature, side, args.time_limit, args.memory_gib))
+            row = run_isolated(name, feature, side, args.threads, args.time_limit, args.memory_gib)
+            text = line(row)
             lines.append(text)
             print(text, flush=True)
     if args.markdown:
