@@ -271,15 +271,14 @@ def _heads(
     jobs, preds = graph.jobs, graph.preds()
     heads: dict[int, int] = {}
     seen: dict[int, dict[tuple[str, str], int]] = {}  # (tool, place) -> latest end above
+    after = graph.succs()
+    readers = {j: len(after.get(j, [])) for j in jobs}
     for j in order:
         job = jobs[j]
         e = max(earliest[j], _setup(job.place, job.tools, job.ranks, graph, start, sites))
-        merged: dict[tuple[str, str], int] = {}
         for p in preds.get(j, []):
             e = max(e, heads[p] + jobs[p].duration + lag.get((p, j), 0))
-            for key, end in seen[p].items():
-                if end > merged.get(key, -1):
-                    merged[key] = end
+        merged = _merged(preds.get(j, []), seen, readers)
         tool = tool_of.get(j)
         if tool is not None:
             for (t, place), end in merged.items():
@@ -288,7 +287,8 @@ def _heads(
             key = (tool, job.place)
             merged[key] = max(merged.get(key, -1), e + job.duration)
         heads[j] = e
-        seen[j] = merged
+        if readers[j]:
+            seen[j] = merged
     return heads
 
 
@@ -304,15 +304,14 @@ def _tails(
     jobs, succs = graph.jobs, graph.succs()
     tails: dict[int, int] = {}
     seen: dict[int, dict[tuple[str, str], int]] = {}  # (tool, place) -> longest tail below
+    before = graph.preds()
+    readers = {j: len(before.get(j, [])) for j in jobs}
     for j in reversed(order):
         job = jobs[j]
         rest = 0
-        merged: dict[tuple[str, str], int] = {}
         for s in succs.get(j, []):
             rest = max(rest, lag.get((j, s), 0) + tails[s])
-            for key, value in seen[s].items():
-                if value > merged.get(key, -1):
-                    merged[key] = value
+        merged = _merged(succs.get(j, []), seen, readers)
         tool = tool_of.get(j)
         if tool is not None:
             for (t, place), value in merged.items():
@@ -322,8 +321,25 @@ def _tails(
         if tool is not None:
             key = (tool, job.place)
             merged[key] = max(merged.get(key, -1), tails[j])
-        seen[j] = merged
+        if readers[j]:
+            seen[j] = merged
     return tails
+
+
+def _merged(
+    sources: list[int], seen: dict[int, dict[tuple[str, str], int]], readers: dict[int, int]
+) -> dict[tuple[str, str], int]:
+    """Return the largest value per key over the `seen` tables of `sources`, and let go
+    of each table its last reader has read (on big tasks they would fill the memory)."""
+    merged: dict[tuple[str, str], int] = {}
+    for n in sources:
+        for key, value in seen[n].items():
+            if value > merged.get(key, -1):
+                merged[key] = value
+        readers[n] -= 1
+        if readers[n] == 0:
+            del seen[n]
+    return merged
 
 
 def _spanning(sites: SiteMap, places: list[str], root: dict[str, int] | None = None) -> int:
@@ -378,12 +394,10 @@ def _chains(
     preds = graph.preds()
     longest: dict[str, int] = {}
     seen: dict[int, dict[tuple[str, str], int]] = {}  # (tool, place) -> longest walk to it
+    after = graph.succs()
+    readers = {j: len(after.get(j, [])) for j in graph.jobs}
     for j in order:
-        merged: dict[tuple[str, str], int] = {}
-        for p in preds.get(j, []):
-            for key, walk in seen[p].items():
-                if walk > merged.get(key, -1):
-                    merged[key] = walk
+        merged = _merged(preds.get(j, []), seen, readers)
         tool = tool_of.get(j)
         if tool is not None:
             place = graph.jobs[j].place
@@ -393,7 +407,8 @@ def _chains(
             )
             merged[(tool, place)] = max(merged.get((tool, place), -1), walk)
             longest[tool] = max(longest.get(tool, 0), walk)
-        seen[j] = merged
+        if readers[j]:
+            seen[j] = merged
     return longest
 
 
