@@ -29,6 +29,7 @@ from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import TaskGraph, build_task_graph
 from rplanes.model import Model, default_start
 from rplanes.plan import Plan, Step
+from rplanes.replan.state import state_at
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -309,3 +310,25 @@ def test_sites_no_travel_entry_names_are_all_alike() -> None:
     assert sites.loop("p0") == 2
     assert sites.arrival("p1") == 1
     assert sites.arrival("p9") == 5
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(models(), st.integers(1, 30))
+def test_from_a_mid_work_state_the_bound_stays_under_the_rest_of_a_plan(
+    text: str, cut: int
+) -> None:
+    model = model_from_text(text, "random.yaml")
+    goal = Goal("stow", sorted(model.units)[-1])
+    with mock.patch("rplanes.bounds.compute.travel_varies", lambda graph: False):
+        try:
+            result = plan(model, [goal], SolveOptions(time_limit=20))
+        except NoPlanError:
+            return
+    at = min(cut, result.plan.makespan - 1)
+    state = state_at(model, result.plan, at)
+    try:
+        graph = build_task_graph(build_facts(model, [goal], state))
+    except NoPlanError:  # nothing left to do
+        return
+    # the plan's own steps from `at` on finish the work from that state
+    assert compute_bounds(graph, state).lower <= result.plan.makespan - at, (text, at)
