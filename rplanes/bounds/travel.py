@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from clingo import Symbol
 
 from rplanes.bounds.graph import JobGraph
-from rplanes.ground.tasks import TaskGraph
+from rplanes.ground.tasks import Job, TaskGraph
 from rplanes.model import StartState
 
 _PLAIN = "\x00plain"  # every site that no `travel` entry names: all alike
@@ -193,9 +193,16 @@ def travel_bounds(
         default=0,
     )
     own = _own_tours(graph, sites, start)
+    served = max(
+        (
+            _served_chain(graph, sites, start, chain, heads, tails, lag)
+            for chain in _chains_of(graph, heads, tails)
+        ),
+        default=0,
+    )
     k = 1 if serial else max(1, len({a for job in jobs.values() for a in job.ranks}))
     work = _arms_work(graph, sites, start, carry, lag, _forced(task, start), k)
-    return TravelBounds(heads, tails, max(critical, tours, own, work))
+    return TravelBounds(heads, tails, max(critical, tours, own, work, served))
 
 
 def _one_tool(graph: JobGraph, task: TaskGraph) -> dict[int, str]:
@@ -410,6 +417,96 @@ def _chains(
         if readers[j]:
             seen[j] = merged
     return longest
+
+
+CHAINS = 8  # the chains whose arms are followed (`_served_chain`): the likeliest to bind
+CHAIN_JOBS = 400  # a longer chain is left out (its states grow with its square)
+
+
+def _chains_of(graph: JobGraph, heads: dict[int, int], tails: dict[int, int]) -> list[list[int]]:
+    """Return up to CHAINS precedence chains: from each of the jobs of the longest
+    head and tail, back along the predecessor that ends last."""
+    jobs, preds = graph.jobs, graph.preds()
+    ends = sorted(jobs, key=lambda j: (-(heads[j] + tails[j]), j))[:CHAINS]
+    chains = []
+    for end in ends:
+        chain = [end]
+        while preds.get(chain[-1]) and len(chain) <= CHAIN_JOBS:
+            chain.append(max(preds[chain[-1]], key=lambda p: (heads[p] + jobs[p].duration, -p)))
+        if len(chain) <= CHAIN_JOBS:
+            chains.append(chain[::-1])
+    return chains
+
+
+def _change_walk(sites: SiteMap, graph: JobGraph, arm: str, a: Job, b: Job) -> int:
+    """Return the fewest ticks `arm` needs from the end of job `a` to the start of job
+    `b`: a walk, by the rack for a tool change if they need different tools."""
+    if a.tools.get(arm) == b.tools.get(arm):
+        return sites.between(a.place, b.place)
+    change = graph.release_ticks + graph.acquire_ticks
+    return sites.between(a.place, graph.rack) + change + sites.between(graph.rack, b.place)
+
+
+def _served_chain(
+    graph: JobGraph,
+    sites: SiteMap,
+    start: StartState,
+    chain: list[int],
+    heads: dict[int, int],
+    tails: dict[int, int],
+    lag: dict[tuple[int, int], int],
+) -> int:
+    """Return a makespan no plan beats by who does a chain's jobs (one or two arms).
+
+    A state after job i of the chain is the arm `s` that did it and the job `k`
+    the other arm did last in the chain (-1: none); its value is the least start
+    of job i under it. The next job starts after job i ends (and its carried
+    travel), no earlier than its head, and: done by `s`, after `s`'s walk from
+    job i (`_change_walk`); done by the other arm, after that arm's walk from job
+    k, from the least start of k done by it (or from its start state).
+    """
+    arms = sorted({a for j in chain for a in graph.jobs[j].ranks})
+    if not chain or len(arms) > 2 or len({a for job in graph.jobs.values() for a in job.ranks}) > 2:
+        return 0
+    jobs = graph.jobs
+    first = jobs[chain[0]]
+    states = {
+        (arm, -1): max(
+            heads[chain[0]], _setup(first.place, first.tools, [arm], graph, start, sites)
+        )
+        for arm in first.ranks
+    }
+    least: list[dict[str, int]] = []  # per chain job, the least start done by each arm
+    for i in range(len(chain)):
+        done: dict[str, int] = {}
+        for (arm, _), value in states.items():
+            done[arm] = min(done.get(arm, value), value)
+        least.append(done)
+        if i + 1 == len(chain):
+            break
+        a, b = jobs[chain[i]], jobs[chain[i + 1]]
+        after = heads[chain[i + 1]]
+        nxt: dict[tuple[str, int], int] = {}
+        for (arm, k), value in states.items():
+            ended = value + a.duration + lag.get((chain[i], chain[i + 1]), 0)
+            if arm in b.ranks:
+                w = max(after, ended, value + a.duration + _change_walk(sites, graph, arm, a, b))
+                nxt[(arm, k)] = min(nxt.get((arm, k), w), w)
+            for other in (o for o in arms if o != arm and o in b.ranks):
+                if k < 0:
+                    ready = _setup(b.place, b.tools, [other], graph, start, sites)
+                elif other in least[k]:
+                    last = jobs[chain[k]]
+                    ready = least[k][other] + last.duration
+                    ready += _change_walk(sites, graph, other, last, b)
+                else:
+                    continue
+                w = max(after, ended, ready)
+                nxt[(other, i)] = min(nxt.get((other, i), w), w)
+        states = nxt
+        if not states:
+            return 0
+    return min(states.values()) + tails[chain[-1]]
 
 
 def _own_tours(graph: JobGraph, sites: SiteMap, start: StartState) -> int:
