@@ -332,3 +332,20 @@ def test_from_a_mid_work_state_the_bound_stays_under_the_rest_of_a_plan(
         return
     # the plan's own steps from `at` on finish the work from that state
     assert compute_bounds(graph, state).lower <= result.plan.makespan - at, (text, at)
+
+
+def test_who_does_a_chain_binds_on_a_generated_satellite() -> None:
+    from rplanes.generate.real import RealOptions, realize
+    from rplanes.generate.satellite import generate_model
+
+    generated = generate_model(10, 1)
+    model = model_from_text(realize(generated.text, RealOptions(sites=True)), "gen.yaml")
+    start = default_start(model)
+    goals = resolve_goals(model, generated.goals()[:1])
+    graph = build_task_graph(build_facts(model, goals, start))
+    with mock.patch("rplanes.bounds.travel.CHAINS", 0):
+        without = compute_bounds(graph, start).lower
+    # the solver proves 70 (80 s); the chain's arms must walk to the rack and back
+    # between the screws, the boxes and the cables
+    assert without == 34
+    assert compute_bounds(graph, start).lower == 43

@@ -12,9 +12,10 @@ The other parts of the bound read every move as the shortest any move may last
   the next.
 
 `travel_bounds` raises the heads and tails by these lags and returns the
-critical path, each such tool's tour through its places, each arm's own jobs
-with its tour through them, and the arms' work with the carried travel. Every
-term is a lower bound (docs/bounds.md, "Travel between sites").
+largest of the critical path, each such tool's tour through its places, each
+arm's own jobs with its tour through them, the arms' work with the carried
+travel and the arrivals, and who does a chain's jobs. Every term is a lower
+bound (docs/bounds.md, "Travel between sites", parts 11-15).
 """
 
 from __future__ import annotations
