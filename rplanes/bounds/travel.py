@@ -67,6 +67,7 @@ class SiteMap:
         self.dist = dist
         self.vertices = vertices
         self.named = named
+        self.farthest = max([task.move_ticks, self.travel, *dist.values()])  # no walk is longer
         crowded: dict[str, int] = {}
         for place in {*self.site, *task.sites}:
             site = self.site_of(place)
@@ -286,7 +287,7 @@ def _heads(
         e = max(earliest[j], _setup(job.place, job.tools, job.ranks, graph, start, sites))
         for p in preds.get(j, []):
             e = max(e, heads[p] + jobs[p].duration + lag.get((p, j), 0))
-        merged = _merged(preds.get(j, []), seen, readers)
+        merged = _merged(preds.get(j, []), seen, readers, sites.farthest)
         tool = tool_of.get(j)
         if tool is not None:
             for (t, place), end in merged.items():
@@ -319,7 +320,7 @@ def _tails(
         rest = 0
         for s in succs.get(j, []):
             rest = max(rest, lag.get((j, s), 0) + tails[s])
-        merged = _merged(succs.get(j, []), seen, readers)
+        merged = _merged(succs.get(j, []), seen, readers, sites.farthest)
         tool = tool_of.get(j)
         if tool is not None:
             for (t, place), value in merged.items():
@@ -335,10 +336,16 @@ def _tails(
 
 
 def _merged(
-    sources: list[int], seen: dict[int, dict[tuple[str, str], int]], readers: dict[int, int]
+    sources: list[int],
+    seen: dict[int, dict[tuple[str, str], int]],
+    readers: dict[int, int],
+    farthest: int,
 ) -> dict[tuple[str, str], int]:
     """Return the largest value per key over the `seen` tables of `sources`, and let go
-    of each table its last reader has read (on big tasks they would fill the memory)."""
+    of each table its last reader has read (on big tasks they would fill the memory).
+
+    An entry whose value is `farthest` (no distance is more) or more below its
+    tool's largest can never bind: it is left out."""
     merged: dict[tuple[str, str], int] = {}
     for n in sources:
         for key, value in seen[n].items():
@@ -347,6 +354,11 @@ def _merged(
         readers[n] -= 1
         if readers[n] == 0:
             del seen[n]
+    if len(sources) > 1:
+        top: dict[str, int] = {}
+        for (tool, _), value in merged.items():
+            top[tool] = max(top.get(tool, value), value)
+        merged = {k: v for k, v in merged.items() if v + farthest > top[k[0]]}
     return merged
 
 
@@ -405,7 +417,7 @@ def _chains(
     after = graph.succs()
     readers = {j: len(after.get(j, [])) for j in graph.jobs}
     for j in order:
-        merged = _merged(preds.get(j, []), seen, readers)
+        merged = _merged(preds.get(j, []), seen, readers, sites.farthest)
         tool = tool_of.get(j)
         if tool is not None:
             place = graph.jobs[j].place
