@@ -432,7 +432,7 @@ def _chains(
     return longest
 
 
-CHAINS = 8  # the chains whose arms are followed (`_served_chain`): the likeliest to bind
+CHAINS = 32  # the chains whose arms are followed (`_served_chain`): the likeliest to bind
 CHAIN_JOBS = 400  # a longer chain is left out (its states grow with its square)
 
 
