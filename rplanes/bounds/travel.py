@@ -189,9 +189,9 @@ def travel_bounds(
     heads = _heads(graph, order, start, sites, earliest, lag, tool_of)
     tails = _tails(graph, order, sites, tail, lag, tool_of)
     critical = max((heads[j] + tails[j] for j in jobs), default=0)
-    chains = _chains(graph, order, sites, tool_of)
+    walks = _tool_walks(graph, order, sites, tool_of)
     tours = max(
-        (_tool_tour(graph, sites, heads, tails, js, chains[t]) for t, js in _by_tool(tool_of)),
+        (_tool_tour(graph, sites, heads, tails, js, walks[t]) for t, js in _by_tool(tool_of)),
         default=0,
     )
     own = _own_tours(graph, sites, start)
@@ -397,7 +397,7 @@ def _tool_tour(
     object, held by one arm), the first no earlier than the least head, and between
     them the tool walks through all their places; after the last, the least tail
     beyond a job's end. The walk is at least a spanning tree of their places, and at
-    least the longest walk along a chain of them (`_chains`)."""
+    least the longest walk along a chain of them (`_tool_walks`)."""
     jobs = graph.jobs
     first = min(heads[j] for j in js)
     after = min(tails[j] - jobs[j].duration for j in js)
@@ -406,7 +406,7 @@ def _tool_tour(
     return first + sum(jobs[j].duration for j in js) + walk + after
 
 
-def _chains(
+def _tool_walks(
     graph: JobGraph, order: list[int], sites: SiteMap, tool_of: dict[int, str]
 ) -> dict[str, int]:
     """Return, per tool, the longest walk along a chain of its jobs, each above the
