@@ -209,8 +209,8 @@ def models(draw: st.DrawFn) -> str:
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(models(), st.booleans())
-def test_the_bound_never_exceeds_a_proven_optimum(text: str, stow: bool) -> None:
+@given(models(), st.booleans(), st.booleans())
+def test_the_bound_never_exceeds_a_proven_optimum(text: str, stow: bool, serial: bool) -> None:
     model = model_from_text(text, "random.yaml")
     last = sorted(model.units)[-1]
     goal = Goal("stow", last) if stow else Goal("adjust-in", last)
@@ -218,13 +218,13 @@ def test_the_bound_never_exceeds_a_proven_optimum(text: str, stow: bool) -> None
     # narrow the search's windows: a wrong one could not show here
     with mock.patch("rplanes.bounds.compute.travel_varies", lambda graph: False):
         try:
-            result = plan(model, [goal], SolveOptions(time_limit=20))
+            result = plan(model, [goal], SolveOptions(time_limit=20, serial=serial))
         except NoPlanError:  # the arms and tools may leave none
             return
-    assert check_plan(model, result.plan) == [], text
+    assert check_plan(model, result.plan, serial=serial) == [], text
     start = default_start(model)
     graph = build_task_graph(build_facts(model, [goal], start))
-    bounds = compute_bounds(graph, start)
+    bounds = compute_bounds(graph, start, serial)
     if result.status is Status.OPTIMAL:
         assert bounds.lower <= result.plan.makespan, text
     # every job of the plan found starts no earlier than its head, with its tail after
