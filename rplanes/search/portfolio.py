@@ -46,6 +46,7 @@ from rplanes.model import Goal, Model, StartState
 from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.list_search import Budget, improve_list_plan
 from rplanes.quick.list_search import Task as ListTask
+from rplanes.search import subtasks
 from rplanes.search.banded import band, job_starts, radius_for
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.neighbourhoods import Neighbourhoods
@@ -72,6 +73,10 @@ from rplanes.stopping import Stopped, interruptible, watching
 
 # The most of the time limit the bound worker's destructive bound takes.
 DESTRUCTIVE_SHARE = 0.1
+# The most of the time limit (the seconds with none) the bound worker spends refuting
+# horizons on sub-tasks before the whole task's incremental search.
+SUBTASK_SHARE = 0.25
+SUBTASK_SECONDS = 15.0
 # The most seconds the neighbourhoods search one band before it is laid again
 # around the incumbent of the moment (over the ground limit).
 BAND_SECONDS = 10.0
@@ -341,6 +346,8 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
         if task.options.lns:  # asked for: the second core searches bands around the plan
             _banded_phase(task, shared, stop)
         return
+    if not stop.is_set() and not shared.met():
+        _subtask_phase(task, shared, stop)
     # even at the incumbent's makespan: the search there optimises the lower levels
     if stop.is_set():
         return
@@ -361,6 +368,30 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
         return
     if run.best_atoms is not None and measure(run.best_atoms) == makespan:
         shared.prove(Proof(run.best_atoms, run.best_cost, exhausted), makespan)
+
+
+def _subtask_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
+    """Raise the bound by refuting horizons on sub-tasks (rplanes.search.subtasks), for
+    at most SUBTASK_SHARE of the time limit (SUBTASK_SECONDS with none)."""
+    graph, options = task.graph, task.options
+    if not subtasks.applies(graph, task.start, options, not task.listing):
+        return
+    limit = options.time_limit
+    until = time.perf_counter() + (SUBTASK_SECONDS if limit is None else SUBTASK_SHARE * limit)
+    deadline = task.deadline()
+    tried = subtasks.refute_subtasks(
+        task.facts,
+        graph,
+        task.start,
+        options,
+        task.strategy,
+        lambda: shared.lower,
+        shared.raise_lower,
+        until if deadline is None else min(until, deadline),
+        stop,
+        lambda: stop.is_set() or shared.met(),
+    )
+    shared.statistics["subtasks"] = tried
 
 
 def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
