@@ -59,19 +59,23 @@ def sub_optima(model: Model, goals: list[Goal]) -> list[tuple[int, bool]]:
     out = []
     for sub in subtasks.subtasks(facts, graph, start, OPTIONS):
         assert set(sub.graph.jobs) < set(graph.jobs)  # a sub-task's jobs are the whole's
-        lower = [0]
-
-        def up(bound: int, lower: list[int] = lower) -> None:
-            lower[0] = max(lower[0], bound)
-
-        until = time.perf_counter() + 30
-        strategy = plan_strategy(1000, 5, OPTIONS)
-        stop = threading.Event()
-        subtasks.refute(
-            sub, SolveOptions(), strategy, lambda: lower[0], up, until, stop, stop.is_set
-        )
-        out.append((lower[0], time.perf_counter() < until))
+        out.append(_optimum(sub))
     return out
+
+
+def _optimum(sub: subtasks.SubTask) -> tuple[int, bool]:
+    lower = [0]
+
+    def up(bound: int) -> None:
+        lower[0] = max(lower[0], bound)
+
+    until = time.perf_counter() + 30
+    strategy = plan_strategy(1000, 5, OPTIONS)
+    stop = threading.Event()
+    fit = subtasks.refute(
+        sub, SolveOptions(), strategy, lambda: lower[0], up, until, stop, stop.is_set
+    )
+    return lower[0], fit
 
 
 @pytest.mark.parametrize(

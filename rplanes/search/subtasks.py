@@ -202,9 +202,10 @@ def refute(
     until: float,
     stop: threading.Event,
     halted: Callable[[], bool],
-) -> None:
+) -> bool:
     """Refute the sub-task's horizons from the bound up, until one fits or time is up
-    (its own bound first: a lower bound of the sub-task is one of the whole)."""
+    (its own bound first: a lower bound of the sub-task is one of the whole); return
+    whether one fits (then the last bound raised is the sub-task's optimum)."""
     raise_lower(sub.bounds.lower)
     known = [*sub.facts, *bound_facts(sub.bounds)]
     ctl = control(options, settings, known)
@@ -218,9 +219,10 @@ def refute(
         ctl.assign_external(query(h), True)
         sat, _ = run.solve()
         if sat is not False:  # a plan of the sub-task fits h, or the time is up
-            return
+            return bool(sat)
         raise_lower(h + 1)
         ctl.release_external(query(h))
         goal = max(h + 1, lower())
         run.ground([("step", [Number(t)]) for t in range(h + 1, goal + 1)])
         h = goal
+    return False
