@@ -11,7 +11,7 @@ import pytest
 from clingo import Function, Number, String, Symbol
 
 from rplanes import Goal, SolveOptions, check_plan, load_model, resolve_goals
-from rplanes.bounds.compute import compute_bounds
+from rplanes.bounds.compute import Bounds, compute_bounds
 from rplanes.generate.satellite import generate_model
 from rplanes.ground.facts import build_facts
 from rplanes.ground.tasks import build_task_graph
@@ -51,7 +51,8 @@ def test_a_kept_fact_naming_a_deleted_unit_refuses_the_sub_task() -> None:
 
 
 def sub_optima(model: Model, goals: list[Goal]) -> list[tuple[int, bool]]:
-    """Return each sub-task's optimum (refuted from 0 up), and whether a plan fit it."""
+    """Return each sub-task's optimum (refuted from 0 up), alone and inside the whole
+    task's windows, and whether a plan fit it."""
     start = default_start(model)
     facts = build_facts(model, goals, start)
     graph = build_task_graph(facts)
@@ -59,11 +60,12 @@ def sub_optima(model: Model, goals: list[Goal]) -> list[tuple[int, bool]]:
     out = []
     for sub in subtasks.subtasks(facts, graph, start, OPTIONS):
         assert set(sub.graph.jobs) < set(graph.jobs)  # a sub-task's jobs are the whole's
-        out.append(_optimum(sub))
+        out.append(_optimum(sub, None))
+        out.append(_optimum(sub, compute_bounds(graph, start)))
     return out
 
 
-def _optimum(sub: subtasks.SubTask) -> tuple[int, bool]:
+def _optimum(sub: subtasks.SubTask, whole: Bounds | None) -> tuple[int, bool]:
     lower = [0]
 
     def up(bound: int) -> None:

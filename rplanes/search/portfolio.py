@@ -390,6 +390,7 @@ def _subtask_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
         until if deadline is None else min(until, deadline),
         stop,
         lambda: stop.is_set() or shared.met(),
+        task.bounds,
     )
     shared.statistics["subtasks"] = tried
 

@@ -164,6 +164,15 @@ def subtasks(
     yield from made
 
 
+def within(sub: SubTask, whole: Bounds) -> Bounds:
+    """Return the sub-task's windows narrowed by the whole task's: every plan of the
+    whole, its deleted jobs left out, keeps both, so a horizon refuted inside them
+    is still refuted for the whole (not for the sub-task alone)."""
+    earliest = {j: max(e, whole.earliest.get(j, 0)) for j, e in sub.bounds.earliest.items()}
+    tail = {j: max(t, whole.tail.get(j, 0)) for j, t in sub.bounds.tail.items()}
+    return replace(sub.bounds, earliest=earliest, tail=tail)
+
+
 def refute_subtasks(
     facts: list[Symbol],
     graph: TaskGraph,
@@ -175,6 +184,7 @@ def refute_subtasks(
     until: float,
     stop: threading.Event,
     halted: Callable[[], bool],
+    whole: Bounds | None = None,
 ) -> int:
     """Refute horizons from `lower()` up on each sub-task in turn until `until`; each
     refuted horizon h raises the bound by `raise_lower(h + 1)`. Return the sub-tasks
@@ -187,7 +197,7 @@ def refute_subtasks(
             break
         tried += 1
         try:
-            refute(sub, one, settings, lower, raise_lower, until, stop, halted)
+            refute(sub, one, settings, lower, raise_lower, until, stop, halted, whole)
         except Stopped:
             break
     return tried
@@ -202,12 +212,13 @@ def refute(
     until: float,
     stop: threading.Event,
     halted: Callable[[], bool],
+    whole: Bounds | None = None,
 ) -> bool:
     """Refute the sub-task's horizons from the bound up, until one fits or time is up
     (its own bound first: a lower bound of the sub-task is one of the whole); return
     whether one fits (then the last bound raised is the sub-task's optimum)."""
     raise_lower(sub.bounds.lower)
-    known = [*sub.facts, *bound_facts(sub.bounds)]
+    known = [*sub.facts, *bound_facts(sub.bounds if whole is None else within(sub, whole))]
     ctl = control(options, settings, known)
     measure = functools.partial(makespan_of_starts, sub.graph)
     run = Run(ctl, Clock(time.perf_counter(), lambda _m: None, stop), until, measure)
