@@ -9,7 +9,8 @@ hands a task here once its quick plan and bounds are known:
   of every tick up to the incumbent's end;
 - the **bound worker** raises the bound: the destructive bound
   (rplanes.bounds.destructive) for tasks too big for the solve's own short
-  run of it, then the ``incremental`` formulation, refuting horizons from the
+  run of it, then horizons refuted on sub-tasks (rplanes.search.subtasks), then
+  the ``incremental`` formulation, refuting horizons from the
   bound up; the first horizon that fits is the optimum, and the same call
   optimises the lower objective levels. It gets the threads past the first two
   (clingo's own parallel portfolio, ``--parallel-mode``).
@@ -75,8 +76,8 @@ from rplanes.stopping import Stopped, interruptible, watching
 DESTRUCTIVE_SHARE = 0.1
 # The most of the time limit (the seconds with none) the bound worker spends refuting
 # horizons on sub-tasks before the whole task's incremental search.
-SUBTASK_SHARE = 0.25
-SUBTASK_SECONDS = 15.0
+SUBTASK_SHARE = 0.1
+SUBTASK_SECONDS = 6.0
 # The most seconds the neighbourhoods search one band before it is laid again
 # around the incumbent of the moment (over the ground limit).
 BAND_SECONDS = 10.0

@@ -16,8 +16,11 @@ places). Tool changes kept are tool changes still (or, at a tool-change
 job the sub-task's encoding does not allow, a change left out with the
 moves around it, no longer by the same inequality). In serial mode moves
 share the robot's one primitive at a time, and with `nogap` idle ticks are
-forbidden: neither is tried. So a horizon the incremental search refutes on
-a sub-task is refuted on the whole task: the shared bound rises by it.
+forbidden: neither is tried. The kept jobs also keep the whole task's
+windows (each starts when it did), so the search runs inside the sub-task's
+windows narrowed by the whole's (`within`). So a horizon the incremental
+search refutes there is refuted on the whole task: the shared bound rises by
+it, past the sub-task's own optimum when the whole's windows bind.
 
 The sub-tasks tried are the unions of the blockers' closures, all but the
 whole, the ones of highest static bound first.
