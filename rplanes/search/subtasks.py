@@ -22,8 +22,8 @@ windows narrowed by the whole's (`within`). So a horizon the incremental
 search refutes there is refuted on the whole task: the shared bound rises by
 it, past the sub-task's own optimum when the whole's windows bind.
 
-The sub-tasks tried are the unions of the blockers' closures, all but the
-whole, the ones of highest static bound first.
+The sub-tasks tried are the unions of the closures of the first BLOCKERS
+direct blockers, all but the whole, the ones of highest static bound first.
 """
 
 from __future__ import annotations
@@ -56,7 +56,7 @@ from rplanes.stopping import Stopped
 
 # The facts that only forbid: a deleted unit in them makes them go, whatever the other.
 FORBIDDING = frozenset({"comes_before", "holds_down"})
-BLOCKERS = 6  # the most direct blockers whose closures are combined (2^k - 2 sub-tasks)
+BLOCKERS = 4  # the most direct blockers whose closures are combined (2^k - 2 sub-tasks)
 
 
 @dataclass(frozen=True)
@@ -136,9 +136,14 @@ def applies(graph: TaskGraph, start: StartState, options: SolveOptions, mid_work
 
 
 def subtasks(
-    facts: list[Symbol], graph: TaskGraph, start: StartState, options: SolveOptions
+    facts: list[Symbol],
+    graph: TaskGraph,
+    start: StartState,
+    options: SolveOptions,
+    until: float = float("inf"),
 ) -> Iterator[SubTask]:
-    """Yield the sub-tasks of the task's one goal, the highest static bound first."""
+    """Yield the sub-tasks of the task's one goal, the highest static bound first
+    (of those whose job graphs were built by `until`)."""
     (needed,) = graph.needed.values()
     dismantle = frozenset(needed)
     targets = [t for f in facts if f.name == "target" and (t := _name(f.arguments[1])) is not None]
@@ -153,7 +158,9 @@ def subtasks(
         for chosen in itertools.combinations(closures, k)
     }
     made = []
-    for kept in kept_sets - {dismantle}:
+    for kept in sorted(kept_sets - {dismantle}, key=lambda k: (-len(k), sorted(k))):
+        if time.perf_counter() >= until:
+            break
         sub_facts = restricted_facts(facts, dismantle - kept)
         if sub_facts is None:
             continue
@@ -195,7 +202,7 @@ def refute_subtasks(
     settings = replace(strategy, formulation=INCREMENTAL, lns_seconds=0.0, lns_rounds=None)
     one = replace(options, threads=1)
     tried = 0
-    for sub in subtasks(facts, graph, start, options):
+    for sub in subtasks(facts, graph, start, options, until):
         if halted() or time.perf_counter() >= until:
             break
         tried += 1
