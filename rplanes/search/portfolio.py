@@ -9,8 +9,7 @@ hands a task here once its quick plan and bounds are known:
   of every tick up to the incumbent's end;
 - the **bound worker** raises the bound: the destructive bound
   (rplanes.bounds.destructive) for tasks too big for the solve's own short
-  run of it, then horizons refuted on sub-tasks (rplanes.search.subtasks), then
-  the ``incremental`` formulation, refuting horizons from the
+  run of it, then the ``incremental`` formulation, refuting horizons from the
   bound up; the first horizon that fits is the optimum, and the same call
   optimises the lower objective levels. It gets the threads past the first two
   (clingo's own parallel portfolio, ``--parallel-mode``).
@@ -47,7 +46,6 @@ from rplanes.model import Goal, Model, StartState
 from rplanes.plan import Plan, Step, gap_ratio
 from rplanes.quick.list_search import Budget, improve_list_plan
 from rplanes.quick.list_search import Task as ListTask
-from rplanes.search import subtasks
 from rplanes.search.banded import band, job_starts, radius_for
 from rplanes.search.formulations import FORMULATIONS
 from rplanes.search.neighbourhoods import Neighbourhoods
@@ -74,10 +72,6 @@ from rplanes.stopping import Stopped, interruptible, watching
 
 # The most of the time limit the bound worker's destructive bound takes.
 DESTRUCTIVE_SHARE = 0.1
-# The most of the time limit (the seconds with none) the bound worker spends refuting
-# horizons on sub-tasks before the whole task's incremental search.
-SUBTASK_SHARE = 0.1
-SUBTASK_SECONDS = 6.0
 # The most seconds the neighbourhoods search one band before it is laid again
 # around the incumbent of the moment (over the ground limit).
 BAND_SECONDS = 10.0
@@ -347,8 +341,6 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
         if task.options.lns:  # asked for: the second core searches bands around the plan
             _banded_phase(task, shared, stop)
         return
-    if not stop.is_set() and not shared.met():
-        _subtask_phase(task, shared, stop)
     # even at the incumbent's makespan: the search there optimises the lower levels
     if stop.is_set():
         return
@@ -369,31 +361,6 @@ def _bound_worker(task: Task, shared: Shared, stop: threading.Event) -> None:
         return
     if run.best_atoms is not None and measure(run.best_atoms) == makespan:
         shared.prove(Proof(run.best_atoms, run.best_cost, exhausted), makespan)
-
-
-def _subtask_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
-    """Raise the bound by refuting horizons on sub-tasks (rplanes.search.subtasks), for
-    at most SUBTASK_SHARE of the time limit (SUBTASK_SECONDS with none)."""
-    graph, options = task.graph, task.options
-    if not subtasks.applies(graph, task.start, options, not task.listing):
-        return
-    limit = options.time_limit
-    until = time.perf_counter() + (SUBTASK_SECONDS if limit is None else SUBTASK_SHARE * limit)
-    deadline = task.deadline()
-    tried = subtasks.refute_subtasks(
-        task.facts,
-        graph,
-        task.start,
-        options,
-        task.strategy,
-        lambda: shared.lower,
-        shared.raise_lower,
-        until if deadline is None else min(until, deadline),
-        stop,
-        lambda: stop.is_set() or shared.met(),
-        task.bounds,
-    )
-    shared.statistics["subtasks"] = tried
 
 
 def _banded_phase(task: Task, shared: Shared, stop: threading.Event) -> None:
