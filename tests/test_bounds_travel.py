@@ -4,6 +4,7 @@ where travel binds, and that it never exceeds a proven optimum."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from unittest import mock
 
@@ -11,6 +12,7 @@ import pytest
 from clingo import Symbol
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from travel_util import walk_closed
 
 from rplanes import (
     Goal,
@@ -155,8 +157,9 @@ def test_the_bundled_battery_change_stays_under_its_optimum() -> None:
 
 @st.composite
 def models(draw: st.DrawFn) -> str:
-    """Return a chain of 2-4 units in random sites, with a travel table that need not
-    obey the triangle inequality, random durations and maybe hand-over."""
+    """Return a chain of 2-4 units in random sites, with a random travel table cut to
+    its walks (the loader refuses a move longer than a walk), random durations and
+    maybe hand-over."""
     count = draw(st.integers(2, 4))
     units = [f"u{i}" for i in range(count)]
     places = [*units, "bin", "rack", "home"]
@@ -181,11 +184,13 @@ def models(draw: st.DrawFn) -> str:
     if sites:
         lines.append("sites:")
         lines += [f"  {s}: [{', '.join(ps)}]" for s, ps in sorted(sites.items())]
-    if table:
+    ticks = {pair: draw(st.integers(1, 7)) for pair in table}
+    move, far = draw(st.integers(1, 2)), draw(st.integers(1, 5))
+    if table:  # drawn at random, then cut to the walks, as the loader requires
         lines.append("travel:")
-        lines += [f"  - [{x}, {y}, {draw(st.integers(1, 7))}]" for x, y in table]
-    move = draw(st.integers(1, 2))
-    lines.append(f"durations: {{travel: {draw(st.integers(1, 5))}, move: {move}}}")
+        closed = walk_closed(ticks, names, far)
+        lines += [f"  - [{x}, {y}, {closed[(x, y)]}]" for x, y in table]
+    lines.append(f"durations: {{travel: {far}, move: {move}}}")
     lines += ["families:", "  part:", f"    tool: {draw(st.sampled_from(['bare', 'driver']))}"]
     arms = draw(st.sampled_from(["[right-arm, left-arm]", "[left-arm, right-arm]", "[right-arm]"]))
     lines += [f"    arms: {arms}", "    actions:"]
@@ -263,8 +268,9 @@ def _move(arm: str, start: int, end: int, place: str) -> Step:
 def test_a_walk_may_stop_on_the_way_where_the_table_is_no_metric() -> None:
     # bay-stores is 6 in the table, but bay-base-stores walks it in 2 + 1: the bound
     # reads the walk, so it stays under this checked plan of 12 ticks.
-    text = _far_bin(6).replace("  - [base, stores, 6]\n", "")
-    model = model_from_text(text, "far-bin.yaml")
+    # The loader refuses such a table (test_loader_real); a model built in code may.
+    loaded = model_from_text(_far_bin(6), "far-bin.yaml")
+    model = replace(loaded, travel={frozenset(("bay", "stores")): 6, frozenset(("base", "bay")): 2})
     goal = Goal("stow", "u1")
     right, left = "right-arm", "left-arm"
     steps = [

@@ -125,6 +125,22 @@ def test_a_model_without_the_new_keys_means_what_it_meant() -> None:
         ("- [bay2, carrier, 6]", "- [bay2, carrier, -2]", "travel[0][2]", "found `-2`", 12, 21),
         ("- [bay2, carrier, 6]", "- [bay2, bay2, 6]", "travel[0]", "paired with itself", 12, 5),
         (
+            "- [bay2, carrier, 6]",
+            "- [bay2, carrier, 9]",
+            "travel[0]",
+            "lasts 9 ticks, but the walk bay2 -> toolbox -> carrier lasts 7",
+            12,
+            5,
+        ),
+        (
+            "durations: {travel: 4, hand-over: 2}",
+            "durations: {travel: 4, hand-over: 2, move: 7}",
+            "sites.bay2",
+            "going out to toolbox and back lasts 6",
+            9,
+            3,
+        ),
+        (
             "- [bay2, toolbox, 3]",
             "- [carrier, bay2, 3]",
             "travel[1]",

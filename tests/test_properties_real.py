@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from travel_util import walk_closed
 
 from rplanes import Goal, SolveOptions, Status, check_plan, model_from_text, plan
 from rplanes.bounds.compute import compute_bounds
@@ -47,11 +48,14 @@ def models(draw: st.DrawFn) -> str:
     if sites:
         lines.append("sites:")
         lines += [f"  {s}: [{', '.join(ps)}]" for s, ps in sorted(sites.items())]
+    ticks = {pair: draw(st.integers(1, 4)) for pair in travel}
+    far = draw(st.integers(1, 3)) if draw(st.booleans()) else None
     if travel:
         lines.append("travel:")
-        lines += [f"  - [{x}, {y}, {draw(st.integers(1, 4))}]" for x, y in travel]
-    if draw(st.booleans()):
-        lines.append(f"durations: {{travel: {draw(st.integers(1, 3))}, move: 1}}")
+        closed = walk_closed(ticks, names, 1 if far is None else far)
+        lines += [f"  - [{x}, {y}, {closed[(x, y)]}]" for x, y in travel]
+    if far is not None:
+        lines.append(f"durations: {{travel: {far}, move: 1}}")
     lines += ["families:", "  part:", f"    tool: {draw(st.sampled_from(['bare', 'driver']))}"]
     lines += ["    arms: [right-arm, left-arm]", "    actions:"]
     for action, verb, where in (

@@ -46,7 +46,7 @@ CASES: dict[str, tuple[Model, Goal]] = {
     "sites and travel": (
         laser_with(
             "sites:\n  door: [screw1, screw2, door1]\n  store: [tool-box, toolbox]\n"
-            "travel:\n  - [door, store, 3]\n"
+            "travel:\n  - [door, store, 3]\ndurations: {travel: 2}\n"
         ),
         Goal("swap", "screw1"),
     ),

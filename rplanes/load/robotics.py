@@ -1,6 +1,7 @@
 """Check what real jobs add to a model once the whole draft is read (docs/reference.md,
 Real jobs): every site and place named is a place of the model, no place is in two
-sites, no pair of sites is given twice nor a site paired with itself, every action's
+sites, no pair of sites is given twice nor a site paired with itself, no move lasts
+longer than a walk by other sites (rplanes.load.walks), every action's
 own tool is a tool an allowed arm can hold, a hand-over has two arms to pass between,
 and no verb is spelled like a kind. `rplanes.load.real_keys` reads their form.
 """
@@ -11,6 +12,7 @@ from collections.abc import Iterable
 
 from rplanes.load.reader import Draft, WrittenPart
 from rplanes.load.validate import Key, Report, brief, check_reach, known_tools, suggest
+from rplanes.load.walks import check_walks
 from rplanes.model import HAND_OVER, HOME, TRAVEL
 
 __all__ = ["check_robotics", "model_places"]
@@ -82,6 +84,7 @@ def _check_travel(report: Report, draft: Draft) -> None:
     in_site = {p for members in sites.values() for p in members}
     names = {*sites, *(model_places(draft) - in_site)}
     given: dict[frozenset[str], Key] = {}
+    before = len(report.problems)
     for entry in draft.places.travel:
         bad = False
         for index, name in ((0, entry.first), (1, entry.second)):
@@ -114,6 +117,8 @@ def _check_travel(report: Report, draft: Draft) -> None:
             )
         else:
             given[pair] = entry.key
+    if len(report.problems) == before:  # every entry names two sites, once
+        check_walks(report, draft, names)
 
 
 def _check_copies(report: Report, draft: Draft) -> None:
