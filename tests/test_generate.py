@@ -223,6 +223,8 @@ def test_cli_writes_stdout() -> None:
         ["--units", "50", "--seed", "0", "--depth", "9"],
         ["--units", "ten", "--seed", "0"],
         ["--seed", "0"],
+        ["--units", "10", "--seed", "0", "--storage", "-1"],
+        ["--units", "10", "--seed", "0", "--stay-off", "-1"],
     ],
 )
 def test_cli_rejects_bad_arguments(argv: list[str]) -> None:

@@ -45,3 +45,19 @@ def test_a_generated_real_job_plans_validly() -> None:
     result = plan(model, goals, SolveOptions(time_limit=10))
     assert result.plan is not None
     assert check_plan(model, result.plan) == []
+
+
+def test_blankets_stay_off_and_stow_places_hold_a_few_parts() -> None:
+    options = RealOptions(stay_off=1, storage=4)
+    model = model_from_text(realize(MADE.text, options), "real.yaml")
+    blankets = [u for u in model.units.values() if u.family == "blanket"]
+    assert [u.put_back for u in blankets] == [False] + [True] * (len(blankets) - 1)
+    spares = [s.location for s in model.spares.values()]
+    assert model.storage == {p: 4 + spares.count(p) for p in ("parts-bin", "storage-bin")}
+    goals = resolve_goals(model, MADE.goals()[:1])
+    result = plan(model, goals, SolveOptions(time_limit=10))
+    assert result.plan is not None
+    assert check_plan(model, result.plan) == []
+    workaround = realize(MADE.text, RealOptions(stay_off=1, storage=4, workaround=True))
+    plain = model_from_text(workaround, "workaround.yaml")
+    assert plain.storage == {} and all(u.put_back for u in plain.units.values())

@@ -85,6 +85,21 @@ def add_real_options(sub: argparse.ArgumentParser) -> None:
     )
     real.add_argument("--hand-over", action="store_true", help="the arms may pass a carried part")
     real.add_argument(
+        "--stay-off",
+        metavar="N",
+        type=whole_arg,
+        default=0,
+        help="the first N thermal blankets are never put back (put-back: false)",
+    )
+    real.add_argument(
+        "--storage",
+        metavar="K",
+        type=whole_arg,
+        default=0,
+        help="each stow place holds K parts at once besides its spares (R13); too few "
+        "makes the swap infeasible, since the parts taken off wait there together",
+    )
+    real.add_argument(
         "--workaround",
         action="store_true",
         help="the same model written without the features asked for, for comparison",
@@ -99,8 +114,17 @@ def _generate(args: argparse.Namespace) -> int:
         return usage_error(args, str(error))
     if args.travel < 1 or args.copies < 1:
         return usage_error(args, "--travel and --copies are 1 or more")
+    if args.stay_off < 0 or args.storage < 0:
+        return usage_error(args, "--stay-off and --storage are 0 or more")
     options = RealOptions(
-        args.sites, args.travel, args.copies, args.action_tools, args.hand_over, args.workaround
+        args.sites,
+        args.travel,
+        args.copies,
+        args.action_tools,
+        args.hand_over,
+        args.workaround,
+        args.stay_off,
+        args.storage,
     )
     text = realize(made.text, options)
     if args.out is None:

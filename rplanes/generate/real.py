@@ -1,5 +1,6 @@
 """Real jobs in a generated satellite: sites and travel, tool copies, a tool per action,
-hand-over; and the same model written without them (the workaround), for benchmarks.
+hand-over, blankets that stay off, storage places of a capacity; and the same model
+written without them (the workaround), for benchmarks.
 
 Both work on the text `rplanes generate` writes (its layout is fixed: a `tools:`
 line, one family block per family, units one a line under `# bay X` comments), so
@@ -22,6 +23,8 @@ DURATIONS_LINE = re.compile(r"^durations: \{(?P<body>[^}]*)\}$", re.MULTILINE)
 UNIT_LINE = re.compile(
     r"^  (?P<name>[^:#\s]+): \{family: (?P<family>[^,}]+)(?P<rest>[^}]*)\}", re.MULTILINE
 )
+STOW_PLACE = re.compile(r"(?<![\w-])stow: \[[^,\]\n]+, (?P<place>[^,\]\s]+)")
+LOCATION = re.compile(r"location: (?P<place>[^,\]\s}]+)")
 PLACE = re.compile(r"(?:(?<![\w-])stow: \[[^,\]\n]+, |location: )(?P<place>[^,\]\s}]+)")
 
 
@@ -35,10 +38,19 @@ class RealOptions:
     action_tools: bool = False  # a door opens and closes with the box tool (its latches)
     hand_over: bool = False  # the arms may pass a carried part
     workaround: bool = False  # the same model written without these features
+    stay_off: int = 0  # this many thermal blankets, in file order, are never put back
+    storage: int = 0  # each stow place holds this many parts besides its spares (0: any)
 
     def any(self) -> bool:
         """Return whether any feature is asked for."""
-        return self.sites or self.copies > 1 or self.action_tools or self.hand_over
+        return (
+            self.sites
+            or self.copies > 1
+            or self.action_tools
+            or self.hand_over
+            or self.stay_off > 0
+            or self.storage > 0
+        )
 
 
 def realize(text: str, options: RealOptions) -> str:
@@ -58,7 +70,33 @@ def realize(text: str, options: RealOptions) -> str:
         out = RACK_LINE.sub(lambda m: f"{m.group(0)}\n  hand-over: true", out, count=1)
     if options.sites and not options.workaround:
         out = _sites(out, options.travel)
+    if options.stay_off and not options.workaround:
+        out = _stay_off(out, options.stay_off)
+    if options.storage and not options.workaround:
+        out = _storage(out, options.storage)
     return _header(out, options)
+
+
+def _stay_off(text: str, count: int) -> str:
+    """Mark the first `count` thermal blankets `put-back: false` (bagged and left off)."""
+    left = [count]
+
+    def mark(found: re.Match[str]) -> str:
+        if found.group("family") != "blanket" or left[0] == 0:
+            return found.group(0)
+        left[0] -= 1
+        return found.group(0)[:-1] + ", put-back: false}"
+
+    return UNIT_LINE.sub(mark, text)
+
+
+def _storage(text: str, capacity: int) -> str:
+    """Give each stow place room for `capacity` parts besides the spares kept there (R13:
+    spares occupy their place from tick 0, so a smaller room would be an error)."""
+    places = sorted(set(STOW_PLACE.findall(text)))
+    spares = LOCATION.findall(text)
+    rooms = ", ".join(f"{p}: {capacity + spares.count(p)}" for p in places)
+    return text.rstrip("\n") + f"\n\nstorage: {{{rooms}}}\n"
 
 
 def _header(text: str, options: RealOptions) -> str:
@@ -67,6 +105,8 @@ def _header(text: str, options: RealOptions) -> str:
         *([f"{options.copies} copies of each tool"] if options.copies > 1 else []),
         *(["doors with their own tool"] if options.action_tools else []),
         *(["hand-over"] if options.hand_over else []),
+        *([f"{options.stay_off} blanket(s) left off"] if options.stay_off else []),
+        *([f"stow places of {options.storage} parts"] if options.storage else []),
     ]
     how = "written without them (the workaround)" if options.workaround else "with"
     return f"# Real jobs: {', '.join(said)}; {how}.\n{text}"
