@@ -1,12 +1,14 @@
 """Benchmark real jobs against the workaround: the same models with and without them.
 
 Usage: python bench/workaround.py [--sizes 10,25,50,100,200] [--seeds 1,2]
-       [--features sites,copies,action-tools,hand-over,all] [--time-limit 60]
+       [--features sites,copies,action-tools,hand-over,stay-off,storage,all]
+       [--time-limit 60]
        [--threads N] [--memory-gib 2] [--no-battery] [--markdown FILE]
 
 Each generated instance is the swap of the deep target of `rplanes generate
 --units N --seed S` with one feature of real jobs (`--sites`, `--copies 2`,
-`--action-tools`, `--hand-over`, or `all` of them), solved twice: as written
+`--action-tools`, `--hand-over`, `--stay-off 1`, `--storage 2`, or `all` of the
+first four), solved twice: as written
 with the feature (`real`) and as the same model had to be written without it
 (`workaround`: `rplanes generate ... --workaround`; no sites, one tool name per
 copy, no tool of an action's own, no hand-over). The bundled Hubble battery
@@ -58,6 +60,8 @@ FEATURES = {
     "copies": RealOptions(copies=2),
     "action-tools": RealOptions(action_tools=True),
     "hand-over": RealOptions(hand_over=True),
+    "stay-off": RealOptions(stay_off=1),
+    "storage": RealOptions(storage=2),
     "all": RealOptions(sites=True, copies=2, action_tools=True, hand_over=True),
 }
 
