@@ -7,7 +7,7 @@ Loading and validation live in `rplanes.load.loader`; nothing here reads files.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 # The abstract actions of docs/reference.md, in the spelling of model files.
@@ -287,3 +287,21 @@ def default_start(model: Model) -> StartState:
         stored_at={name: spare.location for name, spare in model.spares.items()},
         plugged=frozenset((unit.name, k) for unit in model.units.values() for k in unit.connects),
     )
+
+
+def shortest_walks(
+    vertices: Sequence[str], step: Callable[[str, str], int]
+) -> tuple[dict[tuple[str, str], int], dict[tuple[str, str], str]]:
+    """Return the shortest walk between every two of `vertices`, one move between two
+    lasting `step(a, b)` (Floyd-Warshall), and the vertex each walk passes through where
+    it is shorter than the move itself."""
+    dist = {(a, b): 0 if a == b else step(a, b) for a in vertices for b in vertices}
+    via: dict[tuple[str, str], str] = {}
+    for k in vertices:
+        for a in vertices:
+            through = dist[(a, k)]
+            for b in vertices:
+                if through + dist[(k, b)] < dist[(a, b)]:
+                    dist[(a, b)] = through + dist[(k, b)]
+                    via[(a, b)] = k
+    return dist, via

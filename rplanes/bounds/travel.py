@@ -27,7 +27,7 @@ from clingo import Symbol
 
 from rplanes.bounds.graph import JobGraph
 from rplanes.ground.tasks import Job, TaskGraph
-from rplanes.model import StartState
+from rplanes.model import StartState, shortest_walks
 
 _PLAIN = "\x00plain"  # every site that no `travel` entry names: all alike
 
@@ -57,13 +57,7 @@ class SiteMap:
         self.plains = len(plain) if task.places else len(plain) + 2
         self.travel = task.move_ticks if task.travel_ticks is None else task.travel_ticks
         vertices = sorted(named | ({_PLAIN} if self.plains else set()))
-        dist = {(a, b): 0 if a == b else self._step(a, b) for a in vertices for b in vertices}
-        for via in vertices:
-            for a in vertices:
-                through = dist[(a, via)]
-                for b in vertices:
-                    if through + dist[(via, b)] < dist[(a, b)]:
-                        dist[(a, b)] = through + dist[(via, b)]
+        dist, _ = shortest_walks(vertices, self._step)
         self.dist = dist
         self.vertices = vertices
         self.named = named

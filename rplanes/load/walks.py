@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from rplanes.load.reader import Draft
 from rplanes.load.validate import Report
-from rplanes.model import TRAVEL
+from rplanes.model import TRAVEL, shortest_walks
 
 __all__ = ["check_walks"]
 
@@ -31,7 +31,7 @@ def check_walks(report: Report, draft: Draft, all_sites: set[str]) -> None:
     named = {s for pair in given for s in pair}
     plain = sorted(all_sites - named)
     vertices = sorted(named) + ([_PLAIN] if plain else [])
-    dist, via = _shortest(vertices, given, far)
+    dist, via = shortest_walks(vertices, lambda a, b: given.get(frozenset((a, b)), far))
 
     def walk(a: str, b: str) -> list[str]:
         middle = via.get((a, b))
@@ -71,23 +71,3 @@ def check_walks(report: Report, draft: Draft, all_sites: set[str]) -> None:
                 f"out to {other} and back lasts {ticks}",
                 f"make durations.move at most {ticks}, or lengthen the moves out of {site}",
             )
-
-
-def _shortest(
-    vertices: list[str], given: dict[frozenset[str], int], far: int
-) -> tuple[dict[tuple[str, str], int], dict[tuple[str, str], str]]:
-    """Return the shortest walk between every two vertices (Floyd-Warshall) and the
-    vertex each walk passes through, where it is not the move itself."""
-    dist = {
-        (a, b): 0 if a == b else given.get(frozenset((a, b)), far)
-        for a in vertices
-        for b in vertices
-    }
-    via: dict[tuple[str, str], str] = {}
-    for k in vertices:
-        for a in vertices:
-            for b in vertices:
-                if dist[(a, k)] + dist[(k, b)] < dist[(a, b)]:
-                    dist[(a, b)] = dist[(a, k)] + dist[(k, b)]
-                    via[(a, b)] = k
-    return dist, via
